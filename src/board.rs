@@ -1,0 +1,1 @@
+//! The typed storyboard IR.

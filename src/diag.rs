@@ -1,0 +1,310 @@
+//! Diagnostics: what every stage returns when the user's input is wrong.
+//!
+//! A [`Diagnostic`] has a stable code (`E0101`, warnings `W0101`), a message,
+//! labelled spans and an optional `help`. Stages never print; the CLI renders
+//! diagnostics with miette ([`render`]) or as JSON ([`to_json`]).
+
+use crate::source::{FileId, SourceMap, Span};
+use serde::Serialize;
+use std::fmt;
+
+/// How bad a diagnostic is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    Error,
+    Warning,
+}
+
+/// A span with a short text shown under it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Label {
+    pub span: Span,
+    pub text: String,
+}
+
+/// One problem found in the user's input.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Diagnostic {
+    pub code: &'static str,
+    pub severity: Severity,
+    pub message: String,
+    /// The first label is the primary one; it decides the file shown.
+    pub labels: Vec<Label>,
+    pub help: Option<String>,
+}
+
+/// A list of diagnostics, the error type of every stage.
+pub type Diagnostics = Vec<Diagnostic>;
+
+impl Diagnostic {
+    /// An error with a code and a message, not yet placed in a file.
+    pub fn error(code: &'static str, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            code,
+            severity: Severity::Error,
+            message: message.into(),
+            labels: Vec::new(),
+            help: None,
+        }
+    }
+
+    /// A warning with a code and a message.
+    pub fn warning(code: &'static str, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            severity: Severity::Warning,
+            ..Diagnostic::error(code, message)
+        }
+    }
+
+    /// Adds a labelled span (the first one added is the primary span).
+    pub fn at(mut self, span: Span, text: impl Into<String>) -> Diagnostic {
+        self.labels.push(Label {
+            span,
+            text: text.into(),
+        });
+        self
+    }
+
+    /// Adds a `help:` line.
+    pub fn with_help(mut self, help: impl Into<String>) -> Diagnostic {
+        self.help = Some(help.into());
+        self
+    }
+
+    /// Whether this is an error (not a warning).
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+
+    /// The primary span, if the diagnostic has one.
+    pub fn span(&self) -> Option<Span> {
+        self.labels.first().map(|l| l.span)
+    }
+}
+
+/// A successful result with the warnings found on the way.
+#[derive(Debug, Clone)]
+pub struct Warned<T> {
+    pub value: T,
+    pub warnings: Diagnostics,
+}
+
+/// Whether any diagnostic in the list is an error.
+pub fn has_errors(diags: &[Diagnostic]) -> bool {
+    diags.iter().any(Diagnostic::is_error)
+}
+
+/// Suggests the candidate closest to `name` (edit distance), for `help: did you mean …?`.
+pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let mut best: Option<(usize, &str)> = None;
+    for c in candidates {
+        let d = edit_distance(name, c);
+        if d <= (name.chars().count().max(3) / 3).max(1) + 1 && best.is_none_or(|(bd, _)| d < bd) {
+            best = Some((d, c));
+        }
+    }
+    best.map(|(_, c)| c)
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.iter().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != cb);
+            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// A diagnostic joined with the file its primary span points into, in the
+/// shape miette renders.
+struct Report<'a> {
+    diag: &'a Diagnostic,
+    file: Option<FileId>,
+    source: Option<miette::NamedSource<String>>,
+    related: Vec<Report<'a>>,
+}
+
+impl fmt::Debug for Report<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.diag.message)
+    }
+}
+
+impl fmt::Display for Report<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.diag.message)
+    }
+}
+
+impl std::error::Error for Report<'_> {}
+
+impl miette::Diagnostic for Report<'_> {
+    fn code<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        Some(Box::new(self.diag.code))
+    }
+    fn severity(&self) -> Option<miette::Severity> {
+        Some(match self.diag.severity {
+            Severity::Error => miette::Severity::Error,
+            Severity::Warning => miette::Severity::Warning,
+        })
+    }
+    fn help<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        self.diag
+            .help
+            .as_ref()
+            .map(|h| Box::new(h) as Box<dyn fmt::Display>)
+    }
+    fn source_code(&self) -> Option<&dyn miette::SourceCode> {
+        self.source.as_ref().map(|s| s as &dyn miette::SourceCode)
+    }
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
+        let file = self.file?;
+        Some(Box::new(
+            self.diag
+                .labels
+                .iter()
+                .filter(move |l| l.span.file == file)
+                .map(|l| {
+                    let text = (!l.text.is_empty()).then(|| l.text.clone());
+                    miette::LabeledSpan::new(text, l.span.start as usize, (l.span.end - l.span.start) as usize)
+                }),
+        ))
+    }
+    fn related<'b>(&'b self) -> Option<Box<dyn Iterator<Item = &'b dyn miette::Diagnostic> + 'b>> {
+        if self.related.is_empty() {
+            return None;
+        }
+        Some(Box::new(self.related.iter().map(|r| r as &dyn miette::Diagnostic)))
+    }
+}
+
+fn named_source(map: &SourceMap, file: FileId) -> miette::NamedSource<String> {
+    let f = map.get(file);
+    miette::NamedSource::new(f.path.display().to_string(), f.text.clone())
+}
+
+/// Renders diagnostics as miette's graphical report, one after another.
+///
+/// `color` chooses ANSI colours; `width` the wrapping width.
+pub fn render(map: &SourceMap, diags: &[Diagnostic], color: bool, width: usize) -> String {
+    let theme = if color {
+        miette::GraphicalTheme::unicode()
+    } else {
+        miette::GraphicalTheme::unicode_nocolor()
+    };
+    let handler = miette::GraphicalReportHandler::new_themed(theme)
+        .with_width(width)
+        .with_links(false);
+    let mut out = String::new();
+    for d in diags {
+        let file = d.span().map(|s| s.file);
+        let mut related = Vec::new();
+        if let Some(primary) = file {
+            let mut others: Vec<FileId> = d
+                .labels
+                .iter()
+                .map(|l| l.span.file)
+                .filter(|f| *f != primary)
+                .collect();
+            others.dedup();
+            for other in others {
+                related.push(Report {
+                    diag: d,
+                    file: Some(other),
+                    source: Some(named_source(map, other)),
+                    related: Vec::new(),
+                });
+            }
+        }
+        let report = Report {
+            diag: d,
+            file,
+            source: file.map(|f| named_source(map, f)),
+            related,
+        };
+        let _ = handler.render_report(&mut out, &report);
+    }
+    out
+}
+
+/// One diagnostic in the JSON shape editors read (`--format json`).
+#[derive(Serialize)]
+struct JsonDiagnostic<'a> {
+    code: &'a str,
+    severity: Severity,
+    message: &'a str,
+    file: Option<String>,
+    line: Option<usize>,
+    column: Option<usize>,
+    labels: Vec<JsonLabel<'a>>,
+    help: Option<&'a str>,
+}
+
+#[derive(Serialize)]
+struct JsonLabel<'a> {
+    file: String,
+    start: u32,
+    end: u32,
+    line: usize,
+    column: usize,
+    end_line: usize,
+    end_column: usize,
+    text: &'a str,
+}
+
+/// Renders diagnostics as a JSON array, one object per diagnostic.
+pub fn to_json(map: &SourceMap, diags: &[Diagnostic]) -> String {
+    let items: Vec<JsonDiagnostic> = diags
+        .iter()
+        .map(|d| {
+            let labels: Vec<JsonLabel> = d
+                .labels
+                .iter()
+                .map(|l| {
+                    let f = map.get(l.span.file);
+                    let (line, column) = f.line_col(l.span.start as usize);
+                    let (end_line, end_column) = f.line_col(l.span.end as usize);
+                    JsonLabel {
+                        file: f.path.display().to_string(),
+                        start: l.span.start,
+                        end: l.span.end,
+                        line,
+                        column,
+                        end_line,
+                        end_column,
+                        text: &l.text,
+                    }
+                })
+                .collect();
+            JsonDiagnostic {
+                code: d.code,
+                severity: d.severity,
+                message: &d.message,
+                file: labels.first().map(|l| l.file.clone()),
+                line: labels.first().map(|l| l.line),
+                column: labels.first().map(|l| l.column),
+                labels,
+                help: d.help.as_deref(),
+            }
+        })
+        .collect();
+    serde_json::to_string_pretty(&items).unwrap_or_else(|_| "[]".into())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggests_close_names() {
+        assert_eq!(did_you_mean("arm.k", ["arm.l", "leg.l", "spine"]), Some("arm.l"));
+        assert_eq!(did_you_mean("zzzzzz", ["arm.l", "leg.l"]), None);
+    }
+}

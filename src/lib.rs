@@ -1,0 +1,23 @@
+//! ekonte: a compiler from text storyboards to 3D character animation.
+//!
+//! The pipeline, one module per stage, data flowing one way:
+//!
+//! ```text
+//!  .ekonte text ─► syntax (pest) ─► AST with spans ─► check ─► Board (typed IR)
+//!  .bvh clips ─► mocap (parse, resample, retarget) ─► Library ─► ica ─► FeatureSpace
+//! ```
+//!
+//! Every stage returns `Result<_, Diagnostics>`; nothing here prints.
+
+pub mod board;
+pub mod check;
+pub mod cli;
+pub mod diag;
+pub mod fmt;
+pub mod ica;
+pub mod limits;
+pub mod mocap;
+pub mod skeleton;
+pub mod source;
+pub mod stdlib;
+pub mod syntax;

@@ -1,0 +1,1 @@
+//! Motion capture: BVH import and export, normalisation and retargeting.
