@@ -1,1 +1,272 @@
-//! The typed storyboard IR.
+//! The Board: the whole checked storyboard, the typed IR every later stage
+//! reads. Everything here is resolved: names are indices, quantities are in
+//! SI units (seconds, metres, radians), times are absolute.
+
+use crate::skeleton::Skeleton;
+use crate::source::Span;
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// A checked storyboard.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Board {
+    pub title: Option<String>,
+    pub fps: u32,
+    /// The motion library the storyboard asked for.
+    pub library: LibraryRef,
+    pub cast: Vec<Character>,
+    pub panels: Vec<Panel>,
+    /// End time of the last panel, in seconds.
+    pub duration: f64,
+    /// Number of frames of the whole animation.
+    pub frames: u64,
+    /// Every file this compilation read (storyboards, includes, stdlib files
+    /// on disk, referenced sketches), for watching.
+    pub inputs: Vec<PathBuf>,
+}
+
+/// Which motion library to use.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum LibraryRef {
+    /// The default library shipped in `stdlib/motions`.
+    Stdlib,
+    /// A folder of clips, resolved against the storyboard's folder.
+    Folder { path: PathBuf, span: Span },
+}
+
+/// A member of the cast.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Character {
+    pub name: String,
+    /// The skeleton, already scaled to this character's proportions (offsets
+    /// still in units of `height`).
+    pub skeleton: Skeleton,
+    /// Standing height in metres.
+    pub height: f64,
+    pub span: Span,
+}
+
+/// One panel of the storyboard, at its place on the timeline.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Panel {
+    pub name: Option<String>,
+    /// Start and end time in seconds.
+    pub start: f64,
+    pub end: f64,
+    /// First frame and one past the last frame.
+    pub start_frame: u64,
+    pub end_frame: u64,
+    pub camera: Camera,
+    pub directions: Vec<String>,
+    pub dialogue: Vec<Line>,
+    /// Where every character on stage stands at the panel's start.
+    pub stage: Vec<StagePose>,
+    pub figures: Vec<Figure>,
+    pub actions: Vec<Action>,
+    pub styles: Vec<StyleUse>,
+    pub span: Span,
+}
+
+/// A line of dialogue.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Line {
+    /// Index into [`Board::cast`].
+    pub speaker: usize,
+    pub text: String,
+    pub span: Span,
+}
+
+/// A character's place on the stage floor.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StagePose {
+    pub character: usize,
+    /// Position on the floor (x, z) in metres; +z is towards the audience.
+    pub position: [f64; 2],
+    /// Heading in radians: 0 faces the audience (+z), positive turns to the
+    /// character's left (counter-clockwise seen from above).
+    pub facing: f64,
+}
+
+/// A panel camera, fully resolved.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Camera {
+    pub eye: [f64; 3],
+    pub target: [f64; 3],
+    pub projection: Projection,
+    /// The preset it came from, e.g. `full three-quarter`, if any.
+    pub preset: Option<String>,
+    pub span: Span,
+}
+
+/// How a camera projects the stage.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum Projection {
+    /// A pinhole camera with this vertical field of view (radians).
+    Perspective { fov_y: f64 },
+    /// An orthographic view framing this vertical extent (metres).
+    Orthographic { height: f64 },
+}
+
+/// A drawing of one character in one panel.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Figure {
+    pub character: usize,
+    pub source: FigureSource,
+    pub span: Span,
+}
+
+/// Where a figure's drawing comes from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum FigureSource {
+    /// Strokes written in the storyboard.
+    Strokes { strokes: Vec<Stroke> },
+    /// A group of an SVG file (read by the sketch stage).
+    Sketch {
+        path: PathBuf,
+        id: Option<String>,
+        span: Span,
+    },
+    /// A named pose: joint rotations relative to the rest pose.
+    Pose {
+        name: String,
+        joints: Vec<JointRotation>,
+    },
+}
+
+/// One drawn stroke: the 2D points of a limb chain, in panel pixels (y down).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Stroke {
+    pub limb: String,
+    /// Joint indices of the limb chain in the character's skeleton.
+    pub joints: Vec<usize>,
+    pub points: Vec<[f64; 2]>,
+    pub span: Span,
+}
+
+/// A joint's rotation in a named pose, as X-Y-Z Euler angles in radians.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct JointRotation {
+    pub joint: usize,
+    pub angles: [f64; 3],
+}
+
+/// Something a character does during a panel.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Action {
+    pub character: usize,
+    pub verb: Verb,
+    pub target: Option<ActionTarget>,
+    pub span: Span,
+}
+
+/// The action verbs; each picks clips by a content label.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Verb {
+    Walks,
+    Runs,
+    Turns,
+    Waves,
+    Bows,
+    Jumps,
+    Sits,
+    Stands,
+    Reaches,
+    Conducts,
+    Dances,
+    Idles,
+}
+
+impl Verb {
+    /// Every verb with its spelling.
+    pub const ALL: [(&'static str, Verb); 12] = [
+        ("walks", Verb::Walks),
+        ("runs", Verb::Runs),
+        ("turns", Verb::Turns),
+        ("waves", Verb::Waves),
+        ("bows", Verb::Bows),
+        ("jumps", Verb::Jumps),
+        ("sits", Verb::Sits),
+        ("stands", Verb::Stands),
+        ("reaches", Verb::Reaches),
+        ("conducts", Verb::Conducts),
+        ("dances", Verb::Dances),
+        ("idles", Verb::Idles),
+    ];
+
+    /// The content label of the clips this verb picks (`walk`, `run`, …).
+    pub fn label(self) -> &'static str {
+        match self {
+            Verb::Walks => "walk",
+            Verb::Runs => "run",
+            Verb::Turns => "turn",
+            Verb::Waves => "wave",
+            Verb::Bows => "bow",
+            Verb::Jumps => "jump",
+            Verb::Sits => "sit",
+            Verb::Stands => "stand",
+            Verb::Reaches => "reach",
+            Verb::Conducts => "conduct",
+            Verb::Dances => "dance",
+            Verb::Idles => "idle",
+        }
+    }
+}
+
+/// Where an action goes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum ActionTarget {
+    /// A point on the stage floor (x, z) in metres.
+    Point { position: [f64; 2] },
+    /// Another character.
+    Character { character: usize },
+    /// A heading (radians, as in [`StagePose::facing`]).
+    Heading { facing: f64 },
+}
+
+/// A style applied to a character from a panel on.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StyleUse {
+    pub character: usize,
+    /// The named style, if it was one.
+    pub name: Option<String>,
+    pub edits: Vec<StyleEdit>,
+    pub span: Span,
+}
+
+/// One edit of an independent component's curve (1-based component index).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum StyleEdit {
+    Gain {
+        ic: usize,
+        gain: f64,
+    },
+    Offset {
+        ic: usize,
+        offset: f64,
+    },
+    Speed {
+        ic: usize,
+        speed: f64,
+    },
+    /// Equations 15–18: pass points with tangent directions and weights.
+    Hermite {
+        ic: usize,
+        points: Vec<HermitePoint>,
+    },
+}
+
+/// A pass point Qᵢ of a Hermite edit: phase in [0, 1] of the curve, value,
+/// tangent direction lᵢ (radians) and weight αᵢ.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HermitePoint {
+    pub phase: f64,
+    pub value: f64,
+    pub tangent: f64,
+    pub weight: f64,
+}

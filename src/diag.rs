@@ -96,7 +96,10 @@ pub fn has_errors(diags: &[Diagnostic]) -> bool {
 }
 
 /// Suggests the candidate closest to `name` (edit distance), for `help: did you mean …?`.
-pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
     let mut best: Option<(usize, &str)> = None;
     for c in candidates {
         let d = edit_distance(name, c);
@@ -129,6 +132,8 @@ struct Report<'a> {
     file: Option<FileId>,
     source: Option<miette::NamedSource<String>>,
     related: Vec<Report<'a>>,
+    /// A related report showing only the labels in another file.
+    is_note: bool,
 }
 
 impl fmt::Debug for Report<'_> {
@@ -139,16 +144,20 @@ impl fmt::Debug for Report<'_> {
 
 impl fmt::Display for Report<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.diag.message)
+        if self.is_note {
+            return f.write_str("note: also here");
+        }
+        let severity = match self.diag.severity {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+        };
+        write!(f, "{severity}[{}]: {}", self.diag.code, self.diag.message)
     }
 }
 
 impl std::error::Error for Report<'_> {}
 
 impl miette::Diagnostic for Report<'_> {
-    fn code<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
-        Some(Box::new(self.diag.code))
-    }
     fn severity(&self) -> Option<miette::Severity> {
         Some(match self.diag.severity {
             Severity::Error => miette::Severity::Error,
@@ -156,6 +165,9 @@ impl miette::Diagnostic for Report<'_> {
         })
     }
     fn help<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        if self.is_note {
+            return None;
+        }
         self.diag
             .help
             .as_ref()
@@ -173,7 +185,11 @@ impl miette::Diagnostic for Report<'_> {
                 .filter(move |l| l.span.file == file)
                 .map(|l| {
                     let text = (!l.text.is_empty()).then(|| l.text.clone());
-                    miette::LabeledSpan::new(text, l.span.start as usize, (l.span.end - l.span.start) as usize)
+                    miette::LabeledSpan::new(
+                        text,
+                        l.span.start as usize,
+                        (l.span.end - l.span.start) as usize,
+                    )
                 }),
         ))
     }
@@ -181,7 +197,9 @@ impl miette::Diagnostic for Report<'_> {
         if self.related.is_empty() {
             return None;
         }
-        Some(Box::new(self.related.iter().map(|r| r as &dyn miette::Diagnostic)))
+        Some(Box::new(
+            self.related.iter().map(|r| r as &dyn miette::Diagnostic),
+        ))
     }
 }
 
@@ -194,11 +212,15 @@ fn named_source(map: &SourceMap, file: FileId) -> miette::NamedSource<String> {
 ///
 /// `color` chooses ANSI colours; `width` the wrapping width.
 pub fn render(map: &SourceMap, diags: &[Diagnostic], color: bool, width: usize) -> String {
-    let theme = if color {
+    let mut theme = if color {
         miette::GraphicalTheme::unicode()
     } else {
         miette::GraphicalTheme::unicode_nocolor()
     };
+    // The severity is spelled out in the message (`error[E0201]: …`).
+    theme.characters.error = String::new();
+    theme.characters.warning = String::new();
+    theme.characters.advice = String::new();
     let handler = miette::GraphicalReportHandler::new_themed(theme)
         .with_width(width)
         .with_links(false);
@@ -220,6 +242,7 @@ pub fn render(map: &SourceMap, diags: &[Diagnostic], color: bool, width: usize) 
                     file: Some(other),
                     source: Some(named_source(map, other)),
                     related: Vec::new(),
+                    is_note: true,
                 });
             }
         }
@@ -228,6 +251,7 @@ pub fn render(map: &SourceMap, diags: &[Diagnostic], color: bool, width: usize) 
             file,
             source: file.map(|f| named_source(map, f)),
             related,
+            is_note: false,
         };
         let _ = handler.render_report(&mut out, &report);
     }
@@ -304,7 +328,10 @@ mod tests {
 
     #[test]
     fn suggests_close_names() {
-        assert_eq!(did_you_mean("arm.k", ["arm.l", "leg.l", "spine"]), Some("arm.l"));
+        assert_eq!(
+            did_you_mean("arm.k", ["arm.l", "leg.l", "spine"]),
+            Some("arm.l")
+        );
         assert_eq!(did_you_mean("zzzzzz", ["arm.l", "leg.l"]), None);
     }
 }

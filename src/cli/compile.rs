@@ -1,7 +1,181 @@
-//! `check`, `build` and `fmt`.
-use super::{BuildArgs, CheckArgs, FmtArgs};
+//! `ekonte check`, `ekonte build` and `ekonte fmt`.
+
+use super::{BuildArgs, CheckArgs, Emit, FmtArgs, Format};
+use crate::check::{check_file, Checked};
+use crate::diag::{self, Diagnostic};
+use crate::source::SourceMap;
+use std::io::{IsTerminal, Write};
+use std::path::Path;
 use std::process::ExitCode;
 
-pub fn check(_a: CheckArgs) -> ExitCode { ExitCode::from(2) }
-pub fn build(_a: BuildArgs) -> ExitCode { ExitCode::from(2) }
-pub fn fmt(_a: FmtArgs) -> ExitCode { ExitCode::from(2) }
+/// Prints diagnostics to stderr (human) or collects them for stdout (JSON).
+pub(crate) fn report(sources: &SourceMap, diags: &[Diagnostic], format: Format) {
+    if diags.is_empty() {
+        return;
+    }
+    match format {
+        Format::Human => {
+            let color = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
+            let width = terminal_width();
+            eprint!("{}", diag::render(sources, diags, color, width));
+        }
+        Format::Json => println!("{}", diag::to_json(sources, diags)),
+    }
+}
+
+fn terminal_width() -> usize {
+    std::env::var("COLUMNS")
+        .ok()
+        .and_then(|c| c.parse().ok())
+        .unwrap_or(100)
+}
+
+/// A usage or I/O problem: printed plainly, exit code 2.
+pub(crate) fn fail(message: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {message}");
+    ExitCode::from(2)
+}
+
+fn summary(checked: &Checked) -> (usize, usize) {
+    let errors = checked
+        .diagnostics()
+        .iter()
+        .filter(|d| d.is_error())
+        .count();
+    (errors, checked.diagnostics().len() - errors)
+}
+
+/// Whether a path can be read at all (otherwise exit code 2, not 1).
+fn readable(path: &Path) -> Result<(), ExitCode> {
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_file() => Ok(()),
+        Ok(_) => Err(fail(format!("`{}` is not a file", path.display()))),
+        Err(e) => Err(fail(format!("cannot read `{}`: {e}", path.display()))),
+    }
+}
+
+/// `ekonte check FILE…`.
+pub fn check(args: CheckArgs) -> ExitCode {
+    let mut worst = 0u8;
+    let mut all_json = Vec::new();
+    for path in &args.files {
+        if let Err(code) = readable(path) {
+            return code;
+        }
+        let checked = check_file(path);
+        match args.format {
+            Format::Human => report(&checked.sources, checked.diagnostics(), Format::Human),
+            Format::Json => {
+                let text = diag::to_json(&checked.sources, checked.diagnostics());
+                if let Ok(serde_json::Value::Array(items)) = serde_json::from_str(&text) {
+                    all_json.extend(items);
+                }
+            }
+        }
+        let (errors, warnings) = summary(&checked);
+        if errors > 0 {
+            worst = 1;
+        }
+        if args.format == Format::Human {
+            if errors > 0 {
+                eprintln!(
+                    "{}: {errors} error(s), {warnings} warning(s)",
+                    path.display()
+                );
+            } else {
+                eprintln!(
+                    "{}: ok{}",
+                    path.display(),
+                    if warnings > 0 {
+                        format!(", {warnings} warning(s)")
+                    } else {
+                        String::new()
+                    }
+                );
+            }
+        }
+    }
+    if args.format == Format::Json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&all_json).unwrap_or_default()
+        );
+    }
+    ExitCode::from(worst)
+}
+
+/// `ekonte build FILE`.
+pub fn build(args: BuildArgs) -> ExitCode {
+    if let Err(code) = readable(&args.file) {
+        return code;
+    }
+    let checked = check_file(&args.file);
+    report(&checked.sources, checked.diagnostics(), args.format);
+    let Ok(board) = checked.result else {
+        return ExitCode::from(1);
+    };
+    let bytes = match args.emit {
+        Emit::Board => {
+            let mut s = serde_json::to_string_pretty(&board.value).unwrap_or_default();
+            s.push('\n');
+            s.into_bytes()
+        }
+    };
+    let out = args
+        .output
+        .unwrap_or_else(|| args.file.with_extension("board.json"));
+    if out == Path::new("-") {
+        let _ = std::io::stdout().write_all(&bytes);
+        return ExitCode::SUCCESS;
+    }
+    match crate::fmt::write_atomically(&out, &bytes) {
+        Ok(()) => {
+            if args.format == Format::Human {
+                eprintln!("wrote {}", out.display());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(format!("cannot write `{}`: {e}", out.display())),
+    }
+}
+
+/// `ekonte fmt FILE…`.
+pub fn fmt(args: FmtArgs) -> ExitCode {
+    let mut unformatted = Vec::new();
+    let mut had_errors = false;
+    for path in &args.files {
+        let text = match std::fs::read(path) {
+            Ok(b) => b,
+            Err(e) => return fail(format!("cannot read `{}`: {e}", path.display())),
+        };
+        let mut sources = SourceMap::new();
+        match crate::fmt::format_bytes(&mut sources, path, &text) {
+            Err(diags) => {
+                report(&sources, &diags, args.format);
+                had_errors = true;
+            }
+            Ok(formatted) => {
+                if formatted.as_bytes() == text.as_slice() {
+                    continue;
+                }
+                if args.check {
+                    unformatted.push(path.clone());
+                } else if let Err(e) = crate::fmt::write_atomically(path, formatted.as_bytes()) {
+                    return fail(format!("cannot write `{}`: {e}", path.display()));
+                }
+            }
+        }
+    }
+    for p in &unformatted {
+        eprintln!(
+            "{}: not formatted (run `ekonte fmt {}`)",
+            p.display(),
+            p.display()
+        );
+    }
+    if had_errors || !unformatted.is_empty() {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}

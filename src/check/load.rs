@@ -1,0 +1,231 @@
+//! Reading the storyboard, its includes and the stdlib prelude into one list
+//! of items, in the order they apply.
+
+use crate::diag::{Diagnostic, Diagnostics};
+use crate::limits::{MAX_INCLUDES, MAX_INCLUDE_DEPTH};
+use crate::source::{FileId, SourceMap, Span};
+use crate::stdlib;
+use crate::syntax::ast::{self, Item};
+use crate::syntax::{parse, prelex};
+use std::path::{Path, PathBuf};
+
+/// Where the compiler reads files from (the disk, or memory in tests).
+pub trait Files {
+    /// The bytes of a file.
+    fn read(&self, path: &Path) -> std::io::Result<Vec<u8>>;
+    /// Whether a file or folder exists.
+    fn exists(&self, path: &Path) -> bool;
+    /// A path that identifies the file whatever way it was named.
+    fn identity(&self, path: &Path) -> PathBuf;
+}
+
+/// Files on the disk.
+pub struct Disk;
+
+impl Files for Disk {
+    fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
+        let meta = std::fs::metadata(path)?;
+        if meta.is_dir() {
+            return Err(std::io::Error::other("is a folder, not a file"));
+        }
+        // Read at most one byte past the limit: enough to refuse a huge file.
+        use std::io::Read;
+        let mut buf = Vec::new();
+        std::fs::File::open(path)?
+            .take(crate::limits::MAX_FILE_BYTES as u64 + 1)
+            .read_to_end(&mut buf)?;
+        Ok(buf)
+    }
+    fn exists(&self, path: &Path) -> bool {
+        path.exists()
+    }
+    fn identity(&self, path: &Path) -> PathBuf {
+        std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
+    }
+}
+
+/// An item with the file it came from.
+#[derive(Debug, Clone)]
+pub struct SourcedItem {
+    pub file: FileId,
+    pub item: Item,
+    /// Whether it comes from the stdlib prelude.
+    pub stdlib: bool,
+}
+
+/// Everything read for one compilation.
+pub struct Loaded {
+    pub items: Vec<SourcedItem>,
+    /// The main file.
+    pub main: FileId,
+    /// Files read from disk, in reading order.
+    pub inputs: Vec<PathBuf>,
+}
+
+/// Reads the stdlib prelude, then `main_text` (the file at `main_path`) and
+/// everything it includes.
+pub fn load(
+    files: &dyn Files,
+    map: &mut SourceMap,
+    main_path: &Path,
+    main_bytes: &[u8],
+    diags: &mut Diagnostics,
+) -> Loaded {
+    let mut items = Vec::new();
+    for (name, text) in stdlib::FILES {
+        let id = map.add(stdlib::display_path(name), text.to_string());
+        let (file, errs) = parse(id, text);
+        diags.extend(errs);
+        items.extend(file.items.entries.into_iter().map(|e| SourcedItem {
+            file: id,
+            item: e.value,
+            stdlib: true,
+        }));
+    }
+    let mut loader = Loader {
+        files,
+        map,
+        diags,
+        stack: Vec::new(),
+        count: 0,
+        inputs: vec![main_path.to_path_buf()],
+    };
+    let main = loader.file(main_path, main_bytes, &mut items);
+    Loaded {
+        items,
+        main,
+        inputs: loader.inputs,
+    }
+}
+
+struct Loader<'a> {
+    files: &'a dyn Files,
+    map: &'a mut SourceMap,
+    diags: &'a mut Diagnostics,
+    /// Identities of the files being read, outermost first, with the span of
+    /// the include that led to each.
+    stack: Vec<(PathBuf, Option<Span>)>,
+    count: usize,
+    inputs: Vec<PathBuf>,
+}
+
+impl Loader<'_> {
+    fn file(&mut self, path: &Path, bytes: &[u8], out: &mut Vec<SourcedItem>) -> FileId {
+        let text = match prelex::decode(FileId(self.map.files().count() as u32), bytes) {
+            Ok(text) => text,
+            Err((text, d)) => {
+                let id = self.map.add(path, text);
+                self.diags.push(d);
+                return id;
+            }
+        };
+        let id = self.map.add(path, text);
+        let text = self.map.get(id).text.clone();
+        let (file, errs) = parse(id, &text);
+        self.diags.extend(errs);
+        self.stack.push((self.files.identity(path), None));
+        for entry in file.items.entries {
+            match entry.value {
+                Item::Include(ref s) => self.include(path, s, out),
+                item => out.push(SourcedItem {
+                    file: id,
+                    item,
+                    stdlib: false,
+                }),
+            }
+        }
+        self.stack.pop();
+        id
+    }
+
+    fn include(&mut self, from: &Path, s: &ast::Str, out: &mut Vec<SourcedItem>) {
+        let target = resolve(from, &s.value);
+        let identity = self.files.identity(&target);
+        if let Some(pos) = self.stack.iter().position(|(p, _)| *p == identity) {
+            let chain: Vec<String> = self.stack[pos..]
+                .iter()
+                .map(|(p, _)| {
+                    p.file_name()
+                        .map_or(String::new(), |n| n.to_string_lossy().into_owned())
+                })
+                .chain(std::iter::once(
+                    identity
+                        .file_name()
+                        .map_or(String::new(), |n| n.to_string_lossy().into_owned()),
+                ))
+                .collect();
+            self.diags.push(
+                Diagnostic::error("E0102", "include cycle")
+                    .at(s.span, format!("`{}` is already being read", s.value))
+                    .with_help(format!(
+                        "the files include each other: {}; move what they share into a third file",
+                        chain.join(" → ")
+                    )),
+            );
+            return;
+        }
+        if self.stack.len() > MAX_INCLUDE_DEPTH || self.count >= MAX_INCLUDES {
+            self.diags.push(
+                Diagnostic::error("E0103", "too many includes")
+                    .at(s.span, "this include goes past the limit")
+                    .with_help(format!(
+                        "a storyboard may include at most {MAX_INCLUDES} files, nested at most {MAX_INCLUDE_DEPTH} deep"
+                    )),
+            );
+            return;
+        }
+        self.count += 1;
+        if !target.extension().is_some_and(|e| e == "ekonte") {
+            self.diags.push(
+                Diagnostic::error("E0107", "an include must name an `.ekonte` file")
+                    .at(s.span, "not a storyboard file")
+                    .with_help("SVG drawings are referenced with `NAME sketch \"file.svg#id\"` inside a panel"),
+            );
+            return;
+        }
+        match self.files.read(&target) {
+            Ok(bytes) => {
+                self.inputs.push(target.clone());
+                self.stack.last_mut().expect("inside a file").1 = Some(s.span);
+                self.file(&target, &bytes, out);
+            }
+            Err(e) => self.diags.push(
+                Diagnostic::error(
+                    "E0101",
+                    format!("cannot read `{}`: {}", target.display(), io_reason(&e)),
+                )
+                .at(s.span, "included here")
+                .with_help("paths are relative to the folder of the file that includes them"),
+            ),
+        }
+    }
+}
+
+/// A path written in `from` resolved against `from`'s folder.
+pub fn resolve(from: &Path, written: &str) -> PathBuf {
+    let base = from.parent().unwrap_or(Path::new(""));
+    let mut out = base.to_path_buf();
+    for part in Path::new(written).components() {
+        use std::path::Component;
+        match part {
+            Component::ParentDir if out.file_name().is_some() && !out.ends_with("..") => {
+                out.pop();
+            }
+            Component::CurDir => {}
+            other => out.push(other),
+        }
+    }
+    out
+}
+
+/// A short reason for an I/O error, without the OS error number.
+pub fn io_reason(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => "no such file".into(),
+        std::io::ErrorKind::PermissionDenied => "permission denied".into(),
+        _ => {
+            let s = e.to_string();
+            s.split(" (os error").next().unwrap_or(&s).to_string()
+        }
+    }
+}

@@ -1,0 +1,199 @@
+//! Turning a line the grammar could not read into a helpful diagnostic.
+//!
+//! The recovering grammar marks such a line as `bad_line`; here the line is
+//! parsed again with the same rules but without recovery, so pest can say
+//! what it expected and where.
+
+use super::grammar::{EkonteParser, Rule};
+use crate::diag::{did_you_mean, Diagnostic};
+use crate::source::{FileId, Span};
+use pest::error::{ErrorVariant, InputLocation};
+use pest::Parser;
+
+/// The words that start a top-level item.
+const ITEM_KEYWORDS: &[&str] = &[
+    "title", "fps", "library", "include", "cast", "panel", "pose", "style", "camera", "shot",
+    "angle", "skeleton", "retarget",
+];
+
+/// The words that start a panel statement (besides a character's name).
+const PANEL_KEYWORDS: &[&str] = &["camera", "direction", "say", "style"];
+
+/// Explains a bad line found in the block of kind `context`, starting at byte
+/// `offset` of `file`.
+pub fn explain_bad_line(file: FileId, offset: usize, line: &str, context: Rule) -> Diagnostic {
+    let (rule, what) = match context {
+        Rule::file => (Rule::item_line, "a top-level item"),
+        Rule::cast_body => (
+            Rule::cast_line,
+            "a cast entry like `odette: humanoid(height: 1.62m)`",
+        ),
+        Rule::panel_body => (Rule::panel_line, "a panel statement"),
+        Rule::camera_props => (
+            Rule::camera_line,
+            "a camera property (`eye`, `target`, `lens`, `fov`, `orthographic`)",
+        ),
+        Rule::draws_body => (
+            Rule::stroke_line,
+            "a stroke like `arm.l (210,185) (185,230)`",
+        ),
+        Rule::pose_body => (
+            Rule::pose_line,
+            "a joint rotation like `shin.l (40deg, 0deg, 0deg)`",
+        ),
+        Rule::style_body => (Rule::style_line, "a style edit like `ic 2 gain 1.4`"),
+        Rule::hermite_body => (
+            Rule::hermite_line,
+            "a pass point like `point 50% 0.8 tangent 10deg weight 1`",
+        ),
+        Rule::skeleton_body => (Rule::skeleton_line, "a `joint` or `limb` definition"),
+        _ => (
+            Rule::retarget_line,
+            "a mapping like `\"LeftUpLeg\" -> thigh.l`",
+        ),
+    };
+    let trimmed = line.trim_end();
+    let first_word: String = trimmed
+        .chars()
+        .take_while(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+        .collect();
+    let keywords = match context {
+        Rule::file => ITEM_KEYWORDS,
+        Rule::panel_body => PANEL_KEYWORDS,
+        _ => &[],
+    };
+    match EkonteParser::parse(rule, trimmed) {
+        Ok(_) => Diagnostic::error("E0010", format!("cannot read this line as {what}"))
+            .at(Span::new(file, offset, offset + trimmed.len()), "here"),
+        Err(e) => {
+            let at = match e.location {
+                InputLocation::Pos(p) => p,
+                InputLocation::Span((s, _)) => s,
+            };
+            if at == 0 && context == Rule::file && !first_word.is_empty() {
+                let mut d = Diagnostic::error("E0011", format!("unknown item `{first_word}`")).at(
+                    Span::new(file, offset, offset + first_word.len()),
+                    "expected an item keyword here",
+                );
+                d = match did_you_mean(&first_word, keywords.iter().copied()) {
+                    Some(k) => d.with_help(format!("did you mean `{k}`?")),
+                    None => d.with_help(format!("a file holds {}", keywords.join(", "))),
+                };
+                return d;
+            }
+            let mut d = from_pest(file, offset, &e);
+            if d.help.is_none() {
+                d = d.with_help(format!("expected {what}"));
+            }
+            d
+        }
+    }
+}
+
+/// Converts a pest error at `offset` of `file` into a diagnostic.
+pub fn from_pest(file: FileId, offset: usize, e: &pest::error::Error<Rule>) -> Diagnostic {
+    let (start, end) = match e.location {
+        InputLocation::Pos(p) => (p, p),
+        InputLocation::Span((s, t)) => (s, t),
+    };
+    let expected = match &e.variant {
+        ErrorVariant::ParsingError { positives, .. } => {
+            let mut names: Vec<&str> = positives.iter().filter_map(|r| describe(*r)).collect();
+            names.sort_unstable();
+            names.dedup();
+            names
+        }
+        ErrorVariant::CustomError { .. } => Vec::new(),
+    };
+    let token_len = found_token_len(e);
+    let span = Span::new(file, offset + start, offset + end.max(start + token_len));
+    let message = match expected.as_slice() {
+        [] => "syntax error".to_string(),
+        [one] => format!("expected {one}"),
+        many => format!(
+            "expected {} or {}",
+            many[..many.len() - 1].join(", "),
+            many[many.len() - 1]
+        ),
+    };
+    let label = if token_len == 0 {
+        "the line ends here"
+    } else {
+        "unexpected text"
+    };
+    Diagnostic::error("E0012", message).at(span, label)
+}
+
+/// The length of the token at an error position, so the label covers it.
+fn found_token_len(e: &pest::error::Error<Rule>) -> usize {
+    let line = e.line();
+    let col = match e.line_col {
+        pest::error::LineColLocation::Pos((_, c))
+        | pest::error::LineColLocation::Span((_, c), _) => c,
+    };
+    let rest: String = line.chars().skip(col.saturating_sub(1)).collect();
+    let rest = rest.trim_end_matches(['\n', '\r']);
+    let word = rest
+        .char_indices()
+        .take_while(|(_, c)| c.is_alphanumeric() || matches!(c, '_' | '-' | '.' | '%'))
+        .last()
+        .map_or(0, |(i, c)| i + c.len_utf8());
+    if word > 0 {
+        word
+    } else {
+        rest.chars().next().map_or(0, char::len_utf8)
+    }
+}
+
+/// A rule's name as a reader would say it; `None` for rules not worth naming.
+fn describe(rule: Rule) -> Option<&'static str> {
+    Some(match rule {
+        Rule::quantity | Rule::number => "a number",
+        Rule::unit => "a unit",
+        Rule::tuple => "a point like `(1m, 2m)`",
+        Rule::string => "a string",
+        Rule::ident | Rule::verb => "a name",
+        Rule::comment | Rule::EOI => "the end of the line",
+        Rule::arg => "an argument like `height: 1.7m`",
+        Rule::cast_body
+        | Rule::panel_body
+        | Rule::camera_props
+        | Rule::draws_body
+        | Rule::pose_body
+        | Rule::style_body
+        | Rule::hermite_body
+        | Rule::skeleton_body
+        | Rule::retarget_body => "`{`",
+        Rule::panel_start => "`at`",
+        Rule::panel_for => "a duration",
+        Rule::facing => "a facing (`left`, `right`, an angle, `toward NAME`)",
+        Rule::at_clause => "`at`",
+        Rule::facing_clause => "`facing`",
+        Rule::action_arg => "a target",
+        Rule::limit => "a limit like `x 0deg..150deg`",
+        Rule::axis => "an axis (`x`, `y` or `z`)",
+        Rule::kw_title => "`title`",
+        Rule::kw_to => "`to`",
+        Rule::kw_toward => "`toward`",
+        Rule::kw_on => "`on`",
+        Rule::kw_tangent => "`tangent`",
+        Rule::kw_weight => "`weight`",
+        Rule::kw_from => "`from`",
+        Rule::kw_offset => "`offset`",
+        Rule::kw_limits => "`limits`",
+        Rule::kw_gain => "`gain`",
+        Rule::kw_speed => "`speed`",
+        Rule::kw_hermite => "`hermite`",
+        Rule::kw_frames => "`frames`",
+        Rule::kw_height => "`height`",
+        Rule::kw_azimuth => "`azimuth`",
+        Rule::kw_elevation => "`elevation`",
+        Rule::kw_draws => "`draws`",
+        Rule::kw_sketch => "`sketch`",
+        Rule::kw_pose => "`pose`",
+        Rule::kw_at => "`at`",
+        Rule::kw_facing => "`facing`",
+        Rule::kw_for => "`for`",
+        _ => return None,
+    })
+}

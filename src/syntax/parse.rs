@@ -1,0 +1,622 @@
+//! From source text to the syntax tree ([`parse`]), reporting every syntax
+//! error of the file.
+
+use super::ast::*;
+use super::explain::explain_bad_line;
+use super::grammar::{EkonteParser, Rule};
+use super::prelex;
+use crate::diag::{Diagnostic, Diagnostics};
+use crate::source::{FileId, Span};
+use pest::iterators::Pair;
+use pest::Parser;
+
+/// Parses one file. Syntax errors come back beside the tree: every line that
+/// could not be read is left out of the tree and explained by a diagnostic.
+pub fn parse(file: FileId, text: &str) -> (File, Diagnostics) {
+    let pre = prelex::scan(file, text);
+    if !pre.is_empty() {
+        return (
+            File {
+                items: Block::default(),
+            },
+            pre,
+        );
+    }
+    let mut builder = Builder {
+        file,
+        text,
+        diags: Vec::new(),
+    };
+    let items = match EkonteParser::parse(Rule::file, text) {
+        Ok(mut pairs) => {
+            let root = pairs.next().expect("the file rule always yields one pair");
+            builder.block(root, Rule::file, |b, p| b.item(p))
+        }
+        Err(e) => {
+            // Recovery makes this unreachable in practice; report it anyway.
+            builder.diags.push(super::explain::from_pest(file, 0, &e));
+            Block::default()
+        }
+    };
+    (File { items }, builder.diags)
+}
+
+struct Builder<'t> {
+    file: FileId,
+    text: &'t str,
+    diags: Diagnostics,
+}
+
+impl<'t> Builder<'t> {
+    fn span(&self, pair: &Pair<Rule>) -> Span {
+        let s = pair.as_span();
+        Span::new(self.file, s.start(), s.end())
+    }
+
+    /// Whether the text between two offsets holds an empty line.
+    fn blank_between(&self, from: usize, to: usize) -> bool {
+        let gap = &self.text[from.min(to)..to];
+        gap.matches('\n').count() >= 2
+    }
+
+    fn on_same_line(&self, from: usize, to: usize) -> bool {
+        !self.text[from.min(to)..to].contains('\n')
+    }
+
+    /// Builds a block from a `*_body` (or `file`) pair: comments, entries and
+    /// bad lines, in order.
+    fn block<T>(
+        &mut self,
+        body: Pair<'t, Rule>,
+        context: Rule,
+        mut entry: impl FnMut(&mut Self, Pair<'t, Rule>) -> Option<T>,
+    ) -> Block<T> {
+        let mut block = Block::default();
+        let mut pending: Vec<Comment> = Vec::new();
+        let open = body.as_span().start();
+        let mut last_end = if context == Rule::file { 0 } else { open + 1 };
+        let mut last_entry_end: Option<usize> = None;
+        for child in body.into_inner() {
+            let span = child.as_span();
+            match child.as_rule() {
+                Rule::EOI => {}
+                Rule::comment => {
+                    let comment = Comment {
+                        text: child.as_str().trim_end().to_string(),
+                        span: self.span(&child),
+                        blank_before: self.blank_between(last_end, span.start()),
+                    };
+                    let trailing =
+                        last_entry_end.is_some_and(|e| self.on_same_line(e, span.start()));
+                    match block.entries.last_mut() {
+                        Some(last) if trailing && pending.is_empty() && last.trailing.is_none() => {
+                            last.trailing = Some(comment)
+                        }
+                        _ => pending.push(comment),
+                    }
+                    last_entry_end = None;
+                    last_end = span.end();
+                }
+                Rule::bad_line | Rule::bad_item => {
+                    let d = explain_bad_line(self.file, span.start(), child.as_str(), context);
+                    self.diags.push(d);
+                    last_entry_end = None;
+                    last_end = span.end();
+                }
+                _ => {
+                    let blank_before = self.blank_between(last_end, span.start());
+                    let sp = self.span(&child);
+                    if let Some(value) = entry(self, child) {
+                        block.entries.push(Entry {
+                            value,
+                            span: sp,
+                            comments_before: std::mem::take(&mut pending),
+                            trailing: None,
+                            blank_before,
+                        });
+                    }
+                    last_entry_end = Some(span.end());
+                    last_end = span.end();
+                }
+            }
+        }
+        block.end_comments = pending;
+        block
+    }
+
+    fn ident(&self, pair: Pair<Rule>) -> Ident {
+        Ident {
+            name: pair.as_str().to_string(),
+            span: self.span(&pair),
+        }
+    }
+
+    fn string(&mut self, pair: Pair<Rule>) -> Str {
+        let span = self.span(&pair);
+        let raw = pair
+            .into_inner()
+            .next()
+            .map_or("", |p| p.as_str())
+            .to_string();
+        let mut value = String::with_capacity(raw.len());
+        let mut chars = raw.chars();
+        while let Some(c) = chars.next() {
+            if c != '\\' {
+                value.push(c);
+                continue;
+            }
+            match chars.next() {
+                Some('n') => value.push('\n'),
+                Some('t') => value.push('\t'),
+                Some('"') => value.push('"'),
+                Some('\\') => value.push('\\'),
+                other => {
+                    let shown = other.map_or(String::new(), |c| c.to_string());
+                    self.diags.push(
+                        Diagnostic::error(
+                            "E0009",
+                            format!("unknown escape `\\{shown}` in a string"),
+                        )
+                        .at(span, "in this string")
+                        .with_help("the escapes are `\\n`, `\\t`, `\\\"` and `\\\\`"),
+                    );
+                }
+            }
+        }
+        Str { value, raw, span }
+    }
+
+    fn quantity(&mut self, pair: Pair<Rule>) -> Quantity {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let number = inner.next().expect("a quantity starts with a number");
+        let raw = number.as_str().to_string();
+        let unit = inner.next().and_then(|u| Unit::parse(u.as_str()));
+        let value: f64 = raw.parse().unwrap_or(f64::INFINITY);
+        if !value.is_finite() {
+            self.diags.push(
+                Diagnostic::error("E0008", format!("number `{raw}` is too large"))
+                    .at(span, "does not fit in a 64-bit float")
+                    .with_help("numbers must be finite; no quantity in a storyboard needs more than a few digits"),
+            );
+        }
+        Quantity {
+            value: if value.is_finite() { value } else { 0.0 },
+            unit,
+            raw,
+            span,
+        }
+    }
+
+    fn tuple(&mut self, pair: Pair<Rule>) -> Tuple {
+        let span = self.span(&pair);
+        let items = pair.into_inner().map(|q| self.quantity(q)).collect();
+        Tuple { items, span }
+    }
+
+    fn item(&mut self, pair: Pair<'t, Rule>) -> Option<Item> {
+        let rule = pair.as_rule();
+        let mut inner = pair.into_inner().filter(|p| !is_keyword(p.as_rule()));
+        let mut next = || inner.next().expect("grammar guarantees this child");
+        Some(match rule {
+            Rule::title => Item::Title(self.string(next())),
+            Rule::fps => Item::Fps(self.quantity(next())),
+            Rule::library => Item::Library(self.string(next())),
+            Rule::include => Item::Include(self.string(next())),
+            Rule::cast => {
+                Item::Cast(self.block(next(), Rule::cast_body, |b, p| Some(b.cast_entry(p))))
+            }
+            Rule::panel => {
+                let mut panel = Panel {
+                    keyword: Span::new(self.file, 0, 0),
+                    name: None,
+                    start: None,
+                    duration: None,
+                    body: Block::default(),
+                };
+                for child in inner {
+                    match child.as_rule() {
+                        Rule::string => panel.name = Some(self.string(child)),
+                        Rule::panel_start => panel.start = Some(self.quantity(last_child(child))),
+                        Rule::panel_for => panel.duration = Some(self.quantity(last_child(child))),
+                        Rule::panel_body => {
+                            panel.body = self.block(child, Rule::panel_body, |b, p| b.panel_stmt(p))
+                        }
+                        _ => {}
+                    }
+                }
+                return Some(Item::Panel(panel));
+            }
+            Rule::pose_def => {
+                let name = self.ident(next());
+                let joints = self.block(next(), Rule::pose_body, |b, p| {
+                    let mut i = p.into_inner();
+                    let joint = b.ident(i.next()?);
+                    let angles = b.tuple(i.next()?);
+                    Some(PoseJoint { joint, angles })
+                });
+                Item::Pose(PoseDef { name, joints })
+            }
+            Rule::style_def => {
+                let name = self.ident(next());
+                let edits = self.style_body(next());
+                Item::Style(StyleDef { name, edits })
+            }
+            Rule::camera_def => {
+                let name = self.ident(next());
+                let props = self.camera_props(next());
+                Item::Camera(CameraDef { name, props })
+            }
+            Rule::shot_def => {
+                let name = self.ident(next());
+                let frames = self.quantity(next());
+                let height = self.quantity(next());
+                Item::Shot(ShotDef {
+                    name,
+                    frames,
+                    height,
+                })
+            }
+            Rule::angle_def => {
+                let name = self.ident(next());
+                let azimuth = self.quantity(next());
+                let elevation = self.quantity(next());
+                Item::Angle(AngleDef {
+                    name,
+                    azimuth,
+                    elevation,
+                })
+            }
+            Rule::skeleton_def => {
+                let name = self.ident(next());
+                let stmts = self.block(next(), Rule::skeleton_body, |b, p| b.skeleton_stmt(p));
+                Item::Skeleton(SkeletonDef { name, stmts })
+            }
+            Rule::retarget_def => {
+                let name = self.ident(next());
+                let entries = self.block(next(), Rule::retarget_body, |b, p| {
+                    let mut i = p.into_inner();
+                    let src = i.next()?;
+                    let quoted = src.as_rule() == Rule::string;
+                    let source = if quoted {
+                        b.string(src)
+                    } else {
+                        let id = b.ident(src);
+                        Str {
+                            value: id.name.clone(),
+                            raw: id.name,
+                            span: id.span,
+                        }
+                    };
+                    let target = b.ident(i.next()?);
+                    Some(RetargetEntry {
+                        source,
+                        quoted,
+                        target,
+                    })
+                });
+                Item::Retarget(RetargetDef { name, entries })
+            }
+            _ => return None,
+        })
+    }
+
+    fn cast_entry(&mut self, pair: Pair<Rule>) -> CastEntry {
+        let mut inner = pair.into_inner();
+        let name = self.ident(inner.next().expect("name"));
+        let skeleton = self.ident(inner.next().expect("skeleton"));
+        let args = inner
+            .map(|a| {
+                let mut i = a.into_inner();
+                let name = self.ident(i.next().expect("arg name"));
+                let value = self.quantity(i.next().expect("arg value"));
+                Arg { name, value }
+            })
+            .collect();
+        CastEntry {
+            name,
+            skeleton,
+            args,
+        }
+    }
+
+    fn style_body(&mut self, pair: Pair<'t, Rule>) -> Block<StyleEdit> {
+        self.block(pair, Rule::style_body, |b, p| {
+            let edit = p.into_inner().next()?;
+            let rule = edit.as_rule();
+            let mut i = edit.into_inner().filter(|p| !is_keyword(p.as_rule()));
+            if rule == Rule::use_style {
+                return Some(StyleEdit::Use(b.ident(i.next()?)));
+            }
+            let ic = b.quantity(i.next()?);
+            let arg = i.next()?;
+            Some(match rule {
+                Rule::ic_gain => StyleEdit::Gain {
+                    ic,
+                    value: b.quantity(arg),
+                },
+                Rule::ic_offset => StyleEdit::Offset {
+                    ic,
+                    value: b.quantity(arg),
+                },
+                Rule::ic_speed => StyleEdit::Speed {
+                    ic,
+                    value: b.quantity(arg),
+                },
+                _ => StyleEdit::Hermite {
+                    ic,
+                    points: b.block(arg, Rule::hermite_body, |b, p| b.hermite_point(p)),
+                },
+            })
+        })
+    }
+
+    fn hermite_point(&mut self, pair: Pair<Rule>) -> Option<HermitePoint> {
+        let mut point = HermitePoint {
+            phase: Quantity {
+                value: 0.0,
+                unit: None,
+                raw: String::new(),
+                span: Span::new(self.file, 0, 0),
+            },
+            value: Quantity {
+                value: 0.0,
+                unit: None,
+                raw: String::new(),
+                span: Span::new(self.file, 0, 0),
+            },
+            tangent: None,
+            weight: None,
+        };
+        let mut slot = 0;
+        let mut after: Option<Rule> = None;
+        for child in pair.into_inner() {
+            match child.as_rule() {
+                Rule::kw_tangent | Rule::kw_weight => after = Some(child.as_rule()),
+                Rule::quantity => {
+                    let q = self.quantity(child);
+                    match after {
+                        Some(Rule::kw_tangent) => point.tangent = Some(q),
+                        Some(_) => point.weight = Some(q),
+                        None if slot == 0 => {
+                            point.phase = q;
+                            slot = 1;
+                        }
+                        None => point.value = q,
+                    }
+                }
+                _ => {}
+            }
+        }
+        Some(point)
+    }
+
+    fn camera_props(&mut self, pair: Pair<'t, Rule>) -> Block<CameraProp> {
+        self.block(pair, Rule::camera_props, |b, p| {
+            let prop = p.into_inner().next()?;
+            let rule = prop.as_rule();
+            let arg = prop.into_inner().find(|p| !is_keyword(p.as_rule()))?;
+            Some(match rule {
+                Rule::prop_eye => CameraProp::Eye(b.tuple(arg)),
+                Rule::prop_target => CameraProp::Target(b.tuple(arg)),
+                Rule::prop_lens => CameraProp::Lens(b.quantity(arg)),
+                Rule::prop_fov => CameraProp::Fov(b.quantity(arg)),
+                _ => CameraProp::Orthographic(b.quantity(arg)),
+            })
+        })
+    }
+
+    fn skeleton_stmt(&mut self, pair: Pair<Rule>) -> Option<SkeletonStmt> {
+        let stmt = pair.into_inner().next()?;
+        match stmt.as_rule() {
+            Rule::joint_def => {
+                let mut name = None;
+                let mut parent = None;
+                let mut offset = None;
+                let mut limits = Vec::new();
+                let mut after_from = false;
+                for child in stmt.into_inner() {
+                    match child.as_rule() {
+                        Rule::kw_from => after_from = true,
+                        Rule::ident if after_from => {
+                            parent = Some(self.ident(child));
+                            after_from = false;
+                        }
+                        Rule::ident => name = Some(self.ident(child)),
+                        Rule::tuple => offset = Some(self.tuple(child)),
+                        Rule::limit => {
+                            let mut i = child.into_inner();
+                            let axis = self.ident(i.next()?);
+                            let min = self.quantity(i.next()?);
+                            let max = self.quantity(i.next()?);
+                            limits.push(LimitDef { axis, min, max });
+                        }
+                        _ => {}
+                    }
+                }
+                Some(SkeletonStmt::Joint(JointDef {
+                    name: name?,
+                    parent,
+                    offset: offset?,
+                    limits,
+                }))
+            }
+            _ => {
+                let mut idents = stmt
+                    .into_inner()
+                    .filter(|p| p.as_rule() == Rule::ident)
+                    .map(|p| self.ident(p));
+                let name = idents.next()?;
+                Some(SkeletonStmt::Limb {
+                    name,
+                    joints: idents.collect(),
+                })
+            }
+        }
+    }
+
+    fn panel_stmt(&mut self, pair: Pair<'t, Rule>) -> Option<PanelStmt> {
+        let rule = pair.as_rule();
+        let mut inner = pair.into_inner().filter(|p| !is_keyword(p.as_rule()));
+        Some(match rule {
+            Rule::camera_stmt => {
+                let spec = inner.next()?;
+                match spec.as_rule() {
+                    Rule::camera_props => {
+                        PanelStmt::Camera(CameraSpec::Explicit(self.camera_props(spec)))
+                    }
+                    _ => {
+                        let (mut shot, mut angle, mut on) = (None, None, None);
+                        let mut after_on = false;
+                        for c in spec.into_inner() {
+                            match c.as_rule() {
+                                Rule::kw_on => after_on = true,
+                                Rule::ident => {
+                                    let id = self.ident(c);
+                                    if after_on {
+                                        on = Some(id);
+                                    } else if shot.is_none() {
+                                        shot = Some(id);
+                                    } else {
+                                        angle = Some(id);
+                                    }
+                                }
+                                _ => {}
+                            }
+                        }
+                        let shot = shot?;
+                        PanelStmt::Camera(CameraSpec::Preset { shot, angle, on })
+                    }
+                }
+            }
+            Rule::direction => PanelStmt::Direction(self.string(inner.next()?)),
+            Rule::say => {
+                let speaker = self.ident(inner.next()?);
+                let line = self.string(inner.next()?);
+                PanelStmt::Say { speaker, line }
+            }
+            Rule::placement => {
+                let who = self.ident(inner.next()?);
+                let mut at = None;
+                let mut facing = None;
+                for clause in inner {
+                    match clause.as_rule() {
+                        Rule::at_clause => at = Some(self.tuple(last_child(clause))),
+                        Rule::facing_clause => facing = Some(self.facing(last_child(clause))),
+                        _ => {}
+                    }
+                }
+                PanelStmt::Place { who, at, facing }
+            }
+            Rule::draws => {
+                let who = self.ident(inner.next()?);
+                let strokes = self.block(inner.next()?, Rule::draws_body, |b, p| {
+                    let mut i = p.into_inner();
+                    let limb = b.ident(i.next()?);
+                    let points = i.map(|t| b.tuple(t)).collect();
+                    Some(Stroke { limb, points })
+                });
+                PanelStmt::Draws { who, strokes }
+            }
+            Rule::sketch => {
+                let who = self.ident(inner.next()?);
+                let path = self.string(inner.next()?);
+                PanelStmt::Sketch { who, path }
+            }
+            Rule::pose_stmt => {
+                let who = self.ident(inner.next()?);
+                let pose = self.ident(inner.next()?);
+                PanelStmt::Pose { who, pose }
+            }
+            Rule::style_stmt => {
+                let who = self.ident(inner.next()?);
+                let style = inner.next()?;
+                let style = match style.as_rule() {
+                    Rule::style_body => StyleRef::Inline(self.style_body(style)),
+                    _ => StyleRef::Named(self.ident(style)),
+                };
+                PanelStmt::Style { who, style }
+            }
+            Rule::action => {
+                let who = self.ident(inner.next()?);
+                let verb = self.ident(inner.next()?);
+                let arg = inner.next().and_then(|a| {
+                    let a = a.into_inner().find(|p| !is_keyword(p.as_rule()))?;
+                    Some(match a.as_rule() {
+                        Rule::tuple => ActionArg::Point(self.tuple(a)),
+                        Rule::toward => ActionArg::Toward(self.ident(last_child(a))),
+                        Rule::quantity => ActionArg::Amount(self.quantity(a)),
+                        _ => ActionArg::Word(self.ident(a)),
+                    })
+                });
+                PanelStmt::Action { who, verb, arg }
+            }
+            _ => return None,
+        })
+    }
+
+    fn facing(&mut self, pair: Pair<Rule>) -> Facing {
+        let inner = pair.into_inner().next().expect("facing has one child");
+        match inner.as_rule() {
+            Rule::toward => Facing::Toward(self.ident(last_child(inner))),
+            Rule::quantity => Facing::Angle(self.quantity(inner)),
+            _ => Facing::Word(self.ident(inner)),
+        }
+    }
+}
+
+fn last_child(pair: Pair<Rule>) -> Pair<Rule> {
+    pair.into_inner().last().expect("rule has a child")
+}
+
+/// Whether a rule is a keyword token (skipped when reading children).
+pub(super) fn is_keyword(rule: Rule) -> bool {
+    matches!(
+        rule,
+        Rule::kw_title
+            | Rule::kw_fps
+            | Rule::kw_library
+            | Rule::kw_include
+            | Rule::kw_cast
+            | Rule::kw_panel
+            | Rule::kw_at
+            | Rule::kw_for
+            | Rule::kw_camera
+            | Rule::kw_on
+            | Rule::kw_eye
+            | Rule::kw_target
+            | Rule::kw_lens
+            | Rule::kw_fov
+            | Rule::kw_orthographic
+            | Rule::kw_direction
+            | Rule::kw_say
+            | Rule::kw_facing
+            | Rule::kw_toward
+            | Rule::kw_draws
+            | Rule::kw_sketch
+            | Rule::kw_pose
+            | Rule::kw_style
+            | Rule::kw_to
+            | Rule::kw_use
+            | Rule::kw_ic
+            | Rule::kw_gain
+            | Rule::kw_offset
+            | Rule::kw_speed
+            | Rule::kw_hermite
+            | Rule::kw_point
+            | Rule::kw_tangent
+            | Rule::kw_weight
+            | Rule::kw_shot
+            | Rule::kw_frames
+            | Rule::kw_height
+            | Rule::kw_angle
+            | Rule::kw_azimuth
+            | Rule::kw_elevation
+            | Rule::kw_skeleton
+            | Rule::kw_joint
+            | Rule::kw_from
+            | Rule::kw_limits
+            | Rule::kw_limb
+            | Rule::kw_retarget
+    )
+}
