@@ -495,61 +495,57 @@ impl<'t> Builder<'t> {
                 let line = self.string(inner.next()?);
                 PanelStmt::Say { speaker, line }
             }
-            Rule::placement => {
+            Rule::char_stmt => {
                 let who = self.ident(inner.next()?);
-                let mut at = None;
-                let mut facing = None;
-                for clause in inner {
-                    match clause.as_rule() {
-                        Rule::at_clause => at = Some(self.tuple(last_child(clause))),
-                        Rule::facing_clause => facing = Some(self.facing(last_child(clause))),
-                        _ => {}
+                let rest = inner.next()?;
+                let rule = rest.as_rule();
+                let mut inner = rest.into_inner().filter(|p| !is_keyword(p.as_rule()));
+                match rule {
+                    Rule::placement => {
+                        let mut at = None;
+                        let mut facing = None;
+                        for clause in inner {
+                            match clause.as_rule() {
+                                Rule::at_clause => at = Some(self.tuple(last_child(clause))),
+                                Rule::facing_clause => {
+                                    facing = Some(self.facing(last_child(clause)))
+                                }
+                                _ => {}
+                            }
+                        }
+                        PanelStmt::Place { who, at, facing }
+                    }
+                    Rule::draws => {
+                        let strokes = self.block(inner.next()?, Rule::draws_body, |b, p| {
+                            let mut i = p.into_inner();
+                            let limb = b.ident(i.next()?);
+                            let points = i.map(|t| b.tuple(t)).collect();
+                            Some(Stroke { limb, points })
+                        });
+                        PanelStmt::Draws { who, strokes }
+                    }
+                    Rule::sketch => PanelStmt::Sketch {
+                        who,
+                        path: self.string(inner.next()?),
+                    },
+                    Rule::pose_stmt => PanelStmt::Pose {
+                        who,
+                        pose: self.ident(inner.next()?),
+                    },
+                    _ => {
+                        let verb = self.ident(inner.next()?);
+                        let arg = inner.next().and_then(|a| {
+                            let a = a.into_inner().find(|p| !is_keyword(p.as_rule()))?;
+                            Some(match a.as_rule() {
+                                Rule::tuple => ActionArg::Point(self.tuple(a)),
+                                Rule::toward => ActionArg::Toward(self.ident(last_child(a))),
+                                Rule::quantity => ActionArg::Amount(self.quantity(a)),
+                                _ => ActionArg::Word(self.ident(a)),
+                            })
+                        });
+                        PanelStmt::Action { who, verb, arg }
                     }
                 }
-                PanelStmt::Place { who, at, facing }
-            }
-            Rule::draws => {
-                let who = self.ident(inner.next()?);
-                let strokes = self.block(inner.next()?, Rule::draws_body, |b, p| {
-                    let mut i = p.into_inner();
-                    let limb = b.ident(i.next()?);
-                    let points = i.map(|t| b.tuple(t)).collect();
-                    Some(Stroke { limb, points })
-                });
-                PanelStmt::Draws { who, strokes }
-            }
-            Rule::sketch => {
-                let who = self.ident(inner.next()?);
-                let path = self.string(inner.next()?);
-                PanelStmt::Sketch { who, path }
-            }
-            Rule::pose_stmt => {
-                let who = self.ident(inner.next()?);
-                let pose = self.ident(inner.next()?);
-                PanelStmt::Pose { who, pose }
-            }
-            Rule::style_stmt => {
-                let who = self.ident(inner.next()?);
-                let style = inner.next()?;
-                let style = match style.as_rule() {
-                    Rule::style_body => StyleRef::Inline(self.style_body(style)),
-                    _ => StyleRef::Named(self.ident(style)),
-                };
-                PanelStmt::Style { who, style }
-            }
-            Rule::action => {
-                let who = self.ident(inner.next()?);
-                let verb = self.ident(inner.next()?);
-                let arg = inner.next().and_then(|a| {
-                    let a = a.into_inner().find(|p| !is_keyword(p.as_rule()))?;
-                    Some(match a.as_rule() {
-                        Rule::tuple => ActionArg::Point(self.tuple(a)),
-                        Rule::toward => ActionArg::Toward(self.ident(last_child(a))),
-                        Rule::quantity => ActionArg::Amount(self.quantity(a)),
-                        _ => ActionArg::Word(self.ident(a)),
-                    })
-                });
-                PanelStmt::Action { who, verb, arg }
             }
             _ => return None,
         })
