@@ -495,6 +495,15 @@ impl<'t> Builder<'t> {
                 let line = self.string(inner.next()?);
                 PanelStmt::Say { speaker, line }
             }
+            Rule::style_stmt => {
+                let who = self.ident(inner.next()?);
+                let style = inner.next()?;
+                let style = match style.as_rule() {
+                    Rule::style_body => StyleRef::Inline(self.style_body(style)),
+                    _ => StyleRef::Named(self.ident(style)),
+                };
+                PanelStmt::Style { who, style }
+            }
             Rule::char_stmt => {
                 let who = self.ident(inner.next()?);
                 let rest = inner.next()?;
