@@ -72,7 +72,7 @@ fn formatting_keeps_the_board() {
             .lines()
             .map(|l| {
                 let l = l.trim_start();
-                if l.contains('"') {
+                if l.contains('"') || l.contains("//") {
                     l.to_string()
                 } else {
                     l.replace(", ", ",")
