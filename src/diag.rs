@@ -103,7 +103,12 @@ pub fn did_you_mean<'a>(
     let mut best: Option<(usize, &str)> = None;
     for c in candidates {
         let d = edit_distance(name, c);
-        if d <= (name.chars().count().max(3) / 3).max(1) + 1 && best.is_none_or(|(bd, _)| d < bd) {
+        // Close enough, and not a rewrite of most of the candidate (`knee.l`
+        // is not a misspelling of `toe.l`). Ties go to the first name in
+        // alphabetical order, so the suggestion does not depend on the
+        // order of the candidates.
+        let close = d <= (name.chars().count().max(3) / 3).max(1) + 1 && 2 * d <= c.chars().count();
+        if close && best.is_none_or(|(bd, bc)| d < bd || (d == bd && c < bc)) {
             best = Some((d, c));
         }
     }
@@ -333,5 +338,7 @@ mod tests {
             Some("arm.l")
         );
         assert_eq!(did_you_mean("zzzzzz", ["arm.l", "leg.l"]), None);
+        assert_eq!(did_you_mean("knee.l", ["toe.l", "shin.l"]), None);
+        assert_eq!(did_you_mean("leg.x", ["leg.r", "leg.l"]), Some("leg.l"));
     }
 }

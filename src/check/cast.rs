@@ -25,9 +25,10 @@ impl Checker<'_> {
     }
 
     fn cast_entry(&mut self, e: &CastEntry) {
-        let before = self.diags.len();
         self.cast_entry_inner(e);
-        if self.diags.len() > before && !self.cast_index.contains_key(&e.name.name) {
+        // Not added: an error was reported (here, or in the parser for an
+        // overflowing number), so uses of the name are not reported again.
+        if !self.cast_index.contains_key(&e.name.name) {
             self.broken.insert(e.name.name.clone());
         }
     }

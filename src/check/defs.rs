@@ -258,7 +258,15 @@ impl Checker<'_> {
             }
         }
         let (Some(eye), Some(target)) = (eye, target) else {
-            if ok {
+            // A line of the block that could not be read may hold the missing
+            // property: the syntax error explains it already.
+            let syntax_error_inside = self.diags.iter().any(|d| {
+                d.is_error()
+                    && d.span().is_some_and(|s| {
+                        s.file == at.file && s.start >= at.start && s.end <= at.end
+                    })
+            });
+            if ok && !syntax_error_inside {
                 self.error(
                     Diagnostic::error("E0420", "a camera needs an `eye` and a `target`")
                         .at(at, "incomplete camera")

@@ -194,6 +194,10 @@ impl<'a> Checker<'a> {
 
     /// Converts a quantity, reporting a wrong unit.
     pub(crate) fn quantity(&mut self, q: &crate::syntax::ast::Quantity, dim: Dim) -> Option<f64> {
+        // A literal too large for a float was reported by the parser (E0008).
+        if !q.value.is_finite() {
+            return None;
+        }
         match units::convert(q, dim, self.fps) {
             Ok(v) => Some(v),
             Err(d) => {
@@ -211,6 +215,9 @@ impl<'a> Checker<'a> {
         what: &str,
         dim: Dim,
     ) -> Option<Vec<f64>> {
+        if t.items.iter().any(|q| !q.value.is_finite()) {
+            return None;
+        }
         match units::convert_tuple(t, arity, what, dim, self.fps) {
             Ok(v) => Some(v),
             Err(ds) => {
@@ -230,10 +237,12 @@ impl<'a> Checker<'a> {
         self.definitions(items);
         self.cast_members(items);
         let (panels, duration, frames) = self.panels(items);
-        self.unused_characters();
         if syntax_failed {
+            // No unused-character warnings: a character may be mentioned
+            // only on a line that could not be read.
             return None;
         }
+        self.unused_characters();
         Some(Board {
             title: settings.title,
             fps: self.fps as u32,

@@ -66,6 +66,7 @@ impl Checker<'_> {
                 p.start
                     .as_ref()
                     .and_then(|q| super::units::convert(q, Dim::Time, self.fps).ok())
+                    .filter(|s| s.is_finite())
             })
             .collect();
         let mut stage: Vec<StagePose> = (0..self.cast.len())
@@ -86,16 +87,16 @@ impl Checker<'_> {
                 .name
                 .as_ref()
                 .map_or(p.keyword, |n| p.keyword.join(n.span));
-            let Some((start, end)) = self.timing(
+            let timing = self.timing(
                 p,
                 span,
                 prev_end,
                 prev_span,
                 starts.get(k + 1).copied().flatten(),
-            ) else {
-                prev_span = Some(span);
-                continue;
-            };
+            );
+            // A panel whose timing is wrong is still checked, so that its
+            // other errors are found and its characters count as used.
+            let (start, end) = timing.unwrap_or((prev_end, prev_end));
             let start_frame = (start * self.fps).round() as u64;
             let end_frame = (end * self.fps).round() as u64;
             if end_frame > MAX_FRAMES && frames_ok {
@@ -287,6 +288,10 @@ impl Checker<'_> {
             // Actions move characters by the panel's end.
             for a in &panel.actions {
                 apply_action(a, &mut stage);
+            }
+            if timing.is_none() {
+                prev_span = Some(span);
+                continue;
             }
             prev_end = end;
             prev_span = Some(span);
@@ -557,12 +562,15 @@ impl Checker<'_> {
                 let mut d = Diagnostic::error("E0208", format!("unknown joint `{}`", j.joint.name))
                     .at(j.joint.span, format!("not a joint of `{}`", skeleton.name))
                     .at(name.span, "pose used here");
-                if let Some(s) = did_you_mean(
-                    &j.joint.name,
-                    skeleton.joints.iter().map(|x| x.name.as_str()),
-                ) {
-                    d = d.with_help(format!("did you mean `{s}`?"));
-                }
+                let names: Vec<&str> = skeleton.joints.iter().map(|x| x.name.as_str()).collect();
+                d = match did_you_mean(&j.joint.name, names.iter().copied()) {
+                    Some(s) => d.with_help(format!("did you mean `{s}`?")),
+                    None => d.with_help(format!(
+                        "the joints of `{}` are {}",
+                        skeleton.name,
+                        super::quoted_list(&names)
+                    )),
+                };
                 self.error(d);
                 ok = false;
                 continue;

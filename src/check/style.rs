@@ -7,7 +7,7 @@ use super::Checker;
 use crate::board::{HermitePoint, StyleEdit};
 use crate::diag::{did_you_mean, Diagnostic};
 use crate::syntax::ast::{self, Item};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// Highest component index a style may name.
 pub const MAX_IC: usize = 64;
@@ -24,9 +24,10 @@ impl Checker<'_> {
         }
         let mut names: Vec<&String> = defs.keys().collect();
         names.sort();
+        let mut failed = HashSet::new();
         for name in names {
             let mut stack = Vec::new();
-            if let Some(edits) = self.resolve_style(name, &defs, &mut stack) {
+            if let Some(edits) = self.resolve_style(name, &defs, &mut stack, &mut failed) {
                 self.styles.insert(name.clone(), Style { edits });
             }
         }
@@ -37,9 +38,14 @@ impl Checker<'_> {
         name: &str,
         defs: &HashMap<String, &ast::StyleDef>,
         stack: &mut Vec<String>,
+        failed: &mut HashSet<String>,
     ) -> Option<Vec<StyleEdit>> {
         if let Some(s) = self.styles.get(name) {
             return Some(s.edits.clone());
+        }
+        // Styles already found broken (in a cycle) are reported once.
+        if failed.contains(name) {
+            return None;
         }
         let def = defs.get(name)?;
         stack.push(name.to_string());
@@ -57,6 +63,7 @@ impl Checker<'_> {
                             )),
                     );
                     stack.pop();
+                    failed.insert(name.to_string());
                     return None;
                 }
                 if !defs.contains_key(&other.name) {
@@ -64,10 +71,11 @@ impl Checker<'_> {
                     continue;
                 }
                 // Each style is resolved once from the top, so report cycles there only.
-                if let Some(more) = self.resolve_style(&other.name, defs, stack) {
+                if let Some(more) = self.resolve_style(&other.name, defs, stack, failed) {
                     edits.extend(more);
                 } else {
                     stack.pop();
+                    failed.insert(name.to_string());
                     return None;
                 }
             } else if let Some(edit) = self.style_edit(e) {
@@ -75,6 +83,13 @@ impl Checker<'_> {
             }
         }
         stack.pop();
+        // Resolved once: a style used by others is not checked again.
+        self.styles.insert(
+            name.to_string(),
+            Style {
+                edits: edits.clone(),
+            },
+        );
         Some(edits)
     }
 

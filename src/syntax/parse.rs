@@ -181,7 +181,7 @@ impl<'t> Builder<'t> {
             );
         }
         Quantity {
-            value: if value.is_finite() { value } else { 0.0 },
+            value,
             unit,
             raw,
             span,
@@ -196,6 +196,7 @@ impl<'t> Builder<'t> {
 
     fn item(&mut self, pair: Pair<'t, Rule>) -> Option<Item> {
         let rule = pair.as_rule();
+        let start = pair.as_span().start();
         let mut inner = pair.into_inner().filter(|p| !is_keyword(p.as_rule()));
         let mut next = || inner.next().expect("grammar guarantees this child");
         Some(match rule {
@@ -208,7 +209,7 @@ impl<'t> Builder<'t> {
             }
             Rule::panel => {
                 let mut panel = Panel {
-                    keyword: Span::new(self.file, 0, 0),
+                    keyword: Span::new(self.file, start, start + "panel".len()),
                     name: None,
                     start: None,
                     duration: None,

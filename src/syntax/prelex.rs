@@ -31,12 +31,12 @@ pub fn decode(file: FileId, bytes: &[u8]) -> Result<String, (String, Diagnostic)
         Ok(text) => Ok(text.to_owned()),
         Err(e) => {
             let at = e.valid_up_to();
-            let len = e.error_len().unwrap_or(1);
             let text = String::from_utf8_lossy(bytes).into_owned();
-            // The lossy text agrees with the bytes up to the first bad byte.
+            // The lossy text agrees with the bytes up to the first bad byte,
+            // which it shows as one U+FFFD: the span covers that character.
             let d = Diagnostic::error("E0002", "file is not valid UTF-8")
                 .at(
-                    Span::new(file, at, at + len.min(3)),
+                    Span::new(file, at, at + char::REPLACEMENT_CHARACTER.len_utf8()),
                     format!("invalid byte 0x{:02x} here", bytes[at]),
                 )
                 .with_help("storyboards are text files in UTF-8; is this a binary file?");
@@ -189,6 +189,6 @@ mod tests {
     fn rejects_invalid_utf8() {
         let (_, d) = decode(FileId(0), b"title \xff\n").unwrap_err();
         assert_eq!(d.code, "E0002");
-        assert_eq!(d.span().unwrap().start, 6);
+        assert_eq!(d.span().unwrap().range(), 6..9);
     }
 }
