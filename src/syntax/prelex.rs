@@ -15,12 +15,13 @@ use crate::source::{FileId, Span};
 /// the diagnostic.
 pub fn decode(file: FileId, bytes: &[u8]) -> Result<String, (String, Diagnostic)> {
     if bytes.len() > MAX_FILE_BYTES {
+        // The reader stops one byte past the limit, so `bytes.len()` is not
+        // the size of the file.
         let d = Diagnostic::error(
             "E0001",
             format!(
-                "file is too large: {} bytes, the limit is {} bytes",
-                bytes.len(),
-                MAX_FILE_BYTES
+                "file is too large: the limit is {MAX_FILE_BYTES} bytes ({} MiB)",
+                MAX_FILE_BYTES >> 20
             ),
         )
         .at(Span::new(file, 0, 0), "this file")
