@@ -9,6 +9,7 @@
 //!
 //! Every stage returns `Result<_, Diagnostics>`; nothing here prints.
 
+pub mod animation;
 pub mod board;
 pub mod check;
 pub mod cli;
