@@ -49,4 +49,24 @@ fn bench_check(c: &mut Criterion) {
 }
 
 criterion_group!(benches, bench_check);
-criterion_main!(benches);
+
+fn main() {
+    // `EKONTE_PROFILE=parse|check` runs one pass and exits, for
+    // `valgrind --tool=callgrind` (instruction counts do not depend on load).
+    match std::env::var("EKONTE_PROFILE").as_deref() {
+        Ok("parse") => {
+            let text = storyboard(10_000);
+            let (_, diags) = ekonte::syntax::parse(ekonte::source::FileId(0), &text);
+            assert!(diags.is_empty());
+        }
+        Ok(_) => {
+            let text = storyboard(10_000);
+            let checked = ekonte::check::check_text(Path::new("generated.ekonte"), &text);
+            assert!(checked.result.is_ok());
+        }
+        Err(_) => {
+            benches();
+            Criterion::default().configure_from_args().final_summary();
+        }
+    }
+}

@@ -168,10 +168,57 @@ impl<'t> Builder<'t> {
 
     fn quantity(&mut self, pair: Pair<Rule>) -> Quantity {
         let span = self.span(&pair);
-        let mut inner = pair.into_inner();
+        let mut inner = pair.into_inner().peekable();
         let number = inner.next().expect("a quantity starts with a number");
         let raw = number.as_str().to_string();
-        let unit = inner.next().and_then(|u| Unit::parse(u.as_str()));
+        let number_has_unit = inner.peek().is_some();
+        let unit = inner.next().and_then(|u| {
+            let parsed = Unit::parse(u.as_str());
+            if parsed.is_none() {
+                let known = [
+                    "s", "ms", "frames", "m", "cm", "mm", "deg", "rad", "px", "%",
+                ];
+                let written = u.as_str().trim();
+                let mut d = Diagnostic::error("E0013", format!("unknown unit `{written}`"))
+                    .at(self.span(&u), "not a unit");
+                // Spellings people reach for, then near misses.
+                const ALIASES: [(&str, &str); 19] = [
+                    ("sec", "s"),
+                    ("secs", "s"),
+                    ("second", "s"),
+                    ("seconds", "s"),
+                    ("msec", "ms"),
+                    ("frame", "frames"),
+                    ("f", "frames"),
+                    ("meter", "m"),
+                    ("meters", "m"),
+                    ("metre", "m"),
+                    ("metres", "m"),
+                    ("degree", "deg"),
+                    ("degrees", "deg"),
+                    ("dgr", "deg"),
+                    ("radian", "rad"),
+                    ("radians", "rad"),
+                    ("pixel", "px"),
+                    ("pixels", "px"),
+                    ("percent", "%"),
+                ];
+                let alias = ALIASES
+                    .iter()
+                    .find(|(a, _)| a.eq_ignore_ascii_case(written))
+                    .map(|(_, u)| *u);
+                d = match alias.or_else(|| crate::diag::did_you_mean(written, known)) {
+                    Some(k) => d.with_help(format!("did you mean `{k}`?")),
+                    None => {
+                        d.with_help("the units are s, ms, frames, m, cm, mm, deg, rad, px and %")
+                    }
+                };
+                self.diags.push(d);
+            }
+            parsed
+        });
+        // An unknown unit was reported: NaN tells the checker to stay quiet.
+        let unknown_unit = unit.is_none() && number_has_unit;
         let value: f64 = raw.parse().unwrap_or(f64::INFINITY);
         if !value.is_finite() {
             self.diags.push(
@@ -181,7 +228,7 @@ impl<'t> Builder<'t> {
             );
         }
         Quantity {
-            value,
+            value: if unknown_unit { f64::NAN } else { value },
             unit,
             raw,
             span,
