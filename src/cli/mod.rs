@@ -31,6 +31,28 @@ pub struct Cli {
     pub command: Command,
 }
 
+const EXAMPLES: &str = "\
+Examples:
+  ekonte check scene.ekonte              report every problem, write nothing
+  ekonte check --format json *.ekonte    the same for an editor
+  ekonte build scene.ekonte --emit board -o scene.json
+  ekonte fmt --check scenes/*.ekonte     fail CI when a file is not formatted
+
+A minimal storyboard:
+  cast {
+    mika: humanoid(height: 1.65m)
+  }
+  panel \"Enter\" 2s {
+    camera full three-quarter
+    mika at (-2m, 0m) facing right
+    mika walks to (1m, 0m)
+    say mika \"Hello.\"
+  }
+
+Every quantity has a unit (s ms frames, m cm mm, deg rad, px, %). The README
+has a tour of the language; stdlib/*.ekonte lists the skeleton's joints and
+limbs, the camera shots and angles, the poses and the styles.";
+
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
