@@ -24,7 +24,8 @@ use std::process::ExitCode;
     name = "ekonte",
     version,
     propagate_version = true,
-    max_term_width = 100
+    max_term_width = 100,
+    after_long_help = EXAMPLES
 )]
 pub struct Cli {
     #[command(subcommand)]
