@@ -1,0 +1,106 @@
+//! FastICA, parallel (symmetric) version, on whitened data (paper eq. 9–12;
+//! Hyvärinen 1999, "Fast and robust fixed-point algorithms for ICA").
+//!
+//! The contrast is G(y) = log cosh(a₁y)/a₁, so g(y) = tanh(a₁y) and
+//! g′(y) = a₁(1 − tanh²(a₁y)). All m unmixing vectors are updated at once by
+//! eq. 12 and then made orthonormal together by symmetric decorrelation
+//! W ← (W Wᵀ)^-1/2 W, the constraint of eq. 11.
+
+use super::rng::SplitMix64;
+use ndarray::linalg::general_mat_mul;
+use ndarray::{Array2, ArrayView2, Axis, Zip};
+
+/// The outcome of a FastICA run.
+#[derive(Debug, Clone)]
+pub struct FastIca {
+    /// The m×m orthogonal unmixing matrix W, one unmixing vector wᵢ per
+    /// column, so that the sources are y(t) = Wᵀ x(t).
+    pub unmixing: Array2<f64>,
+    /// Fixed-point iterations run.
+    pub iterations: usize,
+    /// Whether the change fell below the tolerance within the iteration cap.
+    pub converged: bool,
+    /// The last change max |1 − |⟨wᵢ⁺, wᵢ⟩||.
+    pub change: f64,
+}
+
+/// Separates whitened data `x` (m×T, one row per whitened component, rows
+/// of unit variance and mutually uncorrelated) into independent components.
+///
+/// Single-threaded and in a fixed order, so a seed gives bit-identical results.
+pub fn fastica(x: ArrayView2<f64>, a1: f64, tol: f64, max_iter: usize, seed: u64) -> FastIca {
+    let (m, frames) = x.dim();
+    let x = x.as_standard_layout();
+    // The rows of `b` are the unmixing vectors (b = Wᵀ), as in sklearn, so
+    // that b·x is the m×T matrix of current source estimates.
+    let mut rng = SplitMix64::new(seed);
+    let mut b = symmetric_decorrelation(Array2::from_shape_fn((m, m), |_| rng.next_gaussian()));
+    let mut bx = Array2::<f64>::zeros((m, frames));
+    let mut next = Array2::<f64>::zeros((m, m));
+    let mut mean_gprime = vec![0.0; m];
+    let mut change = f64::INFINITY;
+    for iteration in 1..=max_iter {
+        general_mat_mul(1.0, &b, &x, 0.0, &mut bx);
+        // bx becomes g(bx) in place; mean_gprime collects E{g′(wᵢᵀx)}.
+        for (row, gp) in bx.axis_iter_mut(Axis(0)).zip(mean_gprime.iter_mut()) {
+            *gp = a1 * (1.0 - tanh_in_place(row.into_slice().expect("row-major"), a1) / frames as f64);
+        }
+        // Eq. 12 for all i at once: wᵢ⁺ = E{x g(wᵢᵀx)} − E{g′(wᵢᵀx)} wᵢ.
+        general_mat_mul(1.0 / frames as f64, &bx, &x.t(), 0.0, &mut next);
+        for ((mut row, old), gp) in next.axis_iter_mut(Axis(0)).zip(b.axis_iter(Axis(0))).zip(&mean_gprime) {
+            row.scaled_add(-gp, &old);
+        }
+        let new = symmetric_decorrelation(next.clone());
+        change = Zip::from(new.rows())
+            .and(b.rows())
+            .fold(0.0f64, |acc, w1, w| acc.max((w1.dot(&w).abs() - 1.0).abs()));
+        b = new;
+        if change < tol {
+            return FastIca { unmixing: b.reversed_axes(), iterations: iteration, converged: true, change };
+        }
+    }
+    FastIca { unmixing: b.reversed_axes(), iterations: max_iter, converged: false, change }
+}
+
+/// Replaces every y by tanh(a₁y) and returns Σ tanh²(a₁y).
+fn tanh_in_place(row: &mut [f64], a1: f64) -> f64 {
+    let mut squares = 0.0;
+    for y in row {
+        let t = (a1 * *y).tanh();
+        *y = t;
+        squares += t * t;
+    }
+    squares
+}
+
+/// (B Bᵀ)^-1/2 B: the orthonormal matrix nearest to B whose rows span the same space.
+pub fn symmetric_decorrelation(b: Array2<f64>) -> Array2<f64> {
+    let bbt = b.dot(&b.t());
+    let (values, vectors) = super::pca::symmetric_eigen(&bbt).expect("eigen of a small symmetric matrix");
+    let mut scaled = vectors.clone();
+    for (mut column, l) in scaled.axis_iter_mut(Axis(1)).zip(values.iter()) {
+        column /= l.max(f64::MIN_POSITIVE).sqrt();
+    }
+    scaled.dot(&vectors.t()).dot(&b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn symmetric_decorrelation_gives_an_orthogonal_matrix() {
+        let mut r = SplitMix64::new(3);
+        let b = symmetric_decorrelation(Array2::from_shape_fn((6, 6), |_| r.next_gaussian()));
+        let err = (&b.dot(&b.t()) - &Array2::<f64>::eye(6)).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(err < 1e-12, "{err}");
+    }
+
+    #[test]
+    fn tanh_in_place_sums_squares() {
+        let mut v = [0.0, 1.0, -2.0];
+        let s = tanh_in_place(&mut v, 1.5);
+        assert_eq!(v, [0.0, 1.5f64.tanh(), (-3.0f64).tanh()]);
+        assert!((s - (1.5f64.tanh().powi(2) + 3.0f64.tanh().powi(2))).abs() < 1e-15);
+    }
+}
