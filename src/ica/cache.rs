@@ -178,7 +178,7 @@ mod tests {
         let s = IcaSettings::default();
         let k = CacheKey::new(data.view(), &s);
         assert_eq!(k, CacheKey::new(data.view(), &s));
-        let fortran = data.t().as_standard_layout().reversed_axes();
+        let fortran = data.t().as_standard_layout().into_owned().reversed_axes();
         assert!(!fortran.is_standard_layout());
         assert_eq!(k, CacheKey::new(fortran.view(), &s), "layout does not matter");
         let mut other = data.clone();

@@ -123,11 +123,12 @@ mod tests {
         // A header that promises far more data than the file holds.
         let mut bytes = Vec::new();
         array![[1.0f64]].write_npy(&mut bytes).unwrap();
-        let split = bytes.len() - 8;
-        let header = String::from_utf8(bytes[..split].to_vec()).unwrap();
-        let forged = header.replace("(1, 1),       ", "(99999999999, 9),");
-        assert_eq!(forged.len(), header.len(), "header padding kept");
-        std::fs::write(dir.join("huge.npy"), [forged.as_bytes(), &bytes[split..]].concat()).unwrap();
+        let (from, to) = (&b"(1, 1)}          "[..], &b"(99999999999, 9)}"[..]);
+        let at = bytes.windows(from.len()).position(|w| w == from).unwrap();
+        let mut forged = bytes.clone();
+        forged.splice(at..at + from.len(), to.iter().copied());
+        assert_eq!(forged.len(), bytes.len(), "the header keeps its length");
+        std::fs::write(dir.join("huge.npy"), forged).unwrap();
         assert_eq!(read_matrix(&dir.join("huge.npy")).unwrap_err().diagnostic().code, "E0623");
         std::fs::remove_dir_all(dir).unwrap();
     }

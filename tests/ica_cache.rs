@@ -1,0 +1,76 @@
+//! The feature-space cache: bit-exact round trip, misses on any change.
+
+#[path = "ica_common.rs"]
+mod common;
+
+use ekonte::ica::cache::Lookup;
+use ekonte::ica::{Cache, CacheKey, ComponentRule, FeatureSpace, IcaSettings};
+use std::path::PathBuf;
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ekonte-ica-cache-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn data() -> ndarray::Array2<f64> {
+    common::gaussian(2000, 7, 41).mapv(|v| v.powi(3)).dot(&common::gaussian(7, 7, 42)) + 0.5
+}
+
+#[test]
+fn round_trip_is_bit_exact() {
+    let dir = temp_dir("rt");
+    let cache = Cache::new(&dir);
+    let data = data();
+    let settings = IcaSettings::default();
+    let space = FeatureSpace::fit(data.view(), &settings).unwrap().value;
+    let key = CacheKey::new(data.view(), &settings);
+    assert_eq!(cache.load(&key).unwrap(), None);
+    cache.store(&key, &space).unwrap();
+    let back = cache.load(&key).unwrap().expect("stored");
+    let json = |s: &FeatureSpace| serde_json::to_string(s).unwrap();
+    assert_eq!(json(&back), json(&space));
+    let y1 = space.project_all(data.view());
+    let y2 = back.project_all(data.view());
+    assert!(y1.iter().zip(y2.iter()).all(|(a, b)| a.to_bits() == b.to_bits()));
+    assert!(space.mixing().iter().zip(back.mixing().iter()).all(|(a, b)| a.to_bits() == b.to_bits()));
+    let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(leftovers.len(), 1, "only the entry, no temporary files: {leftovers:?}");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn changed_settings_or_input_miss() {
+    let dir = temp_dir("miss");
+    let cache = Cache::new(&dir);
+    let data = data();
+    let settings = IcaSettings::default();
+    let first = cache.fit(data.view(), &settings).unwrap();
+    assert_eq!(first.value.1, Lookup::Miss);
+    let again = cache.fit(data.view(), &settings).unwrap();
+    assert_eq!(again.value.1, Lookup::Hit);
+    assert_eq!(again.value.0, first.value.0);
+    let other_settings = IcaSettings { components: ComponentRule::Variance(0.95), ..settings };
+    assert_eq!(cache.fit(data.view(), &other_settings).unwrap().value.1, Lookup::Miss);
+    let mut other_data = data.clone();
+    other_data[[5, 3]] += 1e-9;
+    assert_eq!(cache.fit(other_data.view(), &settings).unwrap().value.1, Lookup::Miss);
+    assert_eq!(cache.fit(data.view(), &settings).unwrap().value.1, Lookup::Hit);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn a_corrupt_entry_is_a_warning_and_refitted() {
+    let dir = temp_dir("corrupt");
+    let cache = Cache::new(&dir);
+    let data = data();
+    let settings = IcaSettings::default();
+    let key = CacheKey::new(data.view(), &settings);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join(format!("{}.json", key.0)), b"{ not json").unwrap();
+    let fitted = cache.fit(data.view(), &settings).unwrap();
+    assert_eq!(fitted.value.1, Lookup::Miss);
+    assert_eq!(fitted.warnings[0].code, "W0620");
+    assert_eq!(cache.fit(data.view(), &settings).unwrap().value.1, Lookup::Hit, "the refit replaced the bad entry");
+    std::fs::remove_dir_all(dir).unwrap();
+}
