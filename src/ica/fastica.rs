@@ -7,6 +7,7 @@
 //! W ← (W Wᵀ)^-1/2 W, the constraint of eq. 11.
 
 use super::rng::SplitMix64;
+use super::tanh::tanh;
 use ndarray::linalg::general_mat_mul;
 use ndarray::{Array2, ArrayView2, Axis, Zip};
 
@@ -63,14 +64,47 @@ pub fn fastica(x: ArrayView2<f64>, a1: f64, tol: f64, max_iter: usize, seed: u64
 }
 
 /// Replaces every y by tanh(a₁y) and returns Σ tanh²(a₁y).
+///
+/// Two passes so that the first has no loop-carried dependency and
+/// vectorises; the sum uses four interleaved partial sums in a fixed order,
+/// which keeps it deterministic.
 fn tanh_in_place(row: &mut [f64], a1: f64) -> f64 {
-    let mut squares = 0.0;
-    for y in row {
-        let t = (a1 * *y).tanh();
-        *y = t;
-        squares += t * t;
+    map_tanh(row, a1);
+    let mut partial = [0.0; 4];
+    let mut chunks = row.chunks_exact(4);
+    for chunk in &mut chunks {
+        for (p, t) in partial.iter_mut().zip(chunk) {
+            *p += t * t;
+        }
     }
-    squares
+    let tail: f64 = chunks.remainder().iter().map(|t| t * t).sum();
+    (partial[0] + partial[1]) + (partial[2] + partial[3]) + tail
+}
+
+/// y ← tanh(a₁y) over a row, with 4-wide AVX2 instructions where the CPU
+/// has them. Rust never fuses a·b + c on its own, so both paths round every
+/// operation the same way and give bit-identical results.
+fn map_tanh(row: &mut [f64], a1: f64) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, checked just above.
+        unsafe { map_tanh_avx2(row, a1) };
+        return;
+    }
+    map_tanh_portable(row, a1);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn map_tanh_avx2(row: &mut [f64], a1: f64) {
+    map_tanh_portable(row, a1);
+}
+
+#[inline(always)]
+fn map_tanh_portable(row: &mut [f64], a1: f64) {
+    for y in row.iter_mut() {
+        *y = tanh(a1 * *y);
+    }
 }
 
 /// (B Bᵀ)^-1/2 B: the orthonormal matrix nearest to B whose rows span the same space.
@@ -97,10 +131,20 @@ mod tests {
     }
 
     #[test]
+    fn vector_and_portable_tanh_agree_bit_for_bit() {
+        let mut r = SplitMix64::new(9);
+        let xs: Vec<f64> = (0..1001).map(|_| 6.0 * r.next_gaussian()).collect();
+        let (mut fast, mut plain) = (xs.clone(), xs);
+        map_tanh(&mut fast, 1.3);
+        map_tanh_portable(&mut plain, 1.3);
+        assert!(fast.iter().zip(&plain).all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+
+    #[test]
     fn tanh_in_place_sums_squares() {
         let mut v = [0.0, 1.0, -2.0];
         let s = tanh_in_place(&mut v, 1.5);
-        assert_eq!(v, [0.0, 1.5f64.tanh(), (-3.0f64).tanh()]);
-        assert!((s - (1.5f64.tanh().powi(2) + 3.0f64.tanh().powi(2))).abs() < 1e-15);
+        assert_eq!(v, [0.0, tanh(1.5), tanh(-3.0)]);
+        assert!((s - (tanh(1.5).powi(2) + tanh(3.0).powi(2))).abs() < 1e-15);
     }
 }

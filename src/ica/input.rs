@@ -20,6 +20,9 @@ pub fn check(data: ArrayView2<f64>) -> Result<(), Diagnostic> {
         return Err(Diagnostic::error("E0602", "a feature space needs at least two frames, got one")
             .with_help("PCA estimates a covariance; give it a clip of several frames"));
     }
+    if data.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
     let mut first = None;
     let mut count = 0usize;
     for ((t, i), v) in data.indexed_iter() {

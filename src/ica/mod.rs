@@ -17,6 +17,7 @@ pub mod npy;
 pub mod pca;
 pub mod rng;
 pub mod settings;
+pub mod tanh;
 
 pub use cache::{Cache, CacheKey};
 pub use feature_space::FeatureSpace;

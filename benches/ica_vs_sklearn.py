@@ -1,0 +1,124 @@
+"""Times `ekonte ica` against scikit-learn's FastICA on the same matrices and
+compares the sources component by component.
+
+Called by ica_vs_sklearn.sh; see there for usage. Not part of `cargo test`.
+"""
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+from sklearn.decomposition import FastICA
+
+
+def reference_ica(solver):
+    """The reference settings of ../shared/bench/README.md."""
+    return FastICA(n_components=18, algorithm="parallel", whiten="unit-variance",
+                   fun="logcosh", max_iter=400, tol=1e-4, random_state=0,
+                   whiten_solver=solver)
+
+
+def scaled(base, k, rng):
+    """k stacked copies plus Gaussian noise of sigma 1e-3 (the 1x matrix is the raw one)."""
+    if k == 1:
+        return base
+    stacked = np.vstack([base] * k)
+    return stacked + rng.normal(0.0, 1e-3, stacked.shape)
+
+
+def run_ekonte(exe, path, sources):
+    start = time.perf_counter()
+    out = subprocess.run([exe, "ica", "--npy", path, "--components", "18", "--json",
+                          "--sources-npy", sources], check=True, capture_output=True, text=True)
+    wall = time.perf_counter() - start
+    return json.loads(out.stdout), wall
+
+
+def matched_correlations(a, b):
+    """|correlation| of each column of a with its partner in b, after the
+    best one-to-one matching up to sign and order (Hungarian method)."""
+    m = a.shape[1]
+    c = np.abs(np.corrcoef(a.T, b.T)[:m, m:])
+    rows, cols = linear_sum_assignment(-c)
+    return c[rows, cols]
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("--ekonte", required=True)
+    p.add_argument("--npy", required=True)
+    p.add_argument("--scales", type=int, nargs="+", default=[1, 4, 16])
+    p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--solvers", nargs="+", default=["svd", "eigh"])
+    args = p.parse_args()
+
+    base = np.load(args.npy)
+    rng = np.random.default_rng(0)
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for k in args.scales:
+            x = scaled(base, k, rng)
+            path = os.path.join(tmp, f"x{k}.npy")
+            np.save(path, x)
+            sources = os.path.join(tmp, f"s{k}.npy")
+            ours, ours_wall, theirs = [], [], {s: [] for s in args.solvers}
+            models = {}
+            for _ in range(args.repeats):  # interleaved, so load changes hit both
+                summary, wall = run_ekonte(args.ekonte, path, sources)
+                ours.append(summary["seconds_fit"])
+                ours_wall.append(wall)
+                for solver in args.solvers:
+                    ica = reference_ica(solver)
+                    start = time.perf_counter()
+                    s = ica.fit_transform(x)
+                    theirs[solver].append(time.perf_counter() - start)
+                    models[solver] = (ica, s)
+            y = np.load(sources)
+            row = {
+                "scale": k, "frames": x.shape[0],
+                "ekonte_fit_s": statistics.median(ours),
+                "ekonte_wall_s": statistics.median(ours_wall),
+                "ekonte_iterations": summary["iterations"],
+            }
+            for solver in args.solvers:
+                ica, s = models[solver]
+                corr = matched_correlations(y, s)
+                row[f"sklearn_{solver}_s"] = statistics.median(theirs[solver])
+                row[f"sklearn_{solver}_iterations"] = int(ica.n_iter_)
+                row[f"corr_{solver}"] = sorted(float(v) for v in corr)
+            rows.append(row)
+            print(json.dumps(row), file=sys.stderr)
+
+    solvers = args.solvers
+    head = ["rows", "frames", "ekonte fit s", "ekonte wall s", "iter"]
+    for s in solvers:
+        head += [f"sklearn {s} s", "iter", f"speed-up vs {s}"]
+    head += ["|r| min", "|r| median", "# |r|>0.99"]
+    print("| " + " | ".join(head) + " |")
+    print("|" + "---|" * len(head))
+    for r in rows:
+        cells = [f"{r['scale']}x", str(r["frames"]), f"{r['ekonte_fit_s']:.3f}",
+                 f"{r['ekonte_wall_s']:.3f}", str(r["ekonte_iterations"])]
+        for s in solvers:
+            cells += [f"{r[f'sklearn_{s}_s']:.3f}", str(r[f"sklearn_{s}_iterations"]),
+                      f"{r[f'sklearn_{s}_s'] / r['ekonte_fit_s']:.1f}x"]
+        corr = r[f"corr_{solvers[0]}"]
+        cells += [f"{corr[0]:.4f}", f"{statistics.median(corr):.4f}",
+                  f"{sum(c > 0.99 for c in corr)}/{len(corr)}"]
+        print("| " + " | ".join(cells) + " |")
+    print()
+    for r in rows:
+        for s in solvers:
+            print(f"{r['scale']}x vs sklearn {s}: matched |r| = "
+                  + " ".join(f"{c:.3f}" for c in r[f"corr_{s}"]))
+
+
+if __name__ == "__main__":
+    main()

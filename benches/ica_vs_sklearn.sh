@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Times `ekonte ica` (release) against scikit-learn's FastICA with the
+# reference settings of ../shared/bench/README.md, on dev_angles.npy at 1x,
+# 4x and 16x rows (stacked copies + Gaussian noise, sigma 1e-3), median of 5
+# interleaved runs each, and compares our sources to sklearn's component by
+# component (|correlation| after matching up to sign and order).
+#
+# Usage: benches/ica_vs_sklearn.sh [--scales 1 4 16] [--repeats 5] [--solvers svd eigh]
+# Not part of `cargo test`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+npy="${EKONTE_BENCH_NPY:-../shared/bench/dev_angles.npy}"
+python="${PYTHON:-python3}"
+
+if ! "$python" -c "import numpy, scipy, sklearn" 2>/dev/null; then
+    "$python" -m pip install --quiet scikit-learn numpy
+fi
+cargo build --release --quiet
+"$python" -c "import sklearn, numpy; print('scikit-learn', sklearn.__version__, 'numpy', numpy.__version__)"
+exec "$python" benches/ica_vs_sklearn.py --ekonte target/release/ekonte --npy "$npy" "$@"
