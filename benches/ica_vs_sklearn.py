@@ -13,16 +13,50 @@ import sys
 import tempfile
 import time
 
+import math
+
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 from sklearn.decomposition import FastICA
 
 
-def reference_ica(solver):
+def reference_ica(solver, random_state=0, w_init=None):
     """The reference settings of ../shared/bench/README.md."""
     return FastICA(n_components=18, algorithm="parallel", whiten="unit-variance",
-                   fun="logcosh", max_iter=400, tol=1e-4, random_state=0,
-                   whiten_solver=solver)
+                   fun="logcosh", max_iter=400, tol=1e-4, random_state=random_state,
+                   whiten_solver=solver, w_init=w_init)
+
+
+def splitmix_gaussians(seed, count):
+    """The initial Gaussians of src/ica/rng.rs (SplitMix64 + Box-Muller)."""
+    mask = (1 << 64) - 1
+    state, out = seed, []
+    def next_u64():
+        nonlocal state
+        state = (state + 0x9E3779B97F4A7C15) & mask
+        z = state
+        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & mask
+        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & mask
+        return z ^ (z >> 31)
+    for _ in range(count):
+        u1 = ((next_u64() >> 11) + 0.5) / float(1 << 53)
+        u2 = ((next_u64() >> 11) + 0.5) / float(1 << 53)
+        out.append(math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2))
+    return np.array(out)
+
+
+def ekonte_initial_unmixing(x, m, seed=0):
+    """ekonte's initial unmixing matrix (rows act on whitened data), expressed
+    in sklearn's whitened coordinates: ekonte makes each principal axis's
+    largest-magnitude entry positive, sklearn its first entry, so some
+    whitened coordinates differ in sign."""
+    b0 = splitmix_gaussians(seed, m * m).reshape(m, m)
+    xc = x - x.mean(axis=0)
+    _, v = np.linalg.eigh(xc.T @ xc)
+    v = v[:, ::-1][:, :m]
+    largest = v[np.argmax(np.abs(v), axis=0), np.arange(m)]
+    flips = np.sign(largest) * np.sign(v[0])
+    return b0 * flips[np.newaxis, :]
 
 
 def scaled(base, k, rng):
@@ -81,6 +115,11 @@ def main():
                     theirs[solver].append(time.perf_counter() - start)
                     models[solver] = (ica, s)
             y = np.load(sources)
+            # Not timed: sklearn started from ekonte's initial matrix (same
+            # algorithm, same start: every component should match), and
+            # sklearn with another seed (how much FastICA itself varies).
+            same_init = reference_ica(args.solvers[0], w_init=ekonte_initial_unmixing(x, 18)).fit_transform(x)
+            other_seed = reference_ica(args.solvers[0], random_state=1).fit_transform(x)
             row = {
                 "scale": k, "frames": x.shape[0],
                 "ekonte_fit_s": statistics.median(ours),
@@ -93,6 +132,8 @@ def main():
                 row[f"sklearn_{solver}_s"] = statistics.median(theirs[solver])
                 row[f"sklearn_{solver}_iterations"] = int(ica.n_iter_)
                 row[f"corr_{solver}"] = sorted(float(v) for v in corr)
+            row["corr_same_init"] = sorted(float(v) for v in matched_correlations(y, same_init))
+            row["corr_sklearn_seed1"] = sorted(float(v) for v in matched_correlations(models[args.solvers[0]][1], other_seed))
             rows.append(row)
             print(json.dumps(row), file=sys.stderr)
 
@@ -100,7 +141,7 @@ def main():
     head = ["rows", "frames", "ekonte fit s", "ekonte wall s", "iter"]
     for s in solvers:
         head += [f"sklearn {s} s", "iter", f"speed-up vs {s}"]
-    head += ["|r| min", "|r| median", "# |r|>0.99"]
+    head += ["|r| min / median / # >0.99: vs sklearn seed 0", "vs sklearn from our init", "sklearn seed 0 vs seed 1"]
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
     for r in rows:
@@ -109,15 +150,14 @@ def main():
         for s in solvers:
             cells += [f"{r[f'sklearn_{s}_s']:.3f}", str(r[f"sklearn_{s}_iterations"]),
                       f"{r[f'sklearn_{s}_s'] / r['ekonte_fit_s']:.1f}x"]
-        corr = r[f"corr_{solvers[0]}"]
-        cells += [f"{corr[0]:.4f}", f"{statistics.median(corr):.4f}",
-                  f"{sum(c > 0.99 for c in corr)}/{len(corr)}"]
+        for key in [f"corr_{solvers[0]}", "corr_same_init", "corr_sklearn_seed1"]:
+            corr = r[key]
+            cells.append(f"{corr[0]:.4f} / {statistics.median(corr):.4f} / {sum(c > 0.99 for c in corr)}")
         print("| " + " | ".join(cells) + " |")
     print()
     for r in rows:
-        for s in solvers:
-            print(f"{r['scale']}x vs sklearn {s}: matched |r| = "
-                  + " ".join(f"{c:.3f}" for c in r[f"corr_{s}"]))
+        for key in [f"corr_{s}" for s in solvers] + ["corr_same_init", "corr_sklearn_seed1"]:
+            print(f"{r['scale']}x {key}: matched |r| = " + " ".join(f"{c:.3f}" for c in r[key]))
 
 
 if __name__ == "__main__":
