@@ -14,7 +14,10 @@ fn temp_dir(name: &str) -> PathBuf {
 }
 
 fn data() -> ndarray::Array2<f64> {
-    common::gaussian(2000, 7, 41).mapv(|v| v.powi(3)).dot(&common::gaussian(7, 7, 42)) + 0.5
+    common::gaussian(2000, 7, 41)
+        .mapv(|v| v.powi(3))
+        .dot(&common::gaussian(7, 7, 42))
+        + 0.5
 }
 
 #[test]
@@ -32,10 +35,24 @@ fn round_trip_is_bit_exact() {
     assert_eq!(json(&back), json(&space));
     let y1 = space.project_all(data.view());
     let y2 = back.project_all(data.view());
-    assert!(y1.iter().zip(y2.iter()).all(|(a, b)| a.to_bits() == b.to_bits()));
-    assert!(space.mixing().iter().zip(back.mixing().iter()).all(|(a, b)| a.to_bits() == b.to_bits()));
-    let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
-    assert_eq!(leftovers.len(), 1, "only the entry, no temporary files: {leftovers:?}");
+    assert!(y1
+        .iter()
+        .zip(y2.iter())
+        .all(|(a, b)| a.to_bits() == b.to_bits()));
+    assert!(space
+        .mixing()
+        .iter()
+        .zip(back.mixing().iter())
+        .all(|(a, b)| a.to_bits() == b.to_bits()));
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        leftovers.len(),
+        1,
+        "only the entry, no temporary files: {leftovers:?}"
+    );
     std::fs::remove_dir_all(dir).unwrap();
 }
 
@@ -50,12 +67,24 @@ fn changed_settings_or_input_miss() {
     let again = cache.fit(data.view(), &settings).unwrap();
     assert_eq!(again.value.1, Lookup::Hit);
     assert_eq!(again.value.0, first.value.0);
-    let other_settings = IcaSettings { components: ComponentRule::Variance(0.95), ..settings };
-    assert_eq!(cache.fit(data.view(), &other_settings).unwrap().value.1, Lookup::Miss);
+    let other_settings = IcaSettings {
+        components: ComponentRule::Variance(0.95),
+        ..settings
+    };
+    assert_eq!(
+        cache.fit(data.view(), &other_settings).unwrap().value.1,
+        Lookup::Miss
+    );
     let mut other_data = data.clone();
     other_data[[5, 3]] += 1e-9;
-    assert_eq!(cache.fit(other_data.view(), &settings).unwrap().value.1, Lookup::Miss);
-    assert_eq!(cache.fit(data.view(), &settings).unwrap().value.1, Lookup::Hit);
+    assert_eq!(
+        cache.fit(other_data.view(), &settings).unwrap().value.1,
+        Lookup::Miss
+    );
+    assert_eq!(
+        cache.fit(data.view(), &settings).unwrap().value.1,
+        Lookup::Hit
+    );
     std::fs::remove_dir_all(dir).unwrap();
 }
 
@@ -71,6 +100,10 @@ fn a_corrupt_entry_is_a_warning_and_refitted() {
     let fitted = cache.fit(data.view(), &settings).unwrap();
     assert_eq!(fitted.value.1, Lookup::Miss);
     assert_eq!(fitted.warnings[0].code, "W0620");
-    assert_eq!(cache.fit(data.view(), &settings).unwrap().value.1, Lookup::Hit, "the refit replaced the bad entry");
+    assert_eq!(
+        cache.fit(data.view(), &settings).unwrap().value.1,
+        Lookup::Hit,
+        "the refit replaced the bad entry"
+    );
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -33,7 +33,10 @@ fn recovers_mixed_sources_up_to_sign_and_order() {
     let s = sources(6000);
     let mixing = common::gaussian(6, 9, 5); // 6 sources into 9 observed parameters
     let observed = s.dot(&mixing) + 0.3;
-    let settings = IcaSettings { components: ComponentRule::Fixed(6), ..IcaSettings::default() };
+    let settings = IcaSettings {
+        components: ComponentRule::Fixed(6),
+        ..IcaSettings::default()
+    };
     let fitted = FeatureSpace::fit(observed.view(), &settings).unwrap();
     assert!(fitted.warnings.is_empty(), "{:?}", fitted.warnings);
     let y = fitted.value.project_all(observed.view());
@@ -45,6 +48,9 @@ fn recovers_mixed_sources_up_to_sign_and_order() {
             .max_by(|a, b| a.1.total_cmp(&b.1))
             .unwrap();
         used[best] = true;
-        assert!(corr > 0.98, "source {k} best matched by component {best} with |r| = {corr:.4}");
+        assert!(
+            corr > 0.98,
+            "source {k} best matched by component {best} with |r| = {corr:.4}"
+        );
     }
 }

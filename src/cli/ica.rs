@@ -46,7 +46,13 @@ pub fn run(args: IcaArgs) -> ExitCode {
         (Some(f), None) => ComponentRule::Variance(f),
         (None, None) => IcaSettings::default().components,
     };
-    let settings = IcaSettings { components, seed: args.seed, max_iter: args.max_iter, tol: args.tol, ..IcaSettings::default() };
+    let settings = IcaSettings {
+        components,
+        seed: args.seed,
+        max_iter: args.max_iter,
+        tol: args.tol,
+        ..IcaSettings::default()
+    };
     if let Err(d) = settings.validate() {
         return report(&[d], 2);
     }
@@ -86,8 +92,16 @@ pub fn run(args: IcaArgs) -> ExitCode {
     } else {
         println!("frames      {}", space.frames());
         println!("params      {}", space.params());
-        println!("components  {} ({:.1} % of the variance)", space.components(), 100.0 * space.contribution());
-        let state = if space.converged() { "converged" } else { "not converged" };
+        println!(
+            "components  {} ({:.1} % of the variance)",
+            space.components(),
+            100.0 * space.contribution()
+        );
+        let state = if space.converged() {
+            "converged"
+        } else {
+            "not converged"
+        };
         println!("iterations  {} ({state})", space.iterations());
         println!("fit         {seconds:.3} s");
     }
@@ -95,7 +109,12 @@ pub fn run(args: IcaArgs) -> ExitCode {
 }
 
 fn render(diags: &[Diagnostic]) -> String {
-    diag::render(&SourceMap::new(), diags, std::io::stderr().is_terminal(), 100)
+    diag::render(
+        &SourceMap::new(),
+        diags,
+        std::io::stderr().is_terminal(),
+        100,
+    )
 }
 
 fn report(diags: &[Diagnostic], code: u8) -> ExitCode {

@@ -45,7 +45,11 @@ impl CacheKey {
             }
         }
         h.update(&buffer);
-        h.update(serde_json::to_string(settings).expect("settings serialise").as_bytes());
+        h.update(
+            serde_json::to_string(settings)
+                .expect("settings serialise")
+                .as_bytes(),
+        );
         CacheKey(h.finalize().to_hex().to_string())
     }
 }
@@ -110,7 +114,12 @@ impl Cache {
     /// Stores `space` under `key`, atomically; a warning W0621 when it cannot.
     pub fn store(&self, key: &CacheKey, space: &FeatureSpace) -> Result<(), Diagnostic> {
         let path = self.path(key);
-        let entry = Entry { format: FORMAT_TAG.into(), version: FORMAT_VERSION, key: key.clone(), space: space.clone() };
+        let entry = Entry {
+            format: FORMAT_TAG.into(),
+            version: FORMAT_VERSION,
+            key: key.clone(),
+            space: space.clone(),
+        };
         std::fs::create_dir_all(&self.dir).map_err(|e| warn("W0621", &path, &e))?;
         write_atomically(&path, |w| {
             serde_json::to_writer(&mut *w, &entry)?;
@@ -121,11 +130,20 @@ impl Cache {
 
     /// The feature space of `data` with `settings`, from the cache when it is
     /// there, else fitted and stored. Cache trouble only adds warnings.
-    pub fn fit(&self, data: ArrayView2<f64>, settings: &IcaSettings) -> Result<Warned<(FeatureSpace, Lookup)>, Diagnostics> {
+    pub fn fit(
+        &self,
+        data: ArrayView2<f64>,
+        settings: &IcaSettings,
+    ) -> Result<Warned<(FeatureSpace, Lookup)>, Diagnostics> {
         let key = CacheKey::new(data, settings);
         let mut warnings = Vec::new();
         match self.load(&key) {
-            Ok(Some(space)) => return Ok(Warned { value: (space, Lookup::Hit), warnings }),
+            Ok(Some(space)) => {
+                return Ok(Warned {
+                    value: (space, Lookup::Hit),
+                    warnings,
+                })
+            }
             Ok(None) => {}
             Err(w) => warnings.push(w),
         }
@@ -134,14 +152,20 @@ impl Cache {
         if let Err(w) = self.store(&key, &fitted.value) {
             warnings.push(w);
         }
-        Ok(Warned { value: (fitted.value, Lookup::Miss), warnings })
+        Ok(Warned {
+            value: (fitted.value, Lookup::Miss),
+            warnings,
+        })
     }
 }
 
 fn warn(code: &'static str, path: &Path, e: &dyn std::fmt::Display) -> Diagnostic {
     let verb = if code == "W0620" { "read" } else { "write" };
-    Diagnostic::warning(code, format!("cannot {verb} the ICA cache entry {}: {e}", path.display()))
-        .with_help("the feature space is fitted anew; delete the cache folder if this persists")
+    Diagnostic::warning(
+        code,
+        format!("cannot {verb} the ICA cache entry {}: {e}", path.display()),
+    )
+    .with_help("the feature space is fitted anew; delete the cache folder if this persists")
 }
 
 /// Writes a file through `write` to a temporary name in the same folder,
@@ -150,9 +174,14 @@ pub fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
-    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.subsec_nanos());
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.subsec_nanos());
     let temp = dir.join(format!(".{name}.{}.{nanos}.tmp", std::process::id()));
     let result = (|| {
         let mut w = BufWriter::new(File::create(&temp)?);
@@ -180,18 +209,40 @@ mod tests {
         assert_eq!(k, CacheKey::new(data.view(), &s));
         let fortran = data.t().as_standard_layout().into_owned().reversed_axes();
         assert!(!fortran.is_standard_layout());
-        assert_eq!(k, CacheKey::new(fortran.view(), &s), "layout does not matter");
+        assert_eq!(
+            k,
+            CacheKey::new(fortran.view(), &s),
+            "layout does not matter"
+        );
         let mut other = data.clone();
         other[[19, 2]] += 1e-12;
         assert_ne!(k, CacheKey::new(other.view(), &s));
         assert_ne!(k, CacheKey::new(data.view(), &IcaSettings { seed: 1, ..s }));
-        assert_ne!(k, CacheKey::new(data.view(), &IcaSettings { components: ComponentRule::Fixed(2), ..s }));
+        assert_ne!(
+            k,
+            CacheKey::new(
+                data.view(),
+                &IcaSettings {
+                    components: ComponentRule::Fixed(2),
+                    ..s
+                }
+            )
+        );
         assert_ne!(k, CacheKey::new(data.slice(ndarray::s![..19, ..]), &s));
     }
 
     #[test]
     fn json_round_trips_awkward_floats_exactly() {
-        let values = [0.1, -0.0, f64::MIN_POSITIVE, 5e-324, f64::MAX, 1.0 / 3.0, 123456.789e-300, std::f64::consts::PI];
+        let values = [
+            0.1,
+            -0.0,
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::MAX,
+            1.0 / 3.0,
+            123456.789e-300,
+            std::f64::consts::PI,
+        ];
         let text = serde_json::to_string(&values).unwrap();
         let back: Vec<f64> = serde_json::from_str(&text).unwrap();
         for (a, b) in values.iter().zip(&back) {

@@ -44,11 +44,16 @@ pub fn fastica(x: ArrayView2<f64>, a1: f64, tol: f64, max_iter: usize, seed: u64
         general_mat_mul(1.0, &b, &x, 0.0, &mut bx);
         // bx becomes g(bx) in place; mean_gprime collects E{g′(wᵢᵀx)}.
         for (row, gp) in bx.axis_iter_mut(Axis(0)).zip(mean_gprime.iter_mut()) {
-            *gp = a1 * (1.0 - tanh_in_place(row.into_slice().expect("row-major"), a1) / frames as f64);
+            *gp = a1
+                * (1.0 - tanh_in_place(row.into_slice().expect("row-major"), a1) / frames as f64);
         }
         // Eq. 12 for all i at once: wᵢ⁺ = E{x g(wᵢᵀx)} − E{g′(wᵢᵀx)} wᵢ.
         general_mat_mul(1.0 / frames as f64, &bx, &x.t(), 0.0, &mut next);
-        for ((mut row, old), gp) in next.axis_iter_mut(Axis(0)).zip(b.axis_iter(Axis(0))).zip(&mean_gprime) {
+        for ((mut row, old), gp) in next
+            .axis_iter_mut(Axis(0))
+            .zip(b.axis_iter(Axis(0)))
+            .zip(&mean_gprime)
+        {
             row.scaled_add(-gp, &old);
         }
         let new = symmetric_decorrelation(next.clone());
@@ -57,10 +62,20 @@ pub fn fastica(x: ArrayView2<f64>, a1: f64, tol: f64, max_iter: usize, seed: u64
             .fold(0.0f64, |acc, w1, w| acc.max((w1.dot(&w).abs() - 1.0).abs()));
         b = new;
         if change < tol {
-            return FastIca { unmixing: b.reversed_axes(), iterations: iteration, converged: true, change };
+            return FastIca {
+                unmixing: b.reversed_axes(),
+                iterations: iteration,
+                converged: true,
+                change,
+            };
         }
     }
-    FastIca { unmixing: b.reversed_axes(), iterations: max_iter, converged: false, change }
+    FastIca {
+        unmixing: b.reversed_axes(),
+        iterations: max_iter,
+        converged: false,
+        change,
+    }
 }
 
 /// Replaces every y by tanh(a₁y) and returns Σ tanh²(a₁y).
@@ -110,7 +125,8 @@ fn map_tanh_portable(row: &mut [f64], a1: f64) {
 /// (B Bᵀ)^-1/2 B: the orthonormal matrix nearest to B whose rows span the same space.
 pub fn symmetric_decorrelation(b: Array2<f64>) -> Array2<f64> {
     let bbt = b.dot(&b.t());
-    let (values, vectors) = super::pca::symmetric_eigen(&bbt).expect("eigen of a small symmetric matrix");
+    let (values, vectors) =
+        super::pca::symmetric_eigen(&bbt).expect("eigen of a small symmetric matrix");
     let mut scaled = vectors.clone();
     for (mut column, l) in scaled.axis_iter_mut(Axis(1)).zip(values.iter()) {
         column /= l.max(f64::MIN_POSITIVE).sqrt();
@@ -126,7 +142,9 @@ mod tests {
     fn symmetric_decorrelation_gives_an_orthogonal_matrix() {
         let mut r = SplitMix64::new(3);
         let b = symmetric_decorrelation(Array2::from_shape_fn((6, 6), |_| r.next_gaussian()));
-        let err = (&b.dot(&b.t()) - &Array2::<f64>::eye(6)).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let err = (&b.dot(&b.t()) - &Array2::<f64>::eye(6))
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
         assert!(err < 1e-12, "{err}");
     }
 
@@ -137,7 +155,10 @@ mod tests {
         let (mut fast, mut plain) = (xs.clone(), xs);
         map_tanh(&mut fast, 1.3);
         map_tanh_portable(&mut plain, 1.3);
-        assert!(fast.iter().zip(&plain).all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert!(fast
+            .iter()
+            .zip(&plain)
+            .all(|(a, b)| a.to_bits() == b.to_bits()));
     }
 
     #[test]

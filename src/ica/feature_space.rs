@@ -36,7 +36,10 @@ impl FeatureSpace {
     /// overflowing data and invalid settings. Warnings: W0601 when FastICA
     /// does not converge within `max_iter`, W0602 when fewer components
     /// than asked for exist.
-    pub fn fit(data: ArrayView2<f64>, settings: &IcaSettings) -> Result<Warned<FeatureSpace>, Diagnostics> {
+    pub fn fit(
+        data: ArrayView2<f64>,
+        settings: &IcaSettings,
+    ) -> Result<Warned<FeatureSpace>, Diagnostics> {
         settings.validate().map_err(|d| vec![d])?;
         input::check(data).map_err(|d| vec![d])?;
         let (pca, centred) = pca::fit(data).map_err(|d| vec![d])?;
@@ -46,7 +49,13 @@ impl FeatureSpace {
         let whitening = pca::whitening(&pca, m);
         let x = pca::whiten(&whitening, &centred);
         drop(centred);
-        let ica = fastica::fastica(x.view(), settings.a1, settings.tol, settings.max_iter, settings.seed);
+        let ica = fastica::fastica(
+            x.view(),
+            settings.a1,
+            settings.tol,
+            settings.max_iter,
+            settings.seed,
+        );
         if !ica.converged {
             warnings.push(
                 Diagnostic::warning(
@@ -189,7 +198,11 @@ impl FeatureSpace {
 /// explains in posture space, its source having unit variance), largest
 /// first, and flips each so that the largest-magnitude loading of aᵢ is
 /// positive. Returns (W, A) with A = E D^1/2 W (eq. 13).
-fn canonical_order(basis: &Array2<f64>, eigenvalues: &Array1<f64>, unmixing: Array2<f64>) -> (Array2<f64>, Array2<f64>) {
+fn canonical_order(
+    basis: &Array2<f64>,
+    eigenvalues: &Array1<f64>,
+    unmixing: Array2<f64>,
+) -> (Array2<f64>, Array2<f64>) {
     let m = unmixing.nrows();
     let sqrt_d = eigenvalues.slice(s![..m]).mapv(f64::sqrt);
     let scaled_basis = basis * &sqrt_d;
@@ -218,14 +231,21 @@ mod tests {
         let mut r = SplitMix64::new(seed);
         let z = Array2::from_shape_fn((frames, n), |(_, j)| {
             let u = r.next_open01();
-            if j % 2 == 0 { u - 0.5 } else { -u.ln() * if r.next_u64() & 1 == 0 { 1.0 } else { -1.0 } }
+            if j % 2 == 0 {
+                u - 0.5
+            } else {
+                -u.ln() * if r.next_u64() & 1 == 0 { 1.0 } else { -1.0 }
+            }
         });
         let mix = Array2::from_shape_fn((n, n), |_| r.next_gaussian());
         z.dot(&mix) + 1.0
     }
 
     fn fixed(m: usize) -> IcaSettings {
-        IcaSettings { components: ComponentRule::Fixed(m), ..IcaSettings::default() }
+        IcaSettings {
+            components: ComponentRule::Fixed(m),
+            ..IcaSettings::default()
+        }
     }
 
     #[test]
@@ -245,12 +265,16 @@ mod tests {
         let fs = FeatureSpace::fit(data.view(), &fixed(4)).unwrap().value;
         let y = fs.project_all(data.view());
         let cov = y.t().dot(&y) / y.nrows() as f64;
-        let err = (&cov - &Array2::<f64>::eye(4)).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let err = (&cov - &Array2::<f64>::eye(4))
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
         assert!(err < 1e-9, "{err}");
         let y7 = fs.project(data.row(7));
         assert!((&y7 - &y.row(7)).iter().all(|d| d.abs() < 1e-12));
         let back = fs.reconstruct_all(y.view());
-        assert!((&fs.reconstruct(y.row(7)) - &back.row(7)).iter().all(|d| d.abs() < 1e-12));
+        assert!((&fs.reconstruct(y.row(7)) - &back.row(7))
+            .iter()
+            .all(|d| d.abs() < 1e-12));
     }
 
     #[test]
@@ -258,7 +282,10 @@ mod tests {
         let mut data = random(5, 9, 6);
         data.column_mut(3).fill(0.25);
         let warned = FeatureSpace::fit(data.view(), &IcaSettings::default()).unwrap();
-        assert!(warned.value.components() <= 4, "rank of 5 centred frames is at most 4");
+        assert!(
+            warned.value.components() <= 4,
+            "rank of 5 centred frames is at most 4"
+        );
         let warned = FeatureSpace::fit(data.view(), &fixed(9)).unwrap();
         assert_eq!(warned.value.components(), 4);
         assert!(warned.warnings.iter().any(|w| w.code == "W0602"));
@@ -267,7 +294,11 @@ mod tests {
     #[test]
     fn non_convergence_is_a_warning() {
         let data = random(2000, 6, 7);
-        let settings = IcaSettings { max_iter: 1, tol: 1e-12, ..fixed(6) };
+        let settings = IcaSettings {
+            max_iter: 1,
+            tol: 1e-12,
+            ..fixed(6)
+        };
         let warned = FeatureSpace::fit(data.view(), &settings).unwrap();
         assert!(!warned.value.converged());
         assert_eq!(warned.warnings[0].code, "W0601");
@@ -277,10 +308,19 @@ mod tests {
     fn bad_input_is_an_error() {
         let mut data = random(50, 3, 8);
         data[[10, 1]] = f64::NAN;
-        assert_eq!(FeatureSpace::fit(data.view(), &IcaSettings::default()).unwrap_err()[0].code, "E0603");
+        assert_eq!(
+            FeatureSpace::fit(data.view(), &IcaSettings::default()).unwrap_err()[0].code,
+            "E0603"
+        );
         let one = Array2::<f64>::zeros((1, 3));
-        assert_eq!(FeatureSpace::fit(one.view(), &IcaSettings::default()).unwrap_err()[0].code, "E0602");
+        assert_eq!(
+            FeatureSpace::fit(one.view(), &IcaSettings::default()).unwrap_err()[0].code,
+            "E0602"
+        );
         let none = Array2::<f64>::zeros((0, 3));
-        assert_eq!(FeatureSpace::fit(none.view(), &IcaSettings::default()).unwrap_err()[0].code, "E0601");
+        assert_eq!(
+            FeatureSpace::fit(none.view(), &IcaSettings::default()).unwrap_err()[0].code,
+            "E0601"
+        );
     }
 }

@@ -17,8 +17,11 @@ pub fn check(data: ArrayView2<f64>) -> Result<(), Diagnostic> {
         ));
     }
     if frames < 2 {
-        return Err(Diagnostic::error("E0602", "a feature space needs at least two frames, got one")
-            .with_help("PCA estimates a covariance; give it a clip of several frames"));
+        return Err(Diagnostic::error(
+            "E0602",
+            "a feature space needs at least two frames, got one",
+        )
+        .with_help("PCA estimates a covariance; give it a clip of several frames"));
     }
     if data.iter().all(|v| v.is_finite()) {
         return Ok(());
@@ -50,12 +53,25 @@ mod tests {
 
     #[test]
     fn refuses_degenerate_matrices() {
-        assert_eq!(check(Array2::<f64>::zeros((0, 3)).view()).unwrap_err().code, "E0601");
-        assert_eq!(check(Array2::<f64>::zeros((4, 0)).view()).unwrap_err().code, "E0601");
-        assert_eq!(check(Array2::<f64>::zeros((1, 3)).view()).unwrap_err().code, "E0602");
+        assert_eq!(
+            check(Array2::<f64>::zeros((0, 3)).view()).unwrap_err().code,
+            "E0601"
+        );
+        assert_eq!(
+            check(Array2::<f64>::zeros((4, 0)).view()).unwrap_err().code,
+            "E0601"
+        );
+        assert_eq!(
+            check(Array2::<f64>::zeros((1, 3)).view()).unwrap_err().code,
+            "E0602"
+        );
         let d = check(array![[1.0, 2.0], [f64::NAN, f64::INFINITY]].view()).unwrap_err();
         assert_eq!(d.code, "E0603");
-        assert!(d.message.contains("2 non-finite") && d.message.contains("frame 1, parameter 0"), "{}", d.message);
+        assert!(
+            d.message.contains("2 non-finite") && d.message.contains("frame 1, parameter 0"),
+            "{}",
+            d.message
+        );
         assert!(check(array![[1.0, 2.0], [3.0, 4.0]].view()).is_ok());
     }
 }

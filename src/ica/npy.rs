@@ -32,8 +32,14 @@ impl NpyError {
 /// Reads a 2-D float64 array (little- or big-endian, C or Fortran order).
 pub fn read_matrix(path: &Path) -> Result<Array2<f64>, NpyError> {
     let shown = path.display();
-    let io = |e: std::io::Error| NpyError::Io(Diagnostic::error("E0620", format!("cannot read {shown}: {e}")));
-    let format = |code, what: String| NpyError::Format(Diagnostic::error(code, format!("{shown}: {what}")));
+    let io = |e: std::io::Error| {
+        NpyError::Io(Diagnostic::error(
+            "E0620",
+            format!("cannot read {shown}: {e}"),
+        ))
+    };
+    let format =
+        |code, what: String| NpyError::Format(Diagnostic::error(code, format!("{shown}: {what}")));
     let file = File::open(path).map_err(io)?;
     let size = file.metadata().map_err(io)?.len();
     let mut reader = BufReader::new(file);
@@ -42,10 +48,16 @@ pub fn read_matrix(path: &Path) -> Result<Array2<f64>, NpyError> {
     let data_start = reader.stream_position().map_err(io)?;
     // With no data to read, the element reader only checks the descriptor.
     if let Err(e) = f64::read_to_end_exact_vec(std::io::empty(), &header.type_descriptor, 0) {
-        return Err(format("E0624", format!("expected float64 data (descriptor '<f8'), {e}")));
+        return Err(format(
+            "E0624",
+            format!("expected float64 data (descriptor '<f8'), {e}"),
+        ));
     }
     let &[rows, cols] = header.shape.as_slice() else {
-        return Err(format("E0622", format!("expected a 2-D array, found shape {:?}", header.shape)));
+        return Err(format(
+            "E0622",
+            format!("expected a 2-D array, found shape {:?}", header.shape),
+        ));
     };
     let len = rows
         .checked_mul(cols)
@@ -56,10 +68,16 @@ pub fn read_matrix(path: &Path) -> Result<Array2<f64>, NpyError> {
                 format!("the header promises {rows} × {cols} values but the file holds {} bytes of data", size - data_start),
             )
         })?;
-    let data = f64::read_to_end_exact_vec(reader.by_ref(), &header.type_descriptor, len).map_err(|e| match e {
-        ndarray_npy::ReadDataError::Io(e) => io(e),
-        other => format("E0623", format!("the data does not match the header ({other})")),
-    })?;
+    let data =
+        f64::read_to_end_exact_vec(reader.by_ref(), &header.type_descriptor, len).map_err(|e| {
+            match e {
+                ndarray_npy::ReadDataError::Io(e) => io(e),
+                other => format(
+                    "E0623",
+                    format!("the data does not match the header ({other})"),
+                ),
+            }
+        })?;
     let shape = (rows, cols).set_f(header.layout.is_fortran());
     Ok(Array2::from_shape_vec(shape, data).expect("length checked above"))
 }
@@ -67,9 +85,14 @@ pub fn read_matrix(path: &Path) -> Result<Array2<f64>, NpyError> {
 /// Writes a 2-D float64 array atomically: to a temporary file in the same
 /// folder, then renamed over `path`. Errors are I/O errors (E0625).
 pub fn write_matrix(path: &Path, matrix: ArrayView2<f64>) -> Result<(), Diagnostic> {
-    let fail = |e: &dyn std::fmt::Display| Diagnostic::error("E0625", format!("cannot write {}: {e}", path.display()));
+    let fail = |e: &dyn std::fmt::Display| {
+        Diagnostic::error("E0625", format!("cannot write {}: {e}", path.display()))
+    };
     super::cache::write_atomically(path, |w: &mut BufWriter<File>| {
-        matrix.as_standard_layout().write_npy(&mut *w).map_err(std::io::Error::other)?;
+        matrix
+            .as_standard_layout()
+            .write_npy(&mut *w)
+            .map_err(std::io::Error::other)?;
         w.flush()
     })
     .map_err(|e| fail(&e))
@@ -106,20 +129,48 @@ mod tests {
     fn bad_files_are_diagnosed() {
         let dir = temp_dir("bad");
         let missing = read_matrix(&dir.join("nope.npy")).unwrap_err();
-        assert!(matches!(&missing, NpyError::Io(d) if d.code == "E0620" && d.message.contains("nope.npy")));
+        assert!(
+            matches!(&missing, NpyError::Io(d) if d.code == "E0620" && d.message.contains("nope.npy"))
+        );
         std::fs::write(dir.join("junk.npy"), b"hello, not numpy").unwrap();
-        assert_eq!(read_matrix(&dir.join("junk.npy")).unwrap_err().diagnostic().code, "E0621");
+        assert_eq!(
+            read_matrix(&dir.join("junk.npy"))
+                .unwrap_err()
+                .diagnostic()
+                .code,
+            "E0621"
+        );
         let v = ndarray::arr1(&[1.0f64, 2.0]);
-        v.write_npy(File::create(dir.join("1d.npy")).unwrap()).unwrap();
-        assert_eq!(read_matrix(&dir.join("1d.npy")).unwrap_err().diagnostic().code, "E0622");
+        v.write_npy(File::create(dir.join("1d.npy")).unwrap())
+            .unwrap();
+        assert_eq!(
+            read_matrix(&dir.join("1d.npy"))
+                .unwrap_err()
+                .diagnostic()
+                .code,
+            "E0622"
+        );
         let mut m = Vec::new();
         array![[1.0f64, 2.0], [3.0, 4.0]].write_npy(&mut m).unwrap();
         m.truncate(m.len() - 3);
         std::fs::write(dir.join("short.npy"), &m).unwrap();
-        assert_eq!(read_matrix(&dir.join("short.npy")).unwrap_err().diagnostic().code, "E0623");
+        assert_eq!(
+            read_matrix(&dir.join("short.npy"))
+                .unwrap_err()
+                .diagnostic()
+                .code,
+            "E0623"
+        );
         let i = array![[1i64, 2], [3, 4]];
-        i.write_npy(File::create(dir.join("i64.npy")).unwrap()).unwrap();
-        assert_eq!(read_matrix(&dir.join("i64.npy")).unwrap_err().diagnostic().code, "E0624");
+        i.write_npy(File::create(dir.join("i64.npy")).unwrap())
+            .unwrap();
+        assert_eq!(
+            read_matrix(&dir.join("i64.npy"))
+                .unwrap_err()
+                .diagnostic()
+                .code,
+            "E0624"
+        );
         // A header that promises far more data than the file holds.
         let mut bytes = Vec::new();
         array![[1.0f64]].write_npy(&mut bytes).unwrap();
@@ -129,7 +180,13 @@ mod tests {
         forged.splice(at..at + from.len(), to.iter().copied());
         assert_eq!(forged.len(), bytes.len(), "the header keeps its length");
         std::fs::write(dir.join("huge.npy"), forged).unwrap();
-        assert_eq!(read_matrix(&dir.join("huge.npy")).unwrap_err().diagnostic().code, "E0623");
+        assert_eq!(
+            read_matrix(&dir.join("huge.npy"))
+                .unwrap_err()
+                .diagnostic()
+                .code,
+            "E0623"
+        );
         std::fs::remove_dir_all(dir).unwrap();
     }
 }

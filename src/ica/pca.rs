@@ -50,8 +50,11 @@ pub fn fit(data: ArrayView2<f64>) -> Result<(Pca, Array2<f64>), Diagnostic> {
     let mut cov = Array2::<f64>::zeros((n, n));
     general_mat_mul(1.0 / frames as f64, &centred.t(), &centred, 0.0, &mut cov);
     if cov.iter().any(|v| !v.is_finite()) {
-        return Err(Diagnostic::error("E0605", "the posture values are too large: their covariance overflows")
-            .with_help("use units in which the values are of moderate size (radians, metres)"));
+        return Err(Diagnostic::error(
+            "E0605",
+            "the posture values are too large: their covariance overflows",
+        )
+        .with_help("use units in which the values are of moderate size (radians, metres)"));
     }
     // The product is symmetric only up to rounding; the eigensolver wants it exact.
     for i in 0..n {
@@ -62,12 +65,25 @@ pub fn fit(data: ArrayView2<f64>) -> Result<(Pca, Array2<f64>), Diagnostic> {
         }
     }
     if cov.diag().iter().all(|&v| v == 0.0) {
-        return Err(Diagnostic::error("E0604", format!("all {frames} frames are the same posture: the data has no variance")));
+        return Err(Diagnostic::error(
+            "E0604",
+            format!("all {frames} frames are the same posture: the data has no variance"),
+        ));
     }
     let (eigenvalues, eigenvectors) = symmetric_eigen(&cov).ok_or_else(|| {
-        Diagnostic::error("E0606", "the eigendecomposition of the covariance did not converge")
+        Diagnostic::error(
+            "E0606",
+            "the eigendecomposition of the covariance did not converge",
+        )
     })?;
-    Ok((Pca { mean, eigenvalues, eigenvectors }, centred))
+    Ok((
+        Pca {
+            mean,
+            eigenvalues,
+            eigenvectors,
+        },
+        centred,
+    ))
 }
 
 /// Eigenvalues (descending, clamped at 0) and eigenvectors (columns, sign-fixed)
@@ -90,7 +106,10 @@ pub fn symmetric_eigen(m: &Array2<f64>) -> Option<(Array1<f64>, Array2<f64>)> {
 
 /// The entry of largest magnitude (the first one on ties), with its sign.
 pub fn largest_magnitude(v: ndarray::ArrayView1<f64>) -> f64 {
-    v.iter().fold(0.0, |best: f64, &x| if x.abs() > best.abs() { x } else { best })
+    v.iter().fold(
+        0.0,
+        |best: f64, &x| if x.abs() > best.abs() { x } else { best },
+    )
 }
 
 /// How many eigenvalues are non-zero (above [`RANK_TOLERANCE`] of the largest).
@@ -101,7 +120,10 @@ pub fn rank(eigenvalues: &Array1<f64>) -> usize {
 
 /// The number m of components a rule keeps, never more than the rank, and a
 /// warning (W0602) when a fixed request had to be lowered.
-pub fn choose_components(eigenvalues: &Array1<f64>, rule: ComponentRule) -> (usize, Option<Diagnostic>) {
+pub fn choose_components(
+    eigenvalues: &Array1<f64>,
+    rule: ComponentRule,
+) -> (usize, Option<Diagnostic>) {
     let rank = rank(eigenvalues);
     match rule {
         ComponentRule::Variance(fraction) => {
@@ -168,7 +190,9 @@ mod tests {
         let v = whitening(&pca, 12);
         let x = whiten(&v, &centred);
         let cov = x.dot(&x.t()) / x.ncols() as f64;
-        let err = (&cov - &Array2::<f64>::eye(12)).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let err = (&cov - &Array2::<f64>::eye(12))
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
         assert!(err < 1e-9, "max deviation from identity {err}");
     }
 
@@ -177,7 +201,9 @@ mod tests {
         let data = random_correlated(500, 8, 2);
         let (pca, _) = fit(data.view()).unwrap();
         let e = &pca.eigenvectors;
-        let err = (&e.t().dot(e) - &Array2::<f64>::eye(8)).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let err = (&e.t().dot(e) - &Array2::<f64>::eye(8))
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
         assert!(err < 1e-12);
         assert!(pca.eigenvalues.windows(2).into_iter().all(|w| w[0] >= w[1]));
         for c in e.columns() {

@@ -58,7 +58,10 @@ impl IcaSettings {
             return bad(format!("a1 must be a positive number, not {}", self.a1));
         }
         if !(self.tol.is_finite() && self.tol > 0.0) {
-            return bad(format!("the tolerance must be a positive number, not {}", self.tol));
+            return bad(format!(
+                "the tolerance must be a positive number, not {}",
+                self.tol
+            ));
         }
         if self.max_iter == 0 {
             return bad("max_iter must be at least 1".into());
@@ -74,11 +77,22 @@ mod tests {
     #[test]
     fn defaults_are_valid_and_bad_values_are_refused() {
         assert!(IcaSettings::default().validate().is_ok());
-        for components in [ComponentRule::Variance(0.0), ComponentRule::Variance(1.5), ComponentRule::Variance(f64::NAN), ComponentRule::Fixed(0)] {
-            let s = IcaSettings { components, ..IcaSettings::default() };
+        for components in [
+            ComponentRule::Variance(0.0),
+            ComponentRule::Variance(1.5),
+            ComponentRule::Variance(f64::NAN),
+            ComponentRule::Fixed(0),
+        ] {
+            let s = IcaSettings {
+                components,
+                ..IcaSettings::default()
+            };
             assert_eq!(s.validate().unwrap_err().code, "E0610");
         }
-        let s = IcaSettings { tol: -1.0, ..IcaSettings::default() };
+        let s = IcaSettings {
+            tol: -1.0,
+            ..IcaSettings::default()
+        };
         assert!(s.validate().is_err());
     }
 }

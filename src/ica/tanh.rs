@@ -9,8 +9,8 @@
 /// 1.5·2⁵²: adding it rounds a double of magnitude below 2⁵¹ to an integer.
 const ROUNDER: f64 = 6_755_399_441_055_744.0;
 /// ln 2 split so that k·LN2_HI is exact for |k| < 2¹¹ (Cody and Waite; fdlibm's constants).
-const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
-const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000); // 6.93147180369123816490e-01
+const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76); // 1.90821492927058770002e-10
 /// Beyond this |x|, tanh(x) rounds to ±1.
 const SATURATION: f64 = 20.0;
 
@@ -63,7 +63,17 @@ mod tests {
             let x = i as f64 * 1e-4;
             worst = worst.max((tanh(x) - x.tanh()).abs());
         }
-        for x in [1e-300, -1e-20, 1e-8, 19.999, 20.0, 35.0, -1e10, f64::MAX, f64::INFINITY] {
+        for x in [
+            1e-300,
+            -1e-20,
+            1e-8,
+            19.999,
+            20.0,
+            35.0,
+            -1e10,
+            f64::MAX,
+            f64::INFINITY,
+        ] {
             worst = worst.max((tanh(x) - x.tanh()).abs());
         }
         assert!(worst < 1e-15, "largest difference {worst:e}");
