@@ -21,7 +21,10 @@ const FORMAT_TAG: &str = "ekonte-ica-feature-space";
 
 /// The content hash naming one cache entry (64 hex digits).
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub struct CacheKey(pub String);
+pub struct CacheKey(
+    /// The hash in lowercase hexadecimal, also the entry's file stem.
+    pub String,
+);
 
 impl CacheKey {
     /// The key of fitting `data` with `settings`: blake3 over the format
