@@ -31,6 +31,16 @@ fn round_trip_is_bit_exact() {
     assert_eq!(cache.load(&key).unwrap(), None);
     cache.store(&key, &space).unwrap();
     let back = cache.load(&key).unwrap().expect("stored");
+    for (fitted, loaded) in [
+        (space.mixing(), back.mixing()),
+        (space.unmixing(), back.unmixing()),
+    ] {
+        assert_eq!(
+            fitted.strides(),
+            loaded.strides(),
+            "same memory layout, same arithmetic"
+        );
+    }
     let json = |s: &FeatureSpace| serde_json::to_string(s).unwrap();
     assert_eq!(json(&back), json(&space));
     let y1 = space.project_all(data.view());

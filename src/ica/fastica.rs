@@ -63,7 +63,7 @@ pub fn fastica(x: ArrayView2<f64>, a1: f64, tol: f64, max_iter: usize, seed: u64
         b = new;
         if change < tol {
             return FastIca {
-                unmixing: b.reversed_axes(),
+                unmixing: row_major_transpose(&b),
                 iterations: iteration,
                 converged: true,
                 change,
@@ -71,11 +71,15 @@ pub fn fastica(x: ArrayView2<f64>, a1: f64, tol: f64, max_iter: usize, seed: u64
         }
     }
     FastIca {
-        unmixing: b.reversed_axes(),
+        unmixing: row_major_transpose(&b),
         iterations: max_iter,
         converged: false,
         change,
     }
+}
+
+fn row_major_transpose(b: &Array2<f64>) -> Array2<f64> {
+    b.t().as_standard_layout().into_owned()
 }
 
 /// Replaces every y by tanh(a₁y) and returns Σ tanh²(a₁y).

@@ -73,16 +73,18 @@ impl FeatureSpace {
         let (unmixing, mixing) = canonical_order(&basis, &eigenvalues, ica.unmixing);
         // Wᵀ V maps a centred posture straight to its sources.
         let separating = unmixing.t().dot(&whitening);
+        // Row-major like a deserialised space, so that a cached space
+        // computes exactly as the fitted one.
         let value = FeatureSpace {
             settings: *settings,
             frames: data.nrows(),
             mean: pca.mean,
             eigenvalues,
-            basis,
-            whitening,
-            unmixing,
-            mixing,
-            separating,
+            basis: row_major(basis),
+            whitening: row_major(whitening),
+            unmixing: row_major(unmixing),
+            mixing: row_major(mixing),
+            separating: row_major(separating),
             iterations: ica.iterations,
             converged: ica.converged,
         };
@@ -191,6 +193,14 @@ impl FeatureSpace {
     pub fn whiten_all(&self, thetas: ArrayView2<f64>) -> Array2<f64> {
         assert_eq!(thetas.ncols(), self.params(), "posture length");
         pca::whiten(&self.whitening, &pca::centre(thetas, &self.mean)).reversed_axes()
+    }
+}
+
+fn row_major(a: Array2<f64>) -> Array2<f64> {
+    if a.is_standard_layout() {
+        a
+    } else {
+        a.as_standard_layout().into_owned()
     }
 }
 
