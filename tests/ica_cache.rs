@@ -99,6 +99,24 @@ fn changed_settings_or_input_miss() {
 }
 
 #[test]
+fn a_forged_entry_with_mismatched_shapes_is_refused() {
+    let dir = temp_dir("forged");
+    let cache = Cache::new(&dir);
+    let data = data();
+    let settings = IcaSettings::default();
+    let key = CacheKey::new(data.view(), &settings);
+    let space = FeatureSpace::fit(data.view(), &settings).unwrap().value;
+    cache.store(&key, &space).unwrap();
+    let path = dir.join(format!("{}.json", key.0));
+    let mut entry: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    entry["space"]["mean"] = serde_json::json!({"v": 1, "dim": [2], "data": [0.0, 1.0]});
+    std::fs::write(&path, entry.to_string()).unwrap();
+    assert_eq!(cache.load(&key).unwrap_err().code, "W0620");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
 fn a_corrupt_entry_is_a_warning_and_refitted() {
     let dir = temp_dir("corrupt");
     let cache = Cache::new(&dir);

@@ -6,12 +6,12 @@
 //! come back bit for bit. Files are written to a temporary name in the same
 //! folder and renamed, so a reader never sees half an entry.
 
+use super::atomic::write_atomically;
 use super::{FeatureSpace, IcaSettings};
 use crate::diag::{Diagnostic, Diagnostics, Warned};
 use ndarray::ArrayView2;
 use serde::{Deserialize, Serialize};
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// The version of the cache format and of the fitting algorithm; bump it
@@ -111,7 +111,17 @@ impl Cache {
             return Ok(None);
         }
         let entry: Entry = serde_json::from_slice(&text).map_err(|e| warn("W0620", &path, &e))?;
-        Ok((entry.key == *key).then_some(entry.space))
+        if entry.key != *key {
+            return Ok(None);
+        }
+        if !entry.space.is_consistent() {
+            return Err(warn(
+                "W0620",
+                &path,
+                &"the stored matrices do not fit together",
+            ));
+        }
+        Ok(Some(entry.space))
     }
 
     /// Stores `space` under `key`, atomically; a warning W0621 when it cannot.
@@ -169,33 +179,6 @@ fn warn(code: &'static str, path: &Path, e: &dyn std::fmt::Display) -> Diagnosti
         format!("cannot {verb} the ICA cache entry {}: {e}", path.display()),
     )
     .with_help("the feature space is fitted anew; delete the cache folder if this persists")
-}
-
-/// Writes a file through `write` to a temporary name in the same folder,
-/// syncs it and renames it over `path`; on failure the temporary is removed.
-pub fn write_atomically(
-    path: &Path,
-    write: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
-) -> std::io::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
-    let nanos = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.subsec_nanos());
-    let temp = dir.join(format!(".{name}.{}.{nanos}.tmp", std::process::id()));
-    let result = (|| {
-        let mut w = BufWriter::new(File::create(&temp)?);
-        write(&mut w)?;
-        w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        std::fs::rename(&temp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temp);
-    }
-    result
 }
 
 #[cfg(test)]

@@ -91,6 +91,35 @@ impl FeatureSpace {
         Ok(Warned { value, warnings })
     }
 
+    /// Whether the matrices have the shapes of one n-parameter, m-component
+    /// space and only finite entries: a space read from a damaged or forged
+    /// cache file must not reach the matrix products, which would panic.
+    pub fn is_consistent(&self) -> bool {
+        let (n, m) = (self.mean.len(), self.unmixing.ncols());
+        let shapes = self.eigenvalues.len() == n
+            && self.basis.dim() == (n, m)
+            && self.whitening.dim() == (m, n)
+            && self.unmixing.dim() == (m, m)
+            && self.mixing.dim() == (n, m)
+            && self.separating.dim() == (m, n)
+            && (1..=n).contains(&m);
+        let finite = [
+            &self.basis,
+            &self.whitening,
+            &self.unmixing,
+            &self.mixing,
+            &self.separating,
+        ]
+        .iter()
+        .all(|a| a.iter().all(|v| v.is_finite()))
+            && self
+                .mean
+                .iter()
+                .chain(&self.eigenvalues)
+                .all(|v| v.is_finite());
+        shapes && finite
+    }
+
     /// The settings the space was fitted with.
     pub fn settings(&self) -> &IcaSettings {
         &self.settings

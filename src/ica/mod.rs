@@ -9,6 +9,7 @@
 //! `.npy` files, W0601 FastICA did not converge, W0602 fewer components
 //! than asked, W0620–W0629 cache trouble (the space is fitted anyway).
 
+pub mod atomic;
 pub mod cache;
 pub mod fastica;
 pub mod feature_space;

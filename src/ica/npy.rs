@@ -41,11 +41,15 @@ pub fn read_matrix(path: &Path) -> Result<Array2<f64>, NpyError> {
     let format =
         |code, what: String| NpyError::Format(Diagnostic::error(code, format!("{shown}: {what}")));
     let file = File::open(path).map_err(io)?;
-    let size = file.metadata().map_err(io)?.len();
+    let metadata = file.metadata().map_err(io)?;
+    if metadata.is_dir() {
+        return Err(io(std::io::Error::other("it is a directory")));
+    }
+    let size = metadata.len();
     let mut reader = BufReader::new(file);
     let header = Header::from_reader(&mut reader)
         .map_err(|e| format("E0621", format!("not a valid .npy file ({e})")))?;
-    let data_start = reader.stream_position().map_err(io)?;
+    let data_bytes = size.saturating_sub(reader.stream_position().map_err(io)?);
     // With no data to read, the element reader only checks the descriptor.
     if let Err(e) = f64::read_to_end_exact_vec(std::io::empty(), &header.type_descriptor, 0) {
         return Err(format(
@@ -61,11 +65,11 @@ pub fn read_matrix(path: &Path) -> Result<Array2<f64>, NpyError> {
     };
     let len = rows
         .checked_mul(cols)
-        .filter(|len| len.checked_mul(8).is_some_and(|bytes| bytes as u64 == size - data_start))
+        .filter(|len| len.checked_mul(8).is_some_and(|bytes| bytes as u64 == data_bytes))
         .ok_or_else(|| {
             format(
                 "E0623",
-                format!("the header promises {rows} × {cols} values but the file holds {} bytes of data", size - data_start),
+                format!("the header promises {rows} × {cols} values but the file holds {data_bytes} bytes of data"),
             )
         })?;
     let data =
@@ -88,7 +92,7 @@ pub fn write_matrix(path: &Path, matrix: ArrayView2<f64>) -> Result<(), Diagnost
     let fail = |e: &dyn std::fmt::Display| {
         Diagnostic::error("E0625", format!("cannot write {}: {e}", path.display()))
     };
-    super::cache::write_atomically(path, |w: &mut BufWriter<File>| {
+    super::atomic::write_atomically(path, |w: &mut BufWriter<File>| {
         matrix
             .as_standard_layout()
             .write_npy(&mut *w)
