@@ -1,6 +1,6 @@
 //! The feature-space cache: bit-exact round trip, misses on any change.
 
-#[path = "ica_common.rs"]
+#[path = "ica_common/mod.rs"]
 mod common;
 
 use ekonte::ica::cache::Lookup;

@@ -1,6 +1,6 @@
 //! Fits are bit-identical, and the benchmark matrix keeps 18 components at 90 %.
 
-#[path = "ica_common.rs"]
+#[path = "ica_common/mod.rs"]
 mod common;
 
 use ekonte::ica::{FeatureSpace, IcaSettings};

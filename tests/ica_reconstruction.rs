@@ -1,6 +1,6 @@
 //! Whitening, projection and reconstruction (paper eq. 4, 13, 14).
 
-#[path = "ica_common.rs"]
+#[path = "ica_common/mod.rs"]
 mod common;
 
 use ekonte::ica::{ComponentRule, FeatureSpace, IcaSettings};

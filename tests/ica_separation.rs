@@ -1,6 +1,6 @@
 //! FastICA recovers known independent non-Gaussian sources from a random mixing.
 
-#[path = "ica_common.rs"]
+#[path = "ica_common/mod.rs"]
 mod common;
 
 use ekonte::ica::rng::SplitMix64;
