@@ -5,9 +5,11 @@
 //! independent components y(t) = Wᵀ V (θ(t) − C); postures are rebuilt as
 //! θ(t) = A y(t) + C with A = E D^1/2 W.
 //!
-//! Diagnostic codes: E0601–E0610 bad data or settings, E0620–E0629 bad
-//! `.npy` files, W0601 FastICA did not converge, W0602 fewer components
-//! than asked, W0620–W0629 cache trouble (the space is fitted anyway).
+//! Diagnostic codes: E0601–E0606 unusable data (empty, one frame,
+//! non-finite, constant, overflowing, eigensolver failure), E0610 invalid
+//! settings, E0620–E0625 `.npy` files (E0620 and E0625 are I/O), W0601
+//! FastICA did not converge, W0602 fewer components than asked for,
+//! W0620–W0621 cache entry unreadable or unwritable (the space is fitted anyway).
 
 pub mod atomic;
 pub mod cache;

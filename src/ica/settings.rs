@@ -21,7 +21,7 @@ pub enum ComponentRule {
 pub struct IcaSettings {
     /// How many components to keep.
     pub components: ComponentRule,
-    /// The constant a₁ of the contrast derivative g(y) = tanh(a₁·y) (paper eq. 12), in [1, 2].
+    /// The constant a₁ of the contrast derivative g(y) = tanh(a₁·y) (paper eq. 12), usually in [1, 2].
     pub a1: f64,
     /// Convergence tolerance on max |1 − |⟨wᵢ⁺, wᵢ⟩|| between two iterations.
     pub tol: f64,
