@@ -1,1 +1,16 @@
 //! Motion capture: BVH import and export, normalisation and retargeting.
+//!
+//! Data flows: [`bvh_parse`] reads a file into a [`Clip`]; [`quirks`] and
+//! [`normalise`] bring it to metres, Y up and one frame rate; [`retarget`]
+//! moves it onto the stdlib humanoid through a [`retarget_map`]; [`library`]
+//! gathers clips and [`posture`] turns their frames into the vectors θ(t) the
+//! ICA stage fits on.
+
+pub mod bvh_parse;
+pub mod bvh_write;
+pub mod clip;
+pub mod euler;
+
+pub use bvh_parse::{parse_bvh, read_bvh, BvhLimits};
+pub use bvh_write::write_bvh;
+pub use clip::{Channel, Clip, ClipJoint, ClipSkeleton, GlobalPose};
