@@ -96,7 +96,10 @@ pub fn has_errors(diags: &[Diagnostic]) -> bool {
 }
 
 /// Suggests the candidate closest to `name` (edit distance), for `help: did you mean …?`.
-pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
     let mut best: Option<(usize, &str)> = None;
     for c in candidates {
         let d = edit_distance(name, c);
@@ -173,7 +176,11 @@ impl miette::Diagnostic for Report<'_> {
                 .filter(move |l| l.span.file == file)
                 .map(|l| {
                     let text = (!l.text.is_empty()).then(|| l.text.clone());
-                    miette::LabeledSpan::new(text, l.span.start as usize, (l.span.end - l.span.start) as usize)
+                    miette::LabeledSpan::new(
+                        text,
+                        l.span.start as usize,
+                        (l.span.end - l.span.start) as usize,
+                    )
                 }),
         ))
     }
@@ -181,7 +188,9 @@ impl miette::Diagnostic for Report<'_> {
         if self.related.is_empty() {
             return None;
         }
-        Some(Box::new(self.related.iter().map(|r| r as &dyn miette::Diagnostic)))
+        Some(Box::new(
+            self.related.iter().map(|r| r as &dyn miette::Diagnostic),
+        ))
     }
 }
 
@@ -304,7 +313,10 @@ mod tests {
 
     #[test]
     fn suggests_close_names() {
-        assert_eq!(did_you_mean("arm.k", ["arm.l", "leg.l", "spine"]), Some("arm.l"));
+        assert_eq!(
+            did_you_mean("arm.k", ["arm.l", "leg.l", "spine"]),
+            Some("arm.l")
+        );
         assert_eq!(did_you_mean("zzzzzz", ["arm.l", "leg.l"]), None);
     }
 }

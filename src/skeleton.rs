@@ -74,7 +74,8 @@ impl Skeleton {
                 if j.parent.is_none() {
                     0.0
                 } else {
-                    height * (j.offset[0].powi(2) + j.offset[1].powi(2) + j.offset[2].powi(2)).sqrt()
+                    height
+                        * (j.offset[0].powi(2) + j.offset[1].powi(2) + j.offset[2].powi(2)).sqrt()
                 }
             })
             .collect()

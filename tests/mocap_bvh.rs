@@ -137,7 +137,7 @@ fn bad_input_is_located() {
     let text = SMALL.replace("CHANNELS 3", "CHANNELS 4");
     assert_eq!(first_error(&text).0, "E0504");
     // Hierarchy cut in the middle.
-    let (code, _, _) = first_error(&SMALL[..60]);
+    let (code, _, _) = first_error(&SMALL[..SMALL.find("Leg").unwrap() + 8]);
     assert_eq!(code, "E0502");
     // Too many frames declared.
     let text = SMALL.replace("Frames: 2", "Frames: 99999999999");

@@ -20,7 +20,12 @@ use std::process::ExitCode;
 /// Start with `ekonte check examples/walk.ekonte`, then
 /// `ekonte build examples/walk.ekonte --emit board -o walk.json`.
 #[derive(Debug, Parser)]
-#[command(name = "ekonte", version, propagate_version = true, max_term_width = 100)]
+#[command(
+    name = "ekonte",
+    version,
+    propagate_version = true,
+    max_term_width = 100
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
