@@ -140,7 +140,7 @@ fn bad_input_is_located() {
     let (code, _, _) = first_error(&SMALL[..SMALL.find("Leg").unwrap() + 8]);
     assert_eq!(code, "E0502");
     // Too many frames declared.
-    let text = SMALL.replace("Frames: 2", "Frames: 99999999999");
+    let text = SMALL.replace("Frames: 2", "Frames: 5000000");
     assert_eq!(first_error(&text), ("E0507", 17, 9));
     // NaN and huge numbers.
     let text = SMALL.replace("40 50 60", "40 NaN 60");
