@@ -146,7 +146,7 @@ fn bad_input_is_located() {
     let text = SMALL.replace("40 50 60", "40 NaN 60");
     assert_eq!(first_error(&text).0, "E0510");
     let text = SMALL.replace("OFFSET 0 -1 0\r", "OFFSET 0 -1e300 0\r");
-    assert_eq!(first_error(&text), ("E0510", 8, 13));
+    assert_eq!(first_error(&text), ("E0510", 8, 12));
     // A frame line too many.
     let text = format!("{SMALL}0 0 0 0 0 0 0 0 0\r\n");
     assert_eq!(first_error(&text), ("E0511", 21, 1));
