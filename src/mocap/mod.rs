@@ -10,7 +10,13 @@ pub mod bvh_parse;
 pub mod bvh_write;
 pub mod clip;
 pub mod euler;
+pub mod normalise;
+pub mod quirks;
+pub mod resample;
 
 pub use bvh_parse::{parse_bvh, read_bvh, BvhLimits};
 pub use bvh_write::write_bvh;
 pub use clip::{Channel, Clip, ClipJoint, ClipSkeleton, GlobalPose};
+pub use normalise::{normalise, LengthUnit, NormaliseOptions, Normalised, UpAxis};
+pub use quirks::apply_quirks;
+pub use resample::resample;
