@@ -13,6 +13,7 @@ pub mod euler;
 pub mod normalise;
 pub mod quirks;
 pub mod resample;
+pub mod retarget_map;
 
 pub use bvh_parse::{parse_bvh, read_bvh, BvhLimits};
 pub use bvh_write::write_bvh;
