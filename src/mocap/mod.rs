@@ -13,7 +13,9 @@ pub mod euler;
 pub mod normalise;
 pub mod quirks;
 pub mod resample;
+pub mod retarget;
 pub mod retarget_map;
+pub mod rig;
 
 pub use bvh_parse::{parse_bvh, read_bvh, BvhLimits};
 pub use bvh_write::write_bvh;
@@ -21,3 +23,6 @@ pub use clip::{Channel, Clip, ClipJoint, ClipSkeleton, GlobalPose};
 pub use normalise::{normalise, LengthUnit, NormaliseOptions, Normalised, UpAxis};
 pub use quirks::apply_quirks;
 pub use resample::resample;
+pub use retarget::{retarget, RetargetOptions};
+pub use retarget_map::{choose_stdlib_map, parse_map, stdlib_map, RetargetMap};
+pub use rig::{rig, Rig};

@@ -12,8 +12,12 @@ pub fn slerp(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>, t: f64) -> UnitQu
     } else {
         *b
     };
-    a.try_slerp(&b, t, 1e-12)
-        .unwrap_or_else(|| UnitQuaternion::new_normalize(a.into_inner().lerp(&b.into_inner(), t)))
+    let q = a.try_slerp(&b, t, 1e-12).map_or_else(
+        || a.into_inner().lerp(&b.into_inner(), t),
+        |q| q.into_inner(),
+    );
+    // Renormalised: nalgebra's slerp drifts from unit length by about 1e-9.
+    UnitQuaternion::new_normalize(q)
 }
 
 /// `clip` resampled to `fps` frames per second over the same duration (the
