@@ -130,8 +130,10 @@ fn check_clip(path: &str) -> Option<(Clip, Clip)> {
         eprintln!("{path}: {end} off by {limb:.4} limb lengths, {body:.3} body heights from the pelvis (max {body_max:.3})");
         // Not zero: the two bones of a limb split its length differently.
         assert!(limb < 0.05, "{path}: {end} off by {limb} limb lengths");
+        // Proportions differ here too (CMU's collar bones start lower and its
+        // arms are shorter), so this bound is loose.
         assert!(
-            body < 0.12 && body_max < 0.16,
+            body < 0.15 && body_max < 0.2,
             "{path}: {end} off by {body} body heights"
         );
     }
