@@ -258,8 +258,8 @@ fn calibrate(plans: &mut [Option<Follow>], poses: &[GlobalPose], forward: &[Vect
         let humanoid_frame = frame(follow.rest_dir, reference);
         let source_frame = frame(bone, second);
         let m = source_frame * humanoid_frame.transpose();
-        follow.calibration =
-            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
+        let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
+        follow.calibration = renormalise(q);
     }
 }
 
@@ -283,12 +283,12 @@ fn frame(primary: Unit<Vector3<f64>>, secondary: Vector3<f64>) -> Matrix3<f64> {
 
 /// World rotation of a humanoid joint in one source pose.
 fn follow_rotation(follow: &Follow, pose: &GlobalPose) -> UnitQuaternion<f64> {
-    let g = pose.rotations[follow.source] * follow.calibration;
+    let g = renormalise(pose.rotations[follow.source] * follow.calibration);
     let Some(target) = source_direction(follow.source, follow.tip, pose) else {
         return g;
     };
-    let now = g * follow.rest_dir;
-    swing(&now, &target) * g
+    let now = g * follow.rest_dir.into_inner();
+    renormalise(swing(&now, &target) * g)
 }
 
 /// The shortest rotation taking direction `a` to `b`.

@@ -1,7 +1,7 @@
 //! Shared helpers of the mocap tests: the data folder and a stand-in humanoid.
 #![allow(dead_code)]
 
-use ekonte::skeleton::{Joint, Skeleton};
+use ekonte::skeleton::Skeleton;
 use std::path::{Path, PathBuf};
 
 /// The shared mocap folder, or `None` (with a message) when it is absent.
@@ -15,101 +15,9 @@ pub fn data_dir() -> Option<PathBuf> {
     }
 }
 
-/// A humanoid with the stdlib's joint names and conventions (units of
-/// height, Y up, facing +Z, left +X, T-pose), standing in until the stdlib's
-/// own lands.
-pub fn humanoid() -> Skeleton {
-    let any = (-std::f64::consts::PI, std::f64::consts::PI);
-    let mut joints: Vec<Joint> = Vec::new();
-    let mut add = |name: &str, parent: Option<&str>, offset: [f64; 3], joints: &mut Vec<Joint>| {
-        let parent = parent.map(|p| {
-            joints
-                .iter()
-                .position(|j| j.name == p)
-                .expect("parent first")
-        });
-        joints.push(Joint {
-            name: name.into(),
-            parent,
-            offset,
-            limits: [any; 3],
-        });
-    };
-    add("pelvis", None, [0.0, 0.53, 0.0], &mut joints);
-    add("spine", Some("pelvis"), [0.0, 0.06, 0.0], &mut joints);
-    add("chest", Some("spine"), [0.0, 0.12, 0.0], &mut joints);
-    add("neck", Some("chest"), [0.0, 0.12, 0.0], &mut joints);
-    add("head", Some("neck"), [0.0, 0.05, 0.0], &mut joints);
-    add("head_end", Some("head"), [0.0, 0.12, 0.0], &mut joints);
-    for (s, x) in [("l", 1.0), ("r", -1.0)] {
-        add(
-            &format!("shoulder.{s}"),
-            Some("chest"),
-            [0.02 * x, 0.10, 0.0],
-            &mut joints,
-        );
-        add(
-            &format!("upper_arm.{s}"),
-            Some(&format!("shoulder.{s}")),
-            [0.08 * x, 0.0, 0.0],
-            &mut joints,
-        );
-        add(
-            &format!("forearm.{s}"),
-            Some(&format!("upper_arm.{s}")),
-            [0.17 * x, 0.0, 0.0],
-            &mut joints,
-        );
-        add(
-            &format!("hand.{s}"),
-            Some(&format!("forearm.{s}")),
-            [0.15 * x, 0.0, 0.0],
-            &mut joints,
-        );
-        add(
-            &format!("hand_end.{s}"),
-            Some(&format!("hand.{s}")),
-            [0.10 * x, 0.0, 0.0],
-            &mut joints,
-        );
-    }
-    for (s, x) in [("l", 1.0), ("r", -1.0)] {
-        add(
-            &format!("thigh.{s}"),
-            Some("pelvis"),
-            [0.055 * x, -0.03, 0.0],
-            &mut joints,
-        );
-        add(
-            &format!("shin.{s}"),
-            Some(&format!("thigh.{s}")),
-            [0.0, -0.245, 0.0],
-            &mut joints,
-        );
-        add(
-            &format!("foot.{s}"),
-            Some(&format!("shin.{s}")),
-            [0.0, -0.22, 0.0],
-            &mut joints,
-        );
-        add(
-            &format!("toe.{s}"),
-            Some(&format!("foot.{s}")),
-            [0.0, -0.03, 0.1],
-            &mut joints,
-        );
-        add(
-            &format!("toe_end.{s}"),
-            Some(&format!("toe.{s}")),
-            [0.0, 0.0, 0.05],
-            &mut joints,
-        );
-    }
-    Skeleton {
-        name: "humanoid".into(),
-        joints,
-        limbs: Vec::new(),
-    }
+/// The stdlib humanoid.
+pub fn humanoid() -> &'static Skeleton {
+    ekonte::stdlib::humanoid()
 }
 
 use ekonte::mocap::{apply_quirks, normalise, read_bvh, Clip, NormaliseOptions};
@@ -186,13 +94,20 @@ pub fn gait_named(clip: &Clip, name: &dyn Fn(&str) -> String) -> Gait {
     let walking: Vec<usize> = (0..=last).filter(|&f| speed[f] > 0.5 * top).collect();
     let mut swings = Vec::new();
     let mut steps = Vec::new();
-    let mut leg = 0.0;
+    let leg_of = |s: &str| {
+        let (hip, knee, ankle) = (
+            track(&format!("thigh.{s}")),
+            track(&format!("shin.{s}")),
+            track(&format!("foot.{s}")),
+        );
+        (knee[0] - hip[0]).norm() + (ankle[0] - knee[0]).norm()
+    };
+    let leg = (leg_of("l") + leg_of("r")) / 2.0;
     for (s, o) in [("l", "r"), ("r", "l")] {
         let hip = track(&format!("thigh.{s}"));
         let other = track(&format!("thigh.{o}"));
         let knee = track(&format!("shin.{s}"));
         let ankle = track(&format!("foot.{s}"));
-        leg += (knee[0] - hip[0]).norm() + (ankle[0] - knee[0]).norm();
         let sign = if s == "l" { 1.0 } else { -1.0 };
         let angles: Vec<f64> = walking
             .iter()
@@ -221,8 +136,8 @@ pub fn gait_named(clip: &Clip, name: &dyn Fn(&str) -> String) -> Gait {
                     let mean_speed = speed[a..=b].iter().sum::<f64>() / (b - a + 1) as f64;
                     let step =
                         horizontal(ankle[(b + 1).min(last)] - ankle[a.saturating_sub(1)]) / 2.0;
-                    // Shuffles on the spot (under 10 cm) are not steps.
-                    if b - a >= 2 && mean_speed >= 0.5 * top && step > 0.1 {
+                    // Shuffles on the spot (under a tenth of the leg) are not steps.
+                    if b - a >= 2 && mean_speed >= 0.5 * top && step > 0.1 * leg {
                         steps.push(step);
                     }
                 }
@@ -230,7 +145,6 @@ pub fn gait_named(clip: &Clip, name: &dyn Fn(&str) -> String) -> Gait {
             }
         }
     }
-    leg /= 2.0;
     Gait {
         thigh_swing_deg: (swings[0] + swings[1]) / 2.0,
         step_per_leg: percentile(steps.clone(), 0.5) / leg,
