@@ -79,6 +79,24 @@ pub fn log(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     v * (2.0 * s.atan2(w) / s)
 }
 
+/// Of `v` and the other vector naming the same rotation (`v` shortened by a
+/// full turn, pointing the other way), the one closer to `previous`.
+///
+/// A rotation more than half a turn from the mean crosses the exponential
+/// map's seam at π, where its vector would jump to the far side; unwrapping
+/// keeps θ continuous along a clip (and lets it exceed π there).
+pub fn unwrap(v: Vector3<f64>, previous: &Vector3<f64>) -> Vector3<f64> {
+    let angle = v.norm();
+    if angle < 1e-12 {
+        return v;
+    }
+    let turn = v * (std::f64::consts::TAU / angle);
+    [v, v - turn, v + turn]
+        .into_iter()
+        .min_by(|a, b| (a - previous).norm().total_cmp(&(b - previous).norm()))
+        .unwrap_or(v)
+}
+
 /// The rotation whose exponential-map vector is `v`.
 pub fn exp(v: &Vector3<f64>) -> UnitQuaternion<f64> {
     match Unit::try_new_and_get(*v, 1e-300) {
@@ -183,6 +201,8 @@ impl PostureSpace {
         let n = self.joints.len().min(clip.joint_count());
         let mut out = Array2::zeros((t, self.dim()));
         let dt = clip.frame_time;
+        // The previous frame's rotation vectors, to keep θ continuous.
+        let mut row_prev = vec![0.0; 3 * n];
         for f in 0..t {
             let q0 = clip.rotation(f, 0);
             let psi = heading(&q0, &self.forward);
@@ -208,8 +228,14 @@ impl PostureSpace {
                 } else {
                     clip.rotation(f, j)
                 };
-                let e = log(&(self.means[j].inverse() * q));
+                let mut e = log(&(self.means[j].inverse() * q));
+                if f > 0 {
+                    let prev =
+                        Vector3::new(row_prev[3 * j], row_prev[3 * j + 1], row_prev[3 * j + 2]);
+                    e = unwrap(e, &prev);
+                }
                 for k in 0..3 {
+                    row_prev[3 * j + k] = e[k];
                     row[ROOT_PARAMS + 3 * j + k] = e[k];
                 }
             }
@@ -284,6 +310,16 @@ mod tests {
         assert!(exp(&log(&q)).angle_to(&q) < 1e-12);
         let neg = UnitQuaternion::new_unchecked(-q.into_inner());
         assert!((log(&neg) - log(&q)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn unwrapping_crosses_the_seam_smoothly() {
+        let near = Vector3::new(0.0, 3.1, 0.0);
+        let across = log(&exp(&Vector3::new(0.0, 3.2, 0.0)));
+        assert!(across.y < 0.0);
+        let u = unwrap(across, &near);
+        assert!((u.y - 3.2).abs() < 1e-12);
+        assert!(exp(&u).angle_to(&exp(&across)) < 1e-12);
     }
 
     #[test]

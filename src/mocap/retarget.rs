@@ -7,10 +7,13 @@
 //! source bone points in that frame. World bone directions therefore match the
 //! source frame by frame, while twist follows the source joint.
 //!
-//! The constant rotation is calibrated on the clip itself: a bone frame is its
-//! bone direction plus the body's forward direction (or, for bones that point
-//! forward such as feet, world up), averaged over frames in the joint's own
-//! frame. This needs no rest pose, which mocap skeletons rarely share.
+//! The constant rotation is calibrated on one frame of the clip itself, the
+//! one closest to standing straight (limbs down, spine up), which mocap takes
+//! usually start or pass through: there the humanoid takes the source's bone
+//! directions by the smallest bend from each parent, with the pelvis facing
+//! the body's forward direction. This needs no rest pose (mocap skeletons
+//! rarely share one, and Bandai's has every bone along +X) and keeps twists
+//! consistent down each chain, so an elbow still bends about its hinge.
 
 use super::clip::{Clip, GlobalPose};
 use super::retarget_map::RetargetMap;
@@ -32,8 +35,6 @@ impl Default for RetargetOptions {
     }
 }
 
-/// Frames sampled to calibrate the bone frames.
-const CALIBRATION_FRAMES: usize = 240;
 /// Segments shorter than this (metres) give no direction.
 const MIN_SEGMENT: f64 = 1e-4;
 
@@ -55,8 +56,10 @@ struct Follow {
     tip: Tip,
     /// Rest direction of the humanoid bone (world = local at rest).
     rest_dir: Unit<Vector3<f64>>,
-    /// Whether the bone frame's second axis is world up (else body forward).
-    up_reference: bool,
+    /// The bone's direction in the source joint's frame when there is no
+    /// tip: along the joint's own offset, the convention of rigs whose end
+    /// sites have no length (Bandai: +X on the left, −X on the right).
+    own_axis: Vector3<f64>,
     /// Maps humanoid bone-frame axes to the source joint's local axes.
     calibration: UnitQuaternion<f64>,
 }
@@ -114,11 +117,9 @@ pub fn retarget(
     let poses: Vec<GlobalPose> = (0..source.frames())
         .map(|f| source.global_pose(f))
         .collect();
-    let forward: Vec<Vector3<f64>> = poses
-        .iter()
-        .map(|p| body_forward(p, humanoid, &source_of))
-        .collect();
-    calibrate(&mut plans, &poses, &forward);
+    let reference = neutral_frame(&plans, &poses);
+    let forward = body_forward(&poses[reference], humanoid, &source_of);
+    calibrate(&mut plans, &poses[reference], forward, humanoid);
 
     let rig = rig(humanoid, options.height);
     let k = leg_scale(&poses[0], humanoid, &source_of, &rest).unwrap_or(1.0);
@@ -174,12 +175,14 @@ fn plan(
                 }
             };
             let rest_dir = Unit::try_new(rest[c] - rest[h], 1e-12).unwrap_or(Vector3::y_axis());
-            let up_reference = rest_dir.z.abs() > 0.7;
             Some(Follow {
                 source: s,
                 tip,
                 rest_dir,
-                up_reference,
+                own_axis: source.skeleton.joints[s]
+                    .offset
+                    .try_normalize(1e-12)
+                    .unwrap_or(Vector3::x()),
                 calibration: UnitQuaternion::identity(),
             })
         })
@@ -228,38 +231,65 @@ fn body_forward(
     Vector3::z()
 }
 
-/// Sets each plan's calibration from the average bone frame over sampled frames.
-fn calibrate(plans: &mut [Option<Follow>], poses: &[GlobalPose], forward: &[Vector3<f64>]) {
-    let step = (poses.len() / CALIBRATION_FRAMES).max(1);
-    for follow in plans.iter_mut().flatten() {
-        let s = follow.source;
-        let mut bone = Vector3::zeros();
-        let mut second = Vector3::zeros();
-        for f in (0..poses.len()).step_by(step) {
-            let inv = poses[f].rotations[s].inverse();
-            if let Some(d) = source_direction(s, follow.tip, &poses[f]) {
-                bone += inv * d.into_inner();
-            }
-            let reference = if follow.up_reference {
-                Vector3::y()
-            } else {
-                forward[f]
-            };
-            second += inv * reference;
-        }
-        // Without a tip the bone runs along the joint's own offset direction,
-        // the convention of rigs whose end sites have no length (Bandai: +X).
-        let bone = Unit::try_new(bone, 1e-9).unwrap_or(Vector3::x_axis());
-        let reference = if follow.up_reference {
-            Vector3::y()
-        } else {
-            Vector3::z()
+/// The frame closest to standing straight: legs and arms hanging, the trunk
+/// upright (least total angle of those bones from straight down or up).
+fn neutral_frame(plans: &[Option<Follow>], poses: &[GlobalPose]) -> usize {
+    let score = |pose: &GlobalPose| -> f64 {
+        plans
+            .iter()
+            .flatten()
+            .filter_map(|follow| {
+                let d = source_direction(follow.source, follow.tip, pose)?;
+                // The humanoid's bone says which way is straight: its legs and
+                // trunk run along ±Y at rest; arms (along X) should hang down.
+                let straight = if follow.rest_dir.y.abs() > 0.7 {
+                    follow.rest_dir.y.signum()
+                } else {
+                    -1.0
+                };
+                let along_x = follow.rest_dir.x.abs() > 0.7;
+                let counts = follow.rest_dir.y.abs() > 0.7 || along_x;
+                counts.then(|| (d.y * straight).clamp(-1.0, 1.0).acos())
+            })
+            .sum()
+    };
+    (0..poses.len())
+        .min_by(|&a, &b| score(&poses[a]).total_cmp(&score(&poses[b])))
+        .unwrap_or(0)
+}
+
+/// Sets each plan's calibration so that in the `reference` pose the humanoid
+/// takes the source's bone directions by the smallest bend from its parent,
+/// the pelvis facing `forward`.
+fn calibrate(
+    plans: &mut [Option<Follow>],
+    reference: &GlobalPose,
+    forward: Vector3<f64>,
+    humanoid: &Skeleton,
+) {
+    let mut world = vec![UnitQuaternion::identity(); humanoid.joints.len()];
+    for (h, joint) in humanoid.joints.iter().enumerate() {
+        let parent = joint.parent.map(|p| world[p]);
+        let Some(follow) = plans[h].as_mut() else {
+            world[h] = parent.unwrap_or_else(UnitQuaternion::identity);
+            continue;
         };
-        let humanoid_frame = frame(follow.rest_dir, reference);
-        let source_frame = frame(bone, second);
-        let m = source_frame * humanoid_frame.transpose();
-        let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
-        follow.calibration = renormalise(q);
+        let source = reference.rotations[follow.source];
+        let direction = source_direction(follow.source, follow.tip, reference)
+            .map_or_else(|| source * follow.own_axis, |d| d.into_inner());
+        let g = match parent {
+            None => {
+                let humanoid_frame = frame(follow.rest_dir, Vector3::z());
+                let source_frame = frame(Unit::new_normalize(direction), forward);
+                let m = source_frame * humanoid_frame.transpose();
+                renormalise(UnitQuaternion::from_rotation_matrix(
+                    &Rotation3::from_matrix_unchecked(m),
+                ))
+            }
+            Some(p) => renormalise(swing(&(p * follow.rest_dir.into_inner()), &direction) * p),
+        };
+        world[h] = g;
+        follow.calibration = renormalise(source.inverse() * g);
     }
 }
 

@@ -1,0 +1,256 @@
+//! A motion library: a folder of BVH clips, each imported, normalised,
+//! retargeted onto the humanoid and turned into posture vectors.
+//!
+//! The ICA stage fits on [`Library::theta`], the frames of all clips stacked
+//! in file-name order; [`LibraryClip::frames`] says which rows are whose.
+
+use super::bvh_parse::{read_bvh_with, BvhLimits};
+use super::clip::Clip;
+use super::labels::{labels_from_name, parse_labels, Labels};
+use super::normalise::{normalise, LengthUnit, NormaliseOptions};
+use super::posture::PostureSpace;
+use super::quirks::apply_quirks;
+use super::retarget::{retarget, RetargetOptions};
+use super::retarget_map::{choose_stdlib_map, RetargetMap, STDLIB_MAPS};
+use crate::diag::{Diagnostic, Diagnostics};
+use crate::skeleton::Skeleton;
+use crate::source::SourceMap;
+use nalgebra::Vector3;
+use ndarray::{concatenate, Array2, ArrayView2, Axis};
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+/// Settings of [`load_library`].
+#[derive(Debug, Clone)]
+pub struct LibraryOptions {
+    /// Frame rate every clip is resampled to.
+    pub fps: f64,
+    /// Height of the humanoid the clips are retargeted to, in metres.
+    pub height: f64,
+    /// The clips' length unit; `None` infers it per clip.
+    pub unit: Option<LengthUnit>,
+    /// Maps tried before the stdlib's, best match first.
+    pub maps: Vec<RetargetMap>,
+    /// Most clips read from one folder.
+    pub max_clips: usize,
+    /// Limits on each BVH file.
+    pub limits: BvhLimits,
+}
+
+impl Default for LibraryOptions {
+    fn default() -> LibraryOptions {
+        LibraryOptions {
+            fps: 30.0,
+            height: RetargetOptions::default().height,
+            unit: None,
+            maps: Vec::new(),
+            max_clips: 4096,
+            limits: BvhLimits::default(),
+        }
+    }
+}
+
+/// One clip of a library.
+#[derive(Debug, Clone)]
+pub struct LibraryClip {
+    /// The file's stem, e.g. `dataset-1_walk_normal_001`.
+    pub name: String,
+    /// The file read.
+    pub path: PathBuf,
+    /// Its labels.
+    pub labels: Labels,
+    /// Name of the retarget map used.
+    pub map: String,
+    /// The motion on the humanoid, at the library's frame rate.
+    pub clip: Clip,
+    /// Its rows in [`Library::theta`].
+    pub frames: Range<usize>,
+}
+
+/// A loaded library.
+#[derive(Debug, Clone)]
+pub struct Library {
+    /// The clips, in file-name order.
+    pub clips: Vec<LibraryClip>,
+    /// The posture parametrisation fitted on all clips.
+    pub posture: PostureSpace,
+    /// θ of every frame of every clip (frames × parameters).
+    pub theta: Array2<f64>,
+}
+
+impl Library {
+    /// θ of one clip.
+    pub fn clip_theta(&self, clip: usize) -> ArrayView2<'_, f64> {
+        self.theta
+            .slice(ndarray::s![self.clips[clip].frames.clone(), ..])
+    }
+
+    /// Indices of the clips whose content label is `content`.
+    pub fn with_content<'a>(&'a self, content: &'a str) -> impl Iterator<Item = usize> + 'a {
+        (0..self.clips.len())
+            .filter(move |&i| self.clips[i].labels.content.as_deref() == Some(content))
+    }
+}
+
+/// The `.bvh` files of `dir`, sorted by name.
+fn bvh_files(dir: &Path, max: usize) -> Result<Vec<PathBuf>, Diagnostic> {
+    let read = std::fs::read_dir(dir).map_err(|e| {
+        Diagnostic::error(
+            "E0530",
+            format!("cannot read the motion library `{}`: {e}", dir.display()),
+        )
+    })?;
+    let mut files: Vec<PathBuf> = Vec::new();
+    for entry in read.flatten() {
+        let path = entry.path();
+        if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("bvh"))
+            && path.is_file()
+        {
+            if files.len() >= max {
+                return Err(Diagnostic::error(
+                    "E0534",
+                    format!("more than {max} clips in `{}`", dir.display()),
+                )
+                .with_help("split the library into several folders"));
+            }
+            files.push(path);
+        }
+    }
+    files.sort();
+    Ok(files)
+}
+
+/// Imports one file: parse, fold quirks, normalise, retarget.
+fn import(
+    path: &Path,
+    humanoid: &Skeleton,
+    options: &LibraryOptions,
+    sources: &mut SourceMap,
+) -> Result<(Clip, String), Diagnostics> {
+    let (_, mut clip) = read_bvh_with(path, sources, &options.limits)?;
+    apply_quirks(&mut clip);
+    let normalise_options = NormaliseOptions {
+        fps: Some(options.fps),
+        unit: options.unit,
+        up: None,
+    };
+    let (clip, _) = normalise(&clip, &normalise_options).map_err(|d| {
+        vec![Diagnostic {
+            message: format!("{}: {}", path.display(), d.message),
+            ..d
+        }]
+    })?;
+    let names: Vec<&str> = clip
+        .skeleton
+        .joints
+        .iter()
+        .map(|j| j.name.as_str())
+        .collect();
+    let fits = |m: &RetargetMap| names.iter().any(|n| m.target_of(n) == Some("pelvis"));
+    let map = options
+        .maps
+        .iter()
+        .find(|m| fits(m))
+        .cloned()
+        .or_else(|| choose_stdlib_map(names.iter().copied()))
+        .ok_or_else(|| {
+            let known: Vec<&str> = STDLIB_MAPS.iter().map(|(n, _)| *n).collect();
+            vec![Diagnostic::error(
+                "E0533",
+                format!("no retarget map fits the skeleton of `{}`", path.display()),
+            )
+            .with_help(format!(
+                "the stdlib maps are {}; write a map naming this skeleton's joints",
+                known.join(", ")
+            ))]
+        })?;
+    let out = retarget(
+        &clip,
+        &map,
+        humanoid,
+        &RetargetOptions {
+            height: options.height,
+        },
+    )?;
+    Ok((out, map.name))
+}
+
+/// Loads every `.bvh` clip of `dir` onto `humanoid`. The texts of the files
+/// read are added to `sources`, so that diagnostics can point into them; all
+/// files are tried and every error is reported.
+pub fn load_library(
+    dir: &Path,
+    humanoid: &Skeleton,
+    options: &LibraryOptions,
+    sources: &mut SourceMap,
+) -> Result<Library, Diagnostics> {
+    let files = bvh_files(dir, options.max_clips).map_err(|d| vec![d])?;
+    let sidecar = dir.join("labels.txt");
+    let mut labelled = Default::default();
+    let mut errors: Diagnostics = Vec::new();
+    if sidecar.is_file() {
+        match std::fs::read_to_string(&sidecar) {
+            Ok(text) => {
+                let file = sources.add(&sidecar, text);
+                match parse_labels(&sources.get(file).text, file) {
+                    Ok(map) => labelled = map,
+                    Err(d) => errors.extend(d),
+                }
+            }
+            Err(e) => errors.push(Diagnostic::error(
+                "E0530",
+                format!("cannot read `{}`: {e}", sidecar.display()),
+            )),
+        }
+    }
+    let mut clips = Vec::new();
+    for path in &files {
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        match import(path, humanoid, options, sources) {
+            Ok((clip, map)) => {
+                let labels = labelled
+                    .get(&name)
+                    .cloned()
+                    .unwrap_or_else(|| labels_from_name(&name));
+                clips.push(LibraryClip {
+                    name,
+                    path: path.clone(),
+                    labels,
+                    map,
+                    clip,
+                    frames: 0..0,
+                });
+            }
+            Err(d) => errors.extend(d),
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    if clips.is_empty() {
+        return Err(vec![Diagnostic::error(
+            "E0534",
+            format!("no .bvh clips in `{}`", dir.display()),
+        )]);
+    }
+    let refs: Vec<&Clip> = clips.iter().map(|c| &c.clip).collect();
+    let posture = PostureSpace::fit(&refs, Vector3::z());
+    let parts: Vec<Array2<f64>> = refs.iter().map(|c| posture.encode(c)).collect();
+    let mut start = 0;
+    for (c, part) in clips.iter_mut().zip(&parts) {
+        c.frames = start..start + part.nrows();
+        start += part.nrows();
+    }
+    let views: Vec<ArrayView2<f64>> = parts.iter().map(|p| p.view()).collect();
+    let theta = concatenate(Axis(0), &views).unwrap_or_else(|_| Array2::zeros((0, posture.dim())));
+    Ok(Library {
+        clips,
+        posture,
+        theta,
+    })
+}
