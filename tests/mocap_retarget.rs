@@ -56,7 +56,7 @@ fn check_clip(path: &str) -> Option<(Clip, Clip)> {
     let dir = data_dir()?;
     let source = load(&dir.join(path), 30.0);
     let humanoid = humanoid();
-    let out = retargeted(&source, &humanoid);
+    let out = retargeted(&source, humanoid);
     assert_eq!(out.frames(), source.frames());
     let pairs = pairs(&source);
     let src = |h: &str| {
@@ -176,7 +176,7 @@ fn retargeting_keeps_each_walks_gait() {
     let Some(dir) = data_dir() else { return };
     let humanoid = humanoid();
     for path in [BANDAI_WALK, CMU_WALK, CMU_SLOW_WALK] {
-        let (source, out) = gaits(&dir, path, &humanoid);
+        let (source, out) = gaits(&dir, path, humanoid);
         assert!(out.strides >= 2, "{path}: {out:?}");
         assert!(
             within(source.thigh_swing_deg, out.thigh_swing_deg, 0.05),
@@ -196,9 +196,9 @@ fn retargeting_keeps_each_walks_gait() {
 fn cmu_and_bandai_walks_look_alike_on_the_humanoid() {
     let Some(dir) = data_dir() else { return };
     let humanoid = humanoid();
-    let (_, bandai) = gaits(&dir, BANDAI_WALK, &humanoid);
-    let (_, cmu) = gaits(&dir, CMU_WALK, &humanoid);
-    let (_, slow) = gaits(&dir, CMU_SLOW_WALK, &humanoid);
+    let (_, bandai) = gaits(&dir, BANDAI_WALK, humanoid);
+    let (_, cmu) = gaits(&dir, CMU_WALK, humanoid);
+    let (_, slow) = gaits(&dir, CMU_SLOW_WALK, humanoid);
     assert!(
         within(bandai.step_per_leg, cmu.step_per_leg, 0.25),
         "stride {bandai:?} vs {cmu:?}"
