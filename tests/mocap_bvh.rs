@@ -183,3 +183,64 @@ mod fuzz {
         }
     }
 }
+
+#[test]
+fn truncated_real_files_fail_cleanly() {
+    let Some(dir) = data_dir() else { return };
+    let text = std::fs::read_to_string(dir.join("cmu/131_02.bvh")).unwrap();
+    let len = text.len();
+    // Cuts inside the hierarchy, the header and the motion, never at a line end.
+    for k in 1..40 {
+        let mut cut = len * k / 41;
+        while !text.is_char_boundary(cut) || text.as_bytes()[cut - 1].is_ascii_whitespace() {
+            cut += 1;
+        }
+        let result = parse_bvh(&text[..cut], FileId(0));
+        let diags = result.expect_err("a cut file is refused");
+        assert!(diags[0].code.starts_with("E05"), "{:?}", diags[0]);
+        assert!(diags[0].span().is_some());
+    }
+}
+
+#[test]
+fn limits_and_frame_times_are_enforced() {
+    use ekonte::mocap::bvh_parse::parse_bvh_with;
+    use ekonte::mocap::BvhLimits;
+    let small = BvhLimits {
+        max_bytes: 100,
+        ..BvhLimits::default()
+    };
+    assert_eq!(
+        parse_bvh_with(SMALL, FileId(0), &small).unwrap_err()[0].code,
+        "E0501"
+    );
+    let few = BvhLimits {
+        max_joints: 1,
+        ..BvhLimits::default()
+    };
+    assert_eq!(first_error_with(SMALL, &few), ("E0506", 6, 2));
+    let text = SMALL.replace("Frame Time: 0.05", "Frame Time: 0");
+    assert_eq!(first_error(&text), ("E0512", 18, 13));
+}
+
+fn first_error_with(text: &str, limits: &ekonte::mocap::BvhLimits) -> (&'static str, usize, usize) {
+    let mut map = SourceMap::new();
+    let file = map.add("bad.bvh", text.to_string());
+    let d = ekonte::mocap::bvh_parse::parse_bvh_with(text, file, limits)
+        .unwrap_err()
+        .remove(0);
+    let (line, col) = map.get(file).line_col(d.span().unwrap().start as usize);
+    (d.code, line, col)
+}
+
+#[test]
+fn diagnostics_render_with_the_bvh_source() {
+    let text = SMALL.replace("40 50 60", "40 50");
+    let mut map = SourceMap::new();
+    let file = map.add("walk.bvh", text.clone());
+    let diags = parse_bvh(&text, file).unwrap_err();
+    let out = ekonte::diag::render(&map, &diags, false, 100);
+    assert!(out.contains("E0509"), "{out}");
+    assert!(out.contains("walk.bvh:19:1"), "{out}");
+    assert!(out.contains("expected 9 values"), "{out}");
+}

@@ -129,7 +129,16 @@ fn import(
     options: &LibraryOptions,
     sources: &mut SourceMap,
 ) -> Result<(Clip, String), Diagnostics> {
-    let (_, mut clip) = read_bvh_with(path, sources, &options.limits)?;
+    let (file, mut clip) = read_bvh_with(path, sources, &options.limits)?;
+    if clip.frames() == 0 {
+        let text = &sources.get(file).text;
+        let span = crate::source::Span::new(file, 0, text.find('\n').unwrap_or(text.len()));
+        return Err(vec![Diagnostic::error(
+            "E0532",
+            format!("`{}` has no frames", path.display()),
+        )
+        .at(span, "in this file")]);
+    }
     apply_quirks(&mut clip);
     let normalise_options = NormaliseOptions {
         fps: Some(options.fps),

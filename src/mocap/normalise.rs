@@ -183,6 +183,49 @@ pub fn normalise(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mocap::clip::{Channel, ClipJoint, ClipSkeleton};
+
+    /// A two-joint figure 170 units tall along `up`.
+    fn stick(up: Vector3<f64>) -> Clip {
+        let joint = |name: &str, parent, offset| ClipJoint {
+            name: name.into(),
+            parent,
+            offset,
+            channels: vec![
+                Channel::Xposition,
+                Channel::Yposition,
+                Channel::Zposition,
+                Channel::Zrotation,
+            ],
+            end_sites: vec![],
+        };
+        let skeleton = ClipSkeleton {
+            joints: vec![
+                joint("hips", None, up * 90.0),
+                joint("head", Some(0), up * 80.0),
+            ],
+        };
+        let mut clip = Clip::rest(skeleton, 0.01, 3);
+        let mut foot = clip.skeleton.joints[0].clone();
+        foot.name = "foot".into();
+        foot.parent = Some(0);
+        foot.offset = -up * 90.0;
+        clip.skeleton.joints.push(foot);
+        clip.rotations = vec![UnitQuaternion::identity(); 9];
+        clip
+    }
+
+    #[test]
+    fn z_up_clips_are_turned_y_up_and_scaled() {
+        let clip = stick(Vector3::z());
+        assert_eq!(infer_up(&clip), UpAxis::Z);
+        let (out, info) = normalise(&clip, &NormaliseOptions::default()).unwrap();
+        assert_eq!(info.up, UpAxis::Z);
+        assert_eq!(info.unit, LengthUnit::Centimetre);
+        let e = extent(&out);
+        assert!((e.y - 1.7).abs() < 1e-9 && e.z.abs() < 1e-9, "{e:?}");
+        assert_eq!(infer_up(&stick(Vector3::y())), UpAxis::Y);
+    }
 
     #[test]
     fn units_are_inferred_from_height() {
