@@ -110,11 +110,6 @@ struct Parser<'a> {
     limits: &'a BvhLimits,
 }
 
-/// A joint being read: its index and whether its `{` body is open.
-struct Open {
-    joint: usize,
-}
-
 impl<'a> Parser<'a> {
     fn span(&self, start: usize, end: usize) -> Span {
         Span::new(self.file, start, end)
@@ -267,10 +262,10 @@ impl<'a> Parser<'a> {
         self.expect_word("HIERARCHY")?;
         let root_kw = self.expect_word("ROOT")?;
         let mut joints: Vec<ClipJoint> = Vec::new();
-        let mut stack: Vec<Open> = Vec::new();
+        // Indices of the joints whose `{` body is open, innermost last.
+        let mut stack: Vec<usize> = Vec::new();
         self.joint_header(None, root_kw, &mut joints, &mut stack)?;
-        while let Some(open) = stack.last() {
-            let parent = open.joint;
+        while let Some(&parent) = stack.last() {
             let (tok, span) = self.expect_token("`JOINT`, `End Site` or `}`")?;
             if tok == "}" {
                 stack.pop();
@@ -318,7 +313,7 @@ impl<'a> Parser<'a> {
         parent: Option<usize>,
         keyword: Span,
         joints: &mut Vec<ClipJoint>,
-        stack: &mut Vec<Open>,
+        stack: &mut Vec<usize>,
     ) -> Result<(), Diagnostic> {
         let (name, name_span) = self.name(keyword)?;
         if joints.iter().any(|j| j.name == name) {
@@ -337,9 +332,7 @@ impl<'a> Parser<'a> {
             channels,
             end_sites: Vec::new(),
         });
-        stack.push(Open {
-            joint: joints.len() - 1,
-        });
+        stack.push(joints.len() - 1);
         Ok(())
     }
 

@@ -114,23 +114,23 @@ pub fn retarget(
         .map(Vector3::from)
         .collect();
     let mut plans = plan(source, humanoid, &source_of, &rest);
-    let poses: Vec<GlobalPose> = (0..source.frames())
-        .map(|f| source.global_pose(f))
-        .collect();
-    let reference = neutral_frame(&plans, &poses);
-    let forward = body_forward(&poses[reference], humanoid, &source_of);
-    calibrate(&mut plans, &poses[reference], forward, humanoid);
+    // Poses are recomputed in each pass rather than stored: a long clip's
+    // poses would take far more memory than the clip.
+    let reference = source.global_pose(neutral_frame(&plans, source));
+    let forward = body_forward(&reference, humanoid, &source_of);
+    calibrate(&mut plans, &reference, forward, humanoid);
 
     let rig = rig(humanoid, options.height);
-    let k = leg_scale(&poses[0], humanoid, &source_of, &rest).unwrap_or(1.0);
+    let k = leg_scale(&source.global_pose(0), humanoid, &source_of, &rest).unwrap_or(1.0);
     let mut out = Clip::rest(rig.skeleton.clone(), source.frame_time, source.frames());
     let n = out.joint_count();
     let mut world = vec![UnitQuaternion::identity(); humanoid.joints.len()];
-    for (f, pose) in poses.iter().enumerate() {
+    for f in 0..source.frames() {
+        let pose = source.global_pose(f);
         for (h, hj) in humanoid.joints.iter().enumerate() {
             let parent = hj.parent.map_or(UnitQuaternion::identity(), |p| world[p]);
             world[h] = match &plans[h] {
-                Some(follow) => follow_rotation(follow, pose),
+                Some(follow) => follow_rotation(follow, &pose),
                 None => parent,
             };
             if let Some(c) = rig.clip_index[h] {
@@ -139,7 +139,7 @@ pub fn retarget(
         }
         out.root_translation[f] = pose.positions[source_pelvis] * k;
     }
-    settle_on_floor(&mut out, &poses, humanoid, &source_of, &rig.clip_index, k);
+    settle_on_floor(&mut out, source, humanoid, &source_of, &rig.clip_index, k);
     Ok(out)
 }
 
@@ -233,29 +233,31 @@ fn body_forward(
 
 /// The frame closest to standing straight: legs and arms hanging, the trunk
 /// upright (least total angle of those bones from straight down or up).
-fn neutral_frame(plans: &[Option<Follow>], poses: &[GlobalPose]) -> usize {
+fn neutral_frame(plans: &[Option<Follow>], source: &Clip) -> usize {
     let score = |pose: &GlobalPose| -> f64 {
         plans
             .iter()
             .flatten()
             .filter_map(|follow| {
-                let d = source_direction(follow.source, follow.tip, pose)?;
-                // The humanoid's bone says which way is straight: its legs and
-                // trunk run along ±Y at rest; arms (along X) should hang down.
-                let straight = if follow.rest_dir.y.abs() > 0.7 {
-                    follow.rest_dir.y.signum()
-                } else {
+                // Legs and trunk run along ±Y at the humanoid's rest and still
+                // do when standing straight; arms run along ±X and hang down.
+                let rest = follow.rest_dir;
+                let straight = if rest.y.abs() > 0.7 {
+                    rest.y.signum()
+                } else if rest.x.abs() > 0.7 {
                     -1.0
+                } else {
+                    return None;
                 };
-                let along_x = follow.rest_dir.x.abs() > 0.7;
-                let counts = follow.rest_dir.y.abs() > 0.7 || along_x;
-                counts.then(|| (d.y * straight).clamp(-1.0, 1.0).acos())
+                let d = source_direction(follow.source, follow.tip, pose)?;
+                Some((d.y * straight).clamp(-1.0, 1.0).acos())
             })
             .sum()
     };
-    (0..poses.len())
-        .min_by(|&a, &b| score(&poses[a]).total_cmp(&score(&poses[b])))
-        .unwrap_or(0)
+    (0..source.frames())
+        .map(|f| (f, score(&source.global_pose(f))))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(0, |(f, _)| f)
 }
 
 /// Sets each plan's calibration so that in the `reference` pose the humanoid
@@ -372,7 +374,7 @@ fn leg_scale(
 /// clip is as high as the source's, scaled.
 fn settle_on_floor(
     out: &mut Clip,
-    poses: &[GlobalPose],
+    source: &Clip,
     humanoid: &Skeleton,
     source_of: &[Option<usize>],
     clip_index: &[Option<usize>],
@@ -390,7 +392,8 @@ fn settle_on_floor(
     }
     let mut src_min = f64::INFINITY;
     let mut hum_min = f64::INFINITY;
-    for (f, pose) in poses.iter().enumerate() {
+    for f in 0..source.frames() {
+        let pose = source.global_pose(f);
         let hp = out.global_pose(f);
         for &(s, c) in &ankles {
             src_min = src_min.min(pose.positions[s].y * k);
