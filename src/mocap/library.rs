@@ -1,6 +1,10 @@
 //! A motion library: a folder of BVH clips, each imported, normalised,
 //! retargeted onto the humanoid and turned into posture vectors.
 //!
+//! Clips of one skeleton (one actor) are all calibrated on the most neutral
+//! pose found in any of them, so that the same pose gives the same θ in
+//! every clip.
+//!
 //! The ICA stage fits on [`Library::theta`], the frames of all clips stacked
 //! in file-name order; [`LibraryClip::frames`] says which rows are whose.
 
@@ -10,7 +14,7 @@ use super::labels::{labels_from_name, parse_labels, Labels};
 use super::normalise::{normalise, LengthUnit, NormaliseOptions};
 use super::posture::PostureSpace;
 use super::quirks::apply_quirks;
-use super::retarget::{retarget, RetargetOptions};
+use super::retarget::{neutral_pose, retarget_with, Reference, RetargetOptions};
 use super::retarget_map::{choose_stdlib_map, RetargetMap, STDLIB_MAPS};
 use crate::diag::{Diagnostic, Diagnostics};
 use crate::skeleton::Skeleton;
@@ -122,13 +126,12 @@ fn bvh_files(dir: &Path, max: usize) -> Result<Vec<PathBuf>, Diagnostic> {
     Ok(files)
 }
 
-/// Imports one file: parse, fold quirks, normalise, retarget.
+/// Imports one file: parse, fold quirks, normalise, choose its map.
 fn import(
     path: &Path,
-    humanoid: &Skeleton,
     options: &LibraryOptions,
     sources: &mut SourceMap,
-) -> Result<(Clip, String), Diagnostics> {
+) -> Result<(Clip, RetargetMap), Diagnostics> {
     let (file, mut clip) = read_bvh_with(path, sources, &options.limits)?;
     if clip.frames() == 0 {
         let text = &sources.get(file).text;
@@ -175,15 +178,55 @@ fn import(
                 known.join(", ")
             ))]
         })?;
-    let out = retarget(
-        &clip,
-        &map,
-        humanoid,
-        &RetargetOptions {
-            height: options.height,
-        },
-    )?;
-    Ok((out, map.name))
+    Ok((clip, map))
+}
+
+/// A key equal for clips of the same skeleton: joint names and offsets.
+fn skeleton_key(clip: &Clip) -> Vec<(String, [i64; 3])> {
+    clip.skeleton
+        .joints
+        .iter()
+        .map(|j| {
+            (
+                j.name.clone(),
+                [j.offset.x, j.offset.y, j.offset.z].map(|v| (v * 1e6).round() as i64),
+            )
+        })
+        .collect()
+}
+
+/// Retargets imported clips, calibrating all clips of one skeleton on the
+/// most neutral pose found in any of them.
+fn retarget_all(
+    imported: &[(Clip, RetargetMap)],
+    humanoid: &Skeleton,
+    options: &LibraryOptions,
+) -> Result<Vec<Clip>, Diagnostics> {
+    // For each clip, the first clip with its skeleton, which holds the group's reference.
+    let mut first: std::collections::BTreeMap<Vec<(String, [i64; 3])>, usize> = Default::default();
+    let owner: Vec<usize> = imported
+        .iter()
+        .enumerate()
+        .map(|(i, (c, _))| *first.entry(skeleton_key(c)).or_insert(i))
+        .collect();
+    let mut best: Vec<Option<Reference>> = vec![None; imported.len()];
+    for (i, (clip, map)) in imported.iter().enumerate() {
+        let r = neutral_pose(clip, map, humanoid)?;
+        if best[owner[i]].as_ref().is_none_or(|b| r.score < b.score) {
+            best[owner[i]] = Some(r);
+        }
+    }
+    let retarget_options = RetargetOptions {
+        height: options.height,
+    };
+    imported
+        .iter()
+        .enumerate()
+        .map(|(i, (clip, map))| {
+            let reference = best[owner[i]].as_ref().map(|r| &r.pose);
+            retarget_with(clip, map, humanoid, &retarget_options, reference)
+        })
+        .collect()
 }
 
 /// Loads every `.bvh` clip of `dir` onto `humanoid`. The texts of the files
@@ -214,32 +257,39 @@ pub fn load_library(
             )),
         }
     }
-    let mut clips = Vec::new();
+    let mut imported = Vec::new();
+    let mut paths = Vec::new();
     for path in &files {
-        let name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        match import(path, humanoid, options, sources) {
-            Ok((clip, map)) => {
-                let labels = labelled
-                    .get(&name)
-                    .cloned()
-                    .unwrap_or_else(|| labels_from_name(&name));
-                clips.push(LibraryClip {
-                    name,
-                    path: path.clone(),
-                    labels,
-                    map,
-                    clip,
-                    frames: 0..0,
-                });
+        match import(path, options, sources) {
+            Ok(clip) => {
+                imported.push(clip);
+                paths.push(path);
             }
             Err(d) => errors.extend(d),
         }
     }
     if !errors.is_empty() {
         return Err(errors);
+    }
+    let retargeted = retarget_all(&imported, humanoid, options)?;
+    let mut clips = Vec::new();
+    for ((path, clip), (_, map)) in paths.into_iter().zip(retargeted).zip(&imported) {
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let labels = labelled
+            .get(&name)
+            .cloned()
+            .unwrap_or_else(|| labels_from_name(&name));
+        clips.push(LibraryClip {
+            name,
+            path: path.clone(),
+            labels,
+            map: map.name.clone(),
+            clip,
+            frames: 0..0,
+        });
     }
     if clips.is_empty() {
         return Err(vec![Diagnostic::error(

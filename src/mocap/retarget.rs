@@ -64,14 +64,24 @@ struct Follow {
     calibration: UnitQuaternion<f64>,
 }
 
-/// `source` (metres, Y up) moved onto `humanoid` at `options.height` through
-/// `map`. The result is a clip on the humanoid's [`rig`](super::rig::rig).
-pub fn retarget(
+/// The pose of a clip closest to standing straight, which calibrates the
+/// retargeting of every clip of the same skeleton.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    /// The source skeleton's world pose.
+    pub pose: GlobalPose,
+    /// Total angle (radians) of its limbs and trunk from straight; lower is
+    /// more neutral.
+    pub score: f64,
+}
+
+/// For each humanoid joint, the source joint mapped to it; and the source
+/// joint mapped to the humanoid's root.
+fn resolve(
     source: &Clip,
     map: &RetargetMap,
     humanoid: &Skeleton,
-    options: &RetargetOptions,
-) -> Result<Clip, Diagnostics> {
+) -> Result<(Vec<Option<usize>>, usize), Diagnostics> {
     let errors = map.check(humanoid);
     if !errors.is_empty() {
         return Err(errors);
@@ -108,17 +118,70 @@ pub fn retarget(
             "the clip has no frames to retarget",
         )]);
     }
-    let rest: Vec<Vector3<f64>> = humanoid
-        .rest_positions(options.height)
+    Ok((source_of, source_pelvis))
+}
+
+/// Rest positions of the humanoid's joints at `height`.
+fn rest_positions(humanoid: &Skeleton, height: f64) -> Vec<Vector3<f64>> {
+    humanoid
+        .rest_positions(height)
         .into_iter()
         .map(Vector3::from)
-        .collect();
+        .collect()
+}
+
+/// The most neutral pose of `source` (see [`Reference`]).
+pub fn neutral_pose(
+    source: &Clip,
+    map: &RetargetMap,
+    humanoid: &Skeleton,
+) -> Result<Reference, Diagnostics> {
+    let (source_of, _) = resolve(source, map, humanoid)?;
+    let plans = plan(source, humanoid, &source_of, &rest_positions(humanoid, 1.0));
+    let (frame, score) = neutral_frame(&plans, source);
+    Ok(Reference {
+        pose: source.global_pose(frame),
+        score,
+    })
+}
+
+/// `source` (metres, Y up) moved onto `humanoid` at `options.height` through
+/// `map`, calibrated on the clip's own most neutral pose. The result is a
+/// clip on the humanoid's [`rig`](super::rig::rig).
+pub fn retarget(
+    source: &Clip,
+    map: &RetargetMap,
+    humanoid: &Skeleton,
+    options: &RetargetOptions,
+) -> Result<Clip, Diagnostics> {
+    retarget_with(source, map, humanoid, options, None)
+}
+
+/// [`retarget`] calibrated on `reference`, a pose of the same skeleton
+/// (usually the most neutral of several clips), so that every clip of one
+/// actor is retargeted alike.
+pub fn retarget_with(
+    source: &Clip,
+    map: &RetargetMap,
+    humanoid: &Skeleton,
+    options: &RetargetOptions,
+    reference: Option<&GlobalPose>,
+) -> Result<Clip, Diagnostics> {
+    let (source_of, source_pelvis) = resolve(source, map, humanoid)?;
+    let rest = rest_positions(humanoid, options.height);
     let mut plans = plan(source, humanoid, &source_of, &rest);
     // Poses are recomputed in each pass rather than stored: a long clip's
     // poses would take far more memory than the clip.
-    let reference = source.global_pose(neutral_frame(&plans, source));
-    let forward = body_forward(&reference, humanoid, &source_of);
-    calibrate(&mut plans, &reference, forward, humanoid);
+    let own;
+    let reference = match reference {
+        Some(r) if r.positions.len() == source.joint_count() => r,
+        _ => {
+            own = source.global_pose(neutral_frame(&plans, source).0);
+            &own
+        }
+    };
+    let forward = body_forward(reference, humanoid, &source_of);
+    calibrate(&mut plans, reference, forward, humanoid);
 
     let rig = rig(humanoid, options.height);
     let k = leg_scale(&source.global_pose(0), humanoid, &source_of, &rest).unwrap_or(1.0);
@@ -231,9 +294,10 @@ fn body_forward(
     Vector3::z()
 }
 
-/// The frame closest to standing straight: legs and arms hanging, the trunk
-/// upright (least total angle of those bones from straight down or up).
-fn neutral_frame(plans: &[Option<Follow>], source: &Clip) -> usize {
+/// The frame closest to standing straight (legs and arms hanging, the trunk
+/// upright: least total angle of those bones from straight down or up) and
+/// its score.
+fn neutral_frame(plans: &[Option<Follow>], source: &Clip) -> (usize, f64) {
     let score = |pose: &GlobalPose| -> f64 {
         plans
             .iter()
@@ -257,7 +321,7 @@ fn neutral_frame(plans: &[Option<Follow>], source: &Clip) -> usize {
     (0..source.frames())
         .map(|f| (f, score(&source.global_pose(f))))
         .min_by(|a, b| a.1.total_cmp(&b.1))
-        .map_or(0, |(f, _)| f)
+        .unwrap_or((0, 0.0))
 }
 
 /// Sets each plan's calibration so that in the `reference` pose the humanoid
