@@ -168,10 +168,57 @@ impl<'t> Builder<'t> {
 
     fn quantity(&mut self, pair: Pair<Rule>) -> Quantity {
         let span = self.span(&pair);
-        let mut inner = pair.into_inner();
+        let mut inner = pair.into_inner().peekable();
         let number = inner.next().expect("a quantity starts with a number");
         let raw = number.as_str().to_string();
-        let unit = inner.next().and_then(|u| Unit::parse(u.as_str()));
+        let number_has_unit = inner.peek().is_some();
+        let unit = inner.next().and_then(|u| {
+            let parsed = Unit::parse(u.as_str());
+            if parsed.is_none() {
+                let known = [
+                    "s", "ms", "frames", "m", "cm", "mm", "deg", "rad", "px", "%",
+                ];
+                let written = u.as_str().trim();
+                let mut d = Diagnostic::error("E0013", format!("unknown unit `{written}`"))
+                    .at(self.span(&u), "not a unit");
+                // Spellings people reach for, then near misses.
+                const ALIASES: [(&str, &str); 19] = [
+                    ("sec", "s"),
+                    ("secs", "s"),
+                    ("second", "s"),
+                    ("seconds", "s"),
+                    ("msec", "ms"),
+                    ("frame", "frames"),
+                    ("f", "frames"),
+                    ("meter", "m"),
+                    ("meters", "m"),
+                    ("metre", "m"),
+                    ("metres", "m"),
+                    ("degree", "deg"),
+                    ("degrees", "deg"),
+                    ("dgr", "deg"),
+                    ("radian", "rad"),
+                    ("radians", "rad"),
+                    ("pixel", "px"),
+                    ("pixels", "px"),
+                    ("percent", "%"),
+                ];
+                let alias = ALIASES
+                    .iter()
+                    .find(|(a, _)| a.eq_ignore_ascii_case(written))
+                    .map(|(_, u)| *u);
+                d = match alias.or_else(|| crate::diag::did_you_mean(written, known)) {
+                    Some(k) => d.with_help(format!("did you mean `{k}`?")),
+                    None => {
+                        d.with_help("the units are s, ms, frames, m, cm, mm, deg, rad, px and %")
+                    }
+                };
+                self.diags.push(d);
+            }
+            parsed
+        });
+        // An unknown unit was reported: NaN tells the checker to stay quiet.
+        let unknown_unit = unit.is_none() && number_has_unit;
         let value: f64 = raw.parse().unwrap_or(f64::INFINITY);
         if !value.is_finite() {
             self.diags.push(
@@ -181,7 +228,7 @@ impl<'t> Builder<'t> {
             );
         }
         Quantity {
-            value: if value.is_finite() { value } else { 0.0 },
+            value: if unknown_unit { f64::NAN } else { value },
             unit,
             raw,
             span,
@@ -196,6 +243,7 @@ impl<'t> Builder<'t> {
 
     fn item(&mut self, pair: Pair<'t, Rule>) -> Option<Item> {
         let rule = pair.as_rule();
+        let start = pair.as_span().start();
         let mut inner = pair.into_inner().filter(|p| !is_keyword(p.as_rule()));
         let mut next = || inner.next().expect("grammar guarantees this child");
         Some(match rule {
@@ -208,7 +256,7 @@ impl<'t> Builder<'t> {
             }
             Rule::panel => {
                 let mut panel = Panel {
-                    keyword: Span::new(self.file, 0, 0),
+                    keyword: Span::new(self.file, start, start + "panel".len()),
                     name: None,
                     start: None,
                     duration: None,
@@ -495,39 +543,6 @@ impl<'t> Builder<'t> {
                 let line = self.string(inner.next()?);
                 PanelStmt::Say { speaker, line }
             }
-            Rule::placement => {
-                let who = self.ident(inner.next()?);
-                let mut at = None;
-                let mut facing = None;
-                for clause in inner {
-                    match clause.as_rule() {
-                        Rule::at_clause => at = Some(self.tuple(last_child(clause))),
-                        Rule::facing_clause => facing = Some(self.facing(last_child(clause))),
-                        _ => {}
-                    }
-                }
-                PanelStmt::Place { who, at, facing }
-            }
-            Rule::draws => {
-                let who = self.ident(inner.next()?);
-                let strokes = self.block(inner.next()?, Rule::draws_body, |b, p| {
-                    let mut i = p.into_inner();
-                    let limb = b.ident(i.next()?);
-                    let points = i.map(|t| b.tuple(t)).collect();
-                    Some(Stroke { limb, points })
-                });
-                PanelStmt::Draws { who, strokes }
-            }
-            Rule::sketch => {
-                let who = self.ident(inner.next()?);
-                let path = self.string(inner.next()?);
-                PanelStmt::Sketch { who, path }
-            }
-            Rule::pose_stmt => {
-                let who = self.ident(inner.next()?);
-                let pose = self.ident(inner.next()?);
-                PanelStmt::Pose { who, pose }
-            }
             Rule::style_stmt => {
                 let who = self.ident(inner.next()?);
                 let style = inner.next()?;
@@ -537,19 +552,57 @@ impl<'t> Builder<'t> {
                 };
                 PanelStmt::Style { who, style }
             }
-            Rule::action => {
+            Rule::char_stmt => {
                 let who = self.ident(inner.next()?);
-                let verb = self.ident(inner.next()?);
-                let arg = inner.next().and_then(|a| {
-                    let a = a.into_inner().find(|p| !is_keyword(p.as_rule()))?;
-                    Some(match a.as_rule() {
-                        Rule::tuple => ActionArg::Point(self.tuple(a)),
-                        Rule::toward => ActionArg::Toward(self.ident(last_child(a))),
-                        Rule::quantity => ActionArg::Amount(self.quantity(a)),
-                        _ => ActionArg::Word(self.ident(a)),
-                    })
-                });
-                PanelStmt::Action { who, verb, arg }
+                let rest = inner.next()?;
+                let rule = rest.as_rule();
+                let mut inner = rest.into_inner().filter(|p| !is_keyword(p.as_rule()));
+                match rule {
+                    Rule::placement => {
+                        let mut at = None;
+                        let mut facing = None;
+                        for clause in inner {
+                            match clause.as_rule() {
+                                Rule::at_clause => at = Some(self.tuple(last_child(clause))),
+                                Rule::facing_clause => {
+                                    facing = Some(self.facing(last_child(clause)))
+                                }
+                                _ => {}
+                            }
+                        }
+                        PanelStmt::Place { who, at, facing }
+                    }
+                    Rule::draws => {
+                        let strokes = self.block(inner.next()?, Rule::draws_body, |b, p| {
+                            let mut i = p.into_inner();
+                            let limb = b.ident(i.next()?);
+                            let points = i.map(|t| b.tuple(t)).collect();
+                            Some(Stroke { limb, points })
+                        });
+                        PanelStmt::Draws { who, strokes }
+                    }
+                    Rule::sketch => PanelStmt::Sketch {
+                        who,
+                        path: self.string(inner.next()?),
+                    },
+                    Rule::pose_stmt => PanelStmt::Pose {
+                        who,
+                        pose: self.ident(inner.next()?),
+                    },
+                    _ => {
+                        let verb = self.ident(inner.next()?);
+                        let arg = inner.next().and_then(|a| {
+                            let a = a.into_inner().find(|p| !is_keyword(p.as_rule()))?;
+                            Some(match a.as_rule() {
+                                Rule::tuple => ActionArg::Point(self.tuple(a)),
+                                Rule::toward => ActionArg::Toward(self.ident(last_child(a))),
+                                Rule::quantity => ActionArg::Amount(self.quantity(a)),
+                                _ => ActionArg::Word(self.ident(a)),
+                            })
+                        });
+                        PanelStmt::Action { who, verb, arg }
+                    }
+                }
             }
             _ => return None,
         })
