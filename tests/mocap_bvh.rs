@@ -2,17 +2,10 @@
 
 use ekonte::mocap::{parse_bvh, read_bvh, write_bvh, Clip};
 use ekonte::source::{FileId, SourceMap};
-use std::path::{Path, PathBuf};
+mod common;
 
-fn data_dir() -> Option<PathBuf> {
-    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/mocap"));
-    if dir.is_dir() {
-        Some(dir.to_path_buf())
-    } else {
-        eprintln!("skipping: mocap data not found at {}", dir.display());
-        None
-    }
-}
+use common::data_dir;
+use std::path::{Path, PathBuf};
 
 fn bvh_files(dir: &Path) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = ["bandai-1", "cmu"]
