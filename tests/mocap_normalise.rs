@@ -187,3 +187,51 @@ fn a_mixamo_rig_is_recognised_and_retargeted() {
         }
     }
 }
+
+/// Forward kinematics reads every file's Euler order right: in its most
+/// neutral frame the subject stands with the head above the pelvis above the
+/// ankles, and the feet point the way the hips face.
+#[test]
+fn subjects_stand_upright_with_feet_forward() {
+    let Some(dir) = data_dir() else { return };
+    for path in [
+        "cmu/131_01.bvh",
+        "cmu/131_02.bvh",
+        "cmu/scaled_131_03.bvh",
+        "bandai-1/dataset-1_walk_normal_001.bvh",
+        "bandai-1/dataset-1_bow_old_001.bvh",
+    ] {
+        let clip = common::load(&dir.join(path), 30.0);
+        let names: Vec<&str> = clip
+            .skeleton
+            .joints
+            .iter()
+            .map(|j| j.name.as_str())
+            .collect();
+        let map = choose_stdlib_map(names.iter().copied()).unwrap();
+        let joint = |h: &str| {
+            let source = &map.entries.iter().find(|e| e.target == h).unwrap().source;
+            clip.skeleton.joint(source).unwrap()
+        };
+        let pose = ekonte::mocap::retarget::neutral_pose(&clip, &map, humanoid())
+            .unwrap()
+            .pose;
+        let at = |h: &str| pose.positions[joint(h)];
+        assert!(at("head").y > at("pelvis").y + 0.3, "{path}");
+        assert!(
+            at("pelvis").y > at("foot.l").y + 0.5 && at("pelvis").y > at("foot.r").y + 0.5,
+            "{path}"
+        );
+        let forward = (at("thigh.l") - at("thigh.r"))
+            .cross(&Vector3::y())
+            .normalize();
+        for s in ["l", "r"] {
+            let toe = at(&format!("toe.{s}")) - at(&format!("foot.{s}"));
+            let toe = Vector3::new(toe.x, 0.0, toe.z).normalize();
+            assert!(
+                toe.dot(&forward) > 0.7,
+                "{path}: foot.{s} points {toe:?}, hips face {forward:?}"
+            );
+        }
+    }
+}
