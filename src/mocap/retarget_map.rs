@@ -232,4 +232,12 @@ mod tests {
         let chosen = choose_stdlib_map(names.iter().copied()).unwrap();
         assert_eq!(chosen.name, "bandai");
     }
+
+    proptest::proptest! {
+        #[test]
+        fn any_text_parses_or_is_refused_without_panic(text in "([A-Za-z_.:]{0,8}|=|#|\\s|\n){0,40}") {
+            let _ = parse_map("fuzz", &text, FileId(0));
+            let _ = crate::mocap::labels::parse_labels(&text, FileId(0));
+        }
+    }
 }
