@@ -16,7 +16,6 @@
 //! near 180° from their rest), so θ is continuous and near-linear.
 
 use super::clip::{Clip, ClipSkeleton};
-use super::resample::slerp;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use ndarray::{Array2, ArrayView1, ArrayView2};
 
@@ -244,15 +243,17 @@ impl PostureSpace {
     }
 
     /// Local rotations (the root's without heading) and root height of one θ.
+    ///
+    /// Missing trailing values (a row shorter than [`dim`](Self::dim)) read as 0.
     pub fn decode_pose(&self, theta: ArrayView1<f64>) -> (Vec<UnitQuaternion<f64>>, f64) {
+        let at = |i: usize| theta.get(i).copied().unwrap_or(0.0);
         let rotations = (0..self.joints.len())
             .map(|j| {
                 let i = ROOT_PARAMS + 3 * j;
-                let e = Vector3::new(theta[i], theta[i + 1], theta[i + 2]);
-                self.means[j] * exp(&e)
+                self.means[j] * exp(&Vector3::new(at(i), at(i + 1), at(i + 2)))
             })
             .collect();
-        (rotations, theta[0])
+        (rotations, at(0))
     }
 
     /// The motion whose θ is `theta`, on `skeleton`, integrating the root's
@@ -278,25 +279,13 @@ impl PostureSpace {
                 clip.rotations[f * joints + j] = if j == 0 { yaw(psi) * q } else { *q };
             }
             clip.root_translation[f] = Vector3::new(x, height, z);
-            let v = yaw(psi) * Vector3::new(row[1], 0.0, row[2]) * frame_time;
+            let at = |i: usize| row.get(i).copied().unwrap_or(0.0);
+            let v = yaw(psi) * Vector3::new(at(1), 0.0, at(2)) * frame_time;
             x += v.x;
             z += v.z;
-            psi += row[3] * frame_time;
+            psi += at(3) * frame_time;
         }
         clip
-    }
-
-    /// θ interpolated between two frames, for callers that resample in θ:
-    /// rotations by slerp on the manifold, the rest linearly.
-    pub fn interpolate(&self, a: ArrayView1<f64>, b: ArrayView1<f64>, u: f64) -> Vec<f64> {
-        let (qa, _) = self.decode_pose(a);
-        let (qb, _) = self.decode_pose(b);
-        let mut out: Vec<f64> = (0..ROOT_PARAMS).map(|i| a[i] + (b[i] - a[i]) * u).collect();
-        for j in 0..self.joints.len() {
-            let q = slerp(&qa[j], &qb[j], u);
-            out.extend(log(&(self.means[j].inverse() * q)).iter());
-        }
-        out
     }
 }
 
