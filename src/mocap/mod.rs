@@ -29,6 +29,6 @@ pub use normalise::{normalise, LengthUnit, NormaliseOptions, Normalised, UpAxis}
 pub use posture::{PostureSpace, RootStart};
 pub use quirks::apply_quirks;
 pub use resample::resample;
-pub use retarget::{retarget, RetargetOptions};
+pub use retarget::{neutral_pose, retarget, retarget_with, Reference, RetargetOptions};
 pub use retarget_map::{choose_stdlib_map, parse_map, stdlib_map, RetargetMap};
 pub use rig::{rig, Rig};
