@@ -19,7 +19,9 @@ pub fn format_bytes(
     path: &Path,
     bytes: &[u8],
 ) -> Result<String, Diagnostics> {
-    let text = match prelex::decode(FileId(0), bytes) {
+    // The id the file gets when added below, so the diagnostic points at it.
+    let id = FileId(sources.files().count() as u32);
+    let text = match prelex::decode(id, bytes) {
         Ok(t) => t,
         Err((t, d)) => {
             sources.add(path, t);

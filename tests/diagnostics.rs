@@ -65,7 +65,14 @@ fn span_problems(sources: &SourceMap, diags: &[Diagnostic]) -> Vec<String> {
                 ));
                 continue;
             }
-            let text = &sources.get(l.span.file).text;
+            let file = sources.get(l.span.file);
+            if file.path.starts_with("<stdlib>") {
+                problems.push(format!(
+                    "{}: label in the stdlib, which checks clean",
+                    d.code
+                ));
+            }
+            let text = &file.text;
             let (s, e) = (l.span.start as usize, l.span.end as usize);
             if s > e || e > text.len() || !text.is_char_boundary(s) || !text.is_char_boundary(e) {
                 problems.push(format!("{}: span {s}..{e} outside its file", d.code));

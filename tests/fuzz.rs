@@ -167,6 +167,8 @@ const TOKENS: &[&str] = &[
     ";",
     "..",
     "->",
+    "{}",
+    "()",
     "\"",
     "\"text\"",
     "\"a.svg#mika\"",
@@ -298,7 +300,12 @@ fn check_invariants(checked: &Checked) -> Result<(), String> {
             if l.span.file.0 >= files {
                 return Err(format!("label in an unknown file: {d:?}"));
             }
-            let text = &checked.sources.get(l.span.file).text;
+            let file = checked.sources.get(l.span.file);
+            // The stdlib checks clean: a label in it points at the wrong file.
+            if file.path.starts_with("<stdlib>") {
+                return Err(format!("label in the stdlib: {d:?}"));
+            }
+            let text = &file.text;
             let (s, e) = (l.span.start as usize, l.span.end as usize);
             if s > e || e > text.len() || !text.is_char_boundary(s) || !text.is_char_boundary(e) {
                 return Err(format!(
@@ -392,4 +399,7 @@ fn regressions() {
     // `style r to (1m, 0m)`, which then read as a style statement.
     check_fmt("panel 1s {\n  style r(1m, 0m)\n}\n").unwrap();
     check_fmt("panel 1s {\n  say r(1m, 0m)\n}\n").unwrap();
+    // An empty drawing was labelled at the start of the first stdlib file.
+    let text = "cast {\n  mika: humanoid(height: 1.65m)\n}\npanel 1s {\n  mika draws {}\n}\n";
+    check_invariants(&check::check_text(Path::new(PATH), text)).unwrap();
 }

@@ -196,7 +196,7 @@ impl Checker<'_> {
                             continue;
                         };
                         involved.push(c);
-                        if let Some(strokes) = self.strokes(c, strokes, &mut points_total) {
+                        if let Some(strokes) = self.strokes(c, strokes, e.span, &mut points_total) {
                             self.figure(&mut panel, c, FigureSource::Strokes { strokes }, e.span);
                         }
                     }
@@ -414,10 +414,12 @@ impl Checker<'_> {
         });
     }
 
+    /// The strokes of a `draws` block; `at` is the whole statement.
     fn strokes(
         &mut self,
         c: usize,
         block: &ast::Block<ast::Stroke>,
+        at: Span,
         total: &mut usize,
     ) -> Option<Vec<Stroke>> {
         let mut out: Vec<Stroke> = Vec::new();
@@ -496,13 +498,9 @@ impl Checker<'_> {
         }
         if out.is_empty() && ok {
             self.error(
-                Diagnostic::error("E0406", "a drawing needs at least one stroke").at(
-                    block
-                        .entries
-                        .first()
-                        .map_or(Span::new(FileId(0), 0, 0), |e| e.span),
-                    "empty drawing",
-                ),
+                Diagnostic::error("E0406", "a drawing needs at least one stroke")
+                    .at(at, "empty drawing")
+                    .with_help("draw limbs like `arm.l (210,185) (170,270)` inside the braces, or leave the statement out"),
             );
             return None;
         }
