@@ -228,7 +228,10 @@ fn invalid_utf8() {
 #[test]
 fn nul_bytes() {
     let s = Scratch::new("nul");
-    let input = s.write("nul.ekonte", GOOD.replace("fps 30", "fps 3\u{0}0\u{0}\u{0}"));
+    let input = s.write(
+        "nul.ekonte",
+        GOOD.replace("fps 30", "fps 3\u{0}0\u{0}\u{0}"),
+    );
     refused(&s, &input, "E0003");
 }
 

@@ -259,6 +259,122 @@ impl Mutation {
     }
 }
 
+/// A quantity with a random (often wrong or extreme) value and unit.
+fn quantity() -> impl Strategy<Value = String> {
+    let number = prop_oneof![
+        prop::sample::select(
+            &["0", "1", "-1", "2", "30", "0.5", "1e308", "-1e308", "1e-308", "1e999", "3600"][..]
+        )
+        .prop_map(str::to_string),
+        (-500.0..500.0f64).prop_map(|x| format!("{x:.2}")),
+    ];
+    let unit = prop::sample::select(
+        &[
+            "", "", "s", "ms", " frames", "m", "cm", "mm", "deg", "rad", "px", "%",
+        ][..],
+    );
+    (number, unit).prop_map(|(n, u)| format!("{n}{u}"))
+}
+
+/// A point of 1 to 4 quantities.
+fn point() -> impl Strategy<Value = String> {
+    prop::collection::vec(quantity(), 1..5).prop_map(|q| format!("({})", q.join(", ")))
+}
+
+/// A name: one of the cast, a stdlib name, or a keyword.
+fn name() -> impl Strategy<Value = &'static str> {
+    prop::sample::select(
+        &[
+            "mika", "lea", "mika", "arm.l", "leg.r", "spine", "head", "full", "close-up", "front",
+            "high", "stand", "bow", "tired", "proud", "left", "around", "camera", "style", "x",
+        ][..],
+    )
+}
+
+/// One panel statement built from the grammar's shapes with random parts.
+fn statement() -> impl Strategy<Value = String> {
+    let verb = prop::sample::select(
+        &[
+            "walks", "runs", "turns", "waves", "bows", "jumps", "sits", "flies",
+        ][..],
+    );
+    prop_oneof![
+        (name(), name()).prop_map(|(a, b)| format!("camera {a} {b}")),
+        (name(), name(), name()).prop_map(|(a, b, c)| format!("camera {a} {b} on {c}")),
+        (point(), point(), quantity()).prop_map(|(e, t, l)| format!(
+            "camera {{\n    eye {e}\n    target {t}\n    lens {l}\n  }}"
+        )),
+        (name(), point()).prop_map(|(n, p)| format!("{n} at {p}")),
+        (name(), point(), quantity()).prop_map(|(n, p, f)| format!("{n} at {p} facing {f}")),
+        (name(), name()).prop_map(|(n, m)| format!("{n} at (0m, 0m) facing toward {m}")),
+        (
+            name(),
+            prop::collection::vec((name(), prop::collection::vec(point(), 0..4)), 0..4)
+        )
+            .prop_map(|(n, strokes)| {
+                let lines: Vec<String> = strokes
+                    .into_iter()
+                    .map(|(limb, pts)| format!("    {limb} {}", pts.join(" ")))
+                    .collect();
+                format!("{n} draws {{\n{}\n  }}", lines.join("\n"))
+            }),
+        (name(), name()).prop_map(|(n, p)| format!("{n} pose {p}")),
+        (name(), name()).prop_map(|(n, st)| format!("style {n} {st}")),
+        (name(), quantity(), quantity())
+            .prop_map(|(n, ic, g)| format!("style {n} {{ ic {ic} gain {g} }}")),
+        (name(), verb, prop::option::of(point())).prop_map(|(n, v, p)| format!(
+            "{n} {v}{}",
+            p.map_or(String::new(), |p| format!(" to {p}"))
+        )),
+        (name(), quantity()).prop_map(|(n, q)| format!("{n} turns {q}")),
+        name().prop_map(|n| format!("say {n} \"Hello\"")),
+        name().prop_map(|n| format!("{n} sketch \"missing.svg#{n}\"")),
+    ]
+}
+
+/// A storyboard assembled from valid shapes with random parts, to reach the
+/// checker (random bytes mostly stop at the prelexer).
+fn structured() -> impl Strategy<Value = String> {
+    let cast = prop::collection::vec((name(), prop::option::of(quantity())), 0..4);
+    let panel = (
+        prop::option::of(quantity()),
+        prop::option::of(quantity()),
+        prop::collection::vec(statement(), 0..6),
+    );
+    (
+        prop::option::of(quantity()),
+        cast,
+        prop::collection::vec(panel, 0..5),
+    )
+        .prop_map(|(fps, cast, panels)| {
+            let mut s = String::new();
+            if let Some(f) = fps {
+                s.push_str(&format!("fps {f}\n"));
+            }
+            s.push_str("cast {\n");
+            for (n, h) in cast {
+                let h = h.map_or(String::new(), |h| format!("(height: {h})"));
+                s.push_str(&format!("  {n}: humanoid{h}\n"));
+            }
+            s.push_str("}\n");
+            for (start, dur, stmts) in panels {
+                s.push_str("panel \"p\"");
+                if let Some(a) = start {
+                    s.push_str(&format!(" at {a}"));
+                }
+                if let Some(d) = dur {
+                    s.push_str(&format!(" {d}"));
+                }
+                s.push_str(" {\n");
+                for st in stmts {
+                    s.push_str(&format!("  {st}\n"));
+                }
+                s.push_str("}\n");
+            }
+            s
+        })
+}
+
 /// An example storyboard with a few random edits, as bytes (possibly not UTF-8).
 fn mutated_seed() -> impl Strategy<Value = Vec<u8>> {
     (
@@ -361,6 +477,14 @@ proptest! {
         let text = String::from_utf8_lossy(&bytes);
         let checked = check::check_text(Path::new(PATH), &text);
         prop_assert!(check_invariants(&checked).is_ok(), "{}", check_invariants(&checked).unwrap_err());
+    }
+
+    #[test]
+    fn structured_storyboards_are_checked_without_panic(text in structured()) {
+        let checked = check::check_text(Path::new(PATH), &text);
+        prop_assert!(check_invariants(&checked).is_ok(), "{}", check_invariants(&checked).unwrap_err());
+        let r = check_fmt(&text);
+        prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 
     #[test]
