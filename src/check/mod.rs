@@ -237,12 +237,15 @@ impl<'a> Checker<'a> {
         self.definitions(items);
         self.cast_members(items);
         let (panels, duration, frames) = self.panels(items);
+        // No unused-character warnings next to errors: the only mention of
+        // a character may be on a line that could not be read, or in a panel
+        // the errors kept from being checked.
+        if !has_errors(&self.diags) {
+            self.unused_characters();
+        }
         if syntax_failed {
-            // No unused-character warnings: a character may be mentioned
-            // only on a line that could not be read.
             return None;
         }
-        self.unused_characters();
         Some(Board {
             title: settings.title,
             fps: self.fps as u32,
