@@ -344,3 +344,16 @@ fn missing_input_file_is_a_usage_error() {
     let dir = ekonte(&["check".as_ref(), s.0.as_os_str()]);
     assert_eq!(dir.code, Some(2), "stderr:\n{}", dir.stderr);
 }
+
+/// Not bad input: editors may start a UTF-8 file with a byte-order mark, or
+/// end its lines with CR LF.
+#[test]
+fn byte_order_mark_and_crlf_are_accepted() {
+    let s = Scratch::new("bom");
+    let input = s.write("bom.ekonte", format!("\u{feff}{GOOD}"));
+    let check = ekonte(&["check".as_ref(), input.as_os_str()]);
+    assert_eq!(check.code, Some(0), "stderr:\n{}", check.stderr);
+    let input = s.write("crlf.ekonte", GOOD.replace('\n', "\r\n"));
+    let check = ekonte(&["check".as_ref(), input.as_os_str()]);
+    assert_eq!(check.code, Some(0), "stderr:\n{}", check.stderr);
+}

@@ -29,7 +29,8 @@ pub fn decode(file: FileId, bytes: &[u8]) -> Result<String, (String, Diagnostic)
         return Err((String::new(), d));
     }
     match std::str::from_utf8(bytes) {
-        Ok(text) => Ok(text.to_owned()),
+        // Some editors start UTF-8 files with a byte-order mark; it is not text.
+        Ok(text) => Ok(text.strip_prefix('\u{feff}').unwrap_or(text).to_owned()),
         Err(e) => {
             let at = e.valid_up_to();
             let text = String::from_utf8_lossy(bytes).into_owned();
@@ -183,6 +184,14 @@ mod tests {
         assert_eq!(
             codes("// { unclosed in a comment\n\"}\""),
             Vec::<&str>::new()
+        );
+    }
+
+    #[test]
+    fn skips_a_byte_order_mark() {
+        assert_eq!(
+            decode(FileId(0), b"\xef\xbb\xbftitle \"x\"\n").unwrap(),
+            "title \"x\"\n"
         );
     }
 
