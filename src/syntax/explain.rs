@@ -62,7 +62,14 @@ pub fn explain_bad_line(file: FileId, offset: usize, line: &str, context: Rule) 
         Rule::panel_body => PANEL_KEYWORDS,
         _ => &[],
     };
-    match EkonteParser::parse(rule, trimmed) {
+    // Track the literal tokens (`:`, `,`, `)`, `->`) tried at the furthest
+    // position, which pest leaves out of its list of expected rules. The
+    // switch is process-wide and costly, so it is on only for this one line
+    // (a parse reads it once, when it starts).
+    pest::set_error_detail(true);
+    let parsed = EkonteParser::parse(rule, trimmed);
+    pest::set_error_detail(false);
+    match parsed {
         Ok(_) => Diagnostic::error("E0010", format!("cannot read this line as {what}"))
             .at(Span::new(file, offset, offset + trimmed.len()), "here"),
         Err(e) => {
@@ -81,7 +88,7 @@ pub fn explain_bad_line(file: FileId, offset: usize, line: &str, context: Rule) 
                 };
                 return d;
             }
-            let mut d = from_pest(file, offset, &e);
+            let mut d = from_pest(file, offset, trimmed, &e);
             if d.help.is_none() {
                 d = d.with_help(format!("expected {what}"));
             }
@@ -90,8 +97,14 @@ pub fn explain_bad_line(file: FileId, offset: usize, line: &str, context: Rule) 
     }
 }
 
-/// Converts a pest error at `offset` of `file` into a diagnostic.
-pub fn from_pest(file: FileId, offset: usize, e: &pest::error::Error<Rule>) -> Diagnostic {
+/// Converts a pest error from parsing `input`, found at `offset` of `file`,
+/// into a diagnostic.
+pub fn from_pest(
+    file: FileId,
+    offset: usize,
+    input: &str,
+    e: &pest::error::Error<Rule>,
+) -> Diagnostic {
     let (start, end) = match e.location {
         InputLocation::Pos(p) => (p, p),
         InputLocation::Span((s, t)) => (s, t),
@@ -105,8 +118,32 @@ pub fn from_pest(file: FileId, offset: usize, e: &pest::error::Error<Rule>) -> D
         }
         ErrorVariant::CustomError { .. } => Vec::new(),
     };
-    let token_len = found_token_len(e);
-    let span = Span::new(file, offset + start, offset + end.max(start + token_len));
+    let mut token_len = found_token_len(e);
+    let mut span = Span::new(file, offset + start, offset + end.max(start + token_len));
+    // Punctuation tried further on than the rules pest names, e.g. the `:`
+    // after `mika` in `mika humanoid`; single characters that may continue
+    // a name or a number are left out.
+    let attempts = e
+        .parse_attempts()
+        .filter(|a| a.max_position > start || expected.is_empty());
+    let literals: Vec<String> = attempts.as_ref().map_or(Vec::new(), |a| {
+        a.expected_tokens()
+            .iter()
+            .map(ToString::to_string)
+            .filter(|t| !t.is_empty() && t.chars().all(|c| c.is_ascii_punctuation()))
+            .filter(|t| !matches!(t.as_str(), "-" | "." | "_" | "+" | "%"))
+            .map(|t| format!("`{t}`"))
+            .collect()
+    });
+    let expected: Vec<&str> = if literals.is_empty() {
+        expected
+    } else {
+        let at = attempts.map_or(start, |a| a.max_position);
+        let rest = input.get(at..).unwrap_or("");
+        token_len = rest.chars().next().map_or(0, char::len_utf8);
+        span = Span::new(file, offset + at, offset + at + token_len);
+        literals.iter().map(String::as_str).collect()
+    };
     let message = match expected.as_slice() {
         [] => "syntax error".to_string(),
         [one] => format!("expected {one}"),
@@ -118,9 +155,23 @@ pub fn from_pest(file: FileId, offset: usize, e: &pest::error::Error<Rule>) -> D
     };
     let label = if token_len == 0 {
         "the line ends here"
+    } else if !literals.is_empty() {
+        "missing before this"
     } else {
         "unexpected text"
     };
+    let found = input
+        .get(span.start as usize - offset..)
+        .and_then(|r| r.chars().next());
+    if let Some(c) = found.filter(|c| !c.is_ascii()) {
+        let at = span.start as usize;
+        return Diagnostic::error("E0012", format!("unexpected character `{c}`"))
+            .at(
+                Span::new(file, at, at + c.len_utf8()),
+                "not allowed outside of strings and comments",
+            )
+            .with_help("names are written with ASCII letters, digits, `_`, `-` and `.`");
+    }
     Diagnostic::error("E0012", message).at(span, label)
 }
 

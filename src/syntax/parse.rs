@@ -34,7 +34,9 @@ pub fn parse(file: FileId, text: &str) -> (File, Diagnostics) {
         }
         Err(e) => {
             // Recovery makes this unreachable in practice; report it anyway.
-            builder.diags.push(super::explain::from_pest(file, 0, &e));
+            builder
+                .diags
+                .push(super::explain::from_pest(file, 0, text, &e));
             Block::default()
         }
     };
