@@ -282,8 +282,10 @@ impl Checker<'_> {
                     span,
                 )
             });
-            if let Some(cam) = self.camera(&spec, sp, &subjects, &stage) {
-                panel.camera = cam;
+            match self.camera(&spec, sp, &subjects, &stage) {
+                Some(cam) => panel.camera = cam,
+                // Reported here; the next panels do not inherit it and report it again.
+                None => camera_spec = None,
             }
             // Actions move characters by the panel's end.
             for a in &panel.actions {
