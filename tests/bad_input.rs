@@ -357,3 +357,29 @@ fn byte_order_mark_and_crlf_are_accepted() {
     let check = ekonte(&["check".as_ref(), input.as_os_str()]);
     assert_eq!(check.code, Some(0), "stderr:\n{}", check.stderr);
 }
+
+/// `ekonte fmt` on a file it cannot parse reports why, exits 1 and leaves
+/// the file exactly as it was.
+#[test]
+fn fmt_leaves_unparsable_files_alone() {
+    let s = Scratch::new("fmt");
+    let inputs: [(&str, Vec<u8>, &str); 4] = [
+        ("utf8.ekonte", b"title \"Caf\xe9\"\n".to_vec(), "E0002"),
+        ("nul.ekonte", b"fps 3\x000\n".to_vec(), "E0003"),
+        ("string.ekonte", b"title \"open\n".to_vec(), "E0004"),
+        ("nested.ekonte", "{".repeat(100_000).into_bytes(), "E0005"),
+    ];
+    for (name, bytes, code) in inputs {
+        let input = s.write(name, &bytes);
+        let before = s.listing();
+        let run = ekonte(&["fmt".as_ref(), input.as_os_str()]);
+        assert_eq!(run.code, Some(1), "fmt {name}; stderr:\n{}", run.stderr);
+        assert!(has_code(&run.stderr, code), "fmt {name}:\n{}", run.stderr);
+        assert_eq!(
+            fs::read(&input).expect("still there"),
+            bytes,
+            "fmt changed {name}"
+        );
+        assert_eq!(s.listing(), before, "fmt left files behind");
+    }
+}
