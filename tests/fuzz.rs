@@ -526,4 +526,6 @@ fn regressions() {
     // An empty drawing was labelled at the start of the first stdlib file.
     let text = "cast {\n  mika: humanoid(height: 1.65m)\n}\npanel 1s {\n  mika draws {}\n}\n";
     check_invariants(&check::check_text(Path::new(PATH), text)).unwrap();
+    // A string ending in `\` at the end of the file: the span ran past it.
+    check_invariants(&check::check_text(Path::new(PATH), "\" \\")).unwrap();
 }

@@ -315,14 +315,33 @@ impl Checker<'_> {
         let start = match &p.start {
             Some(q) => {
                 let s = self.quantity(q, Dim::Time)?;
+                let last_second = MAX_FRAMES as f64 / self.fps;
+                if s > last_second {
+                    self.error(
+                        Diagnostic::error("E0407", "panel starts after the longest animation ends")
+                            .at(q.span, format!("later than {last_second:.0}s"))
+                            .with_help(format!(
+                                "an animation has at most {MAX_FRAMES} frames, {last_second:.0}s at {} fps",
+                                self.fps
+                            )),
+                    );
+                    return None;
+                }
                 if s < prev_end - 1e-9 {
+                    let (message, help) = if s < 0.0 {
+                        (
+                            "panel starts before the animation does",
+                            "the animation starts at 0s",
+                        )
+                    } else {
+                        ("panel starts before the previous one ends", "panels are in time order and do not overlap; move this panel or shorten the one before")
+                    };
                     let mut d =
-                        Diagnostic::error("E0404", "panel starts before the previous one ends")
-                            .at(q.span, format!("starts at {s}s"));
+                        Diagnostic::error("E0404", message).at(q.span, format!("starts at {s}s"));
                     if let Some(ps) = prev_span {
                         d = d.at(ps, format!("the previous panel ends at {prev_end}s"));
                     }
-                    self.error(d.with_help("panels are in time order and do not overlap; move this panel or shorten the one before"));
+                    self.error(d.with_help(help));
                     return None;
                 }
                 if s > prev_end + 1e-9 {

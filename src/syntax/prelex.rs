@@ -77,7 +77,8 @@ pub fn scan(file: FileId, text: &str) -> Diagnostics {
                             );
                             break;
                         }
-                        Some(b'\\') => i += 2,
+                        // An escape; a `\` at the very end escapes nothing.
+                        Some(b'\\') => i = (i + 2).min(bytes.len()),
                         Some(b'"') => {
                             i += 1;
                             break;
@@ -177,6 +178,8 @@ mod tests {
     fn finds_each_kind() {
         assert_eq!(codes("title \"x\"\n"), Vec::<&str>::new());
         assert_eq!(codes("title \"x\n"), ["E0004"]);
+        let end = scan(FileId(0), "\" \\")[0].span().unwrap().end;
+        assert_eq!(end, 3, "the span ends with the file");
         assert_eq!(codes("cast {\n"), ["E0006"]);
         assert_eq!(codes("}\n"), ["E0007"]);
         assert_eq!(codes("a\0b"), ["E0003"]);
