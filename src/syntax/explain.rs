@@ -7,6 +7,7 @@
 use super::grammar::{EkonteParser, Rule};
 use crate::diag::{did_you_mean, Diagnostic};
 use crate::source::{FileId, Span};
+use crate::syntax::ast::Unit;
 use pest::error::{ErrorVariant, InputLocation};
 use pest::Parser;
 
@@ -160,9 +161,11 @@ pub fn from_pest(
     } else {
         "unexpected text"
     };
-    let found = input
-        .get(span.start as usize - offset..)
-        .and_then(|r| r.chars().next());
+    let pos = span.start as usize - offset;
+    if let Some(d) = spaced_unit(file, offset, input, pos) {
+        return d;
+    }
+    let found = input.get(pos..).and_then(|r| r.chars().next());
     if let Some(c) = found.filter(|c| !c.is_ascii()) {
         let at = span.start as usize;
         return Diagnostic::error("E0012", format!("unexpected character `{c}`"))
@@ -173,6 +176,39 @@ pub fn from_pest(
             .with_help("names are written with ASCII letters, digits, `_`, `-` and `.`");
     }
     Diagnostic::error("E0012", message).at(span, label)
+}
+
+/// `1.65 m`: a unit written apart from its number, found at `pos` of `input`.
+fn spaced_unit(file: FileId, offset: usize, input: &str, pos: usize) -> Option<Diagnostic> {
+    let rest = input.get(pos..)?;
+    let unit: String = rest
+        .chars()
+        .take_while(|c| c.is_ascii_alphanumeric() || *c == '%')
+        .collect();
+    // `12 frames` is allowed, so only the other units count.
+    if unit == "frames" || Unit::parse(&unit).is_none() {
+        return None;
+    }
+    let before = &input[..pos];
+    let number = before.trim_end();
+    if number.len() == before.len() || !number.ends_with(|c: char| c.is_ascii_digit()) {
+        return None;
+    }
+    let digits = number
+        .rfind(|c: char| !(c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '+')))
+        .map_or(number, |i| &number[i + 1..]);
+    Some(
+        Diagnostic::error("E0012", "space between a number and its unit")
+            .at(
+                Span::new(
+                    file,
+                    offset + pos - (before.len() - number.len()),
+                    offset + pos,
+                ),
+                "remove this space",
+            )
+            .with_help(format!("write `{digits}{unit}`")),
+    )
 }
 
 /// The length of the token at an error position, so the label covers it.
