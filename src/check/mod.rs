@@ -333,7 +333,7 @@ impl<'a> Checker<'a> {
             self.used[i] = true;
             return Some(i);
         }
-        if self.broken.contains(&name.name) {
+        if self.broken.contains(&name.name) || self.on_unreadable_line(&name.name) {
             return None;
         }
         let names: Vec<&str> = self.cast.iter().map(|c| c.name.as_str()).collect();
@@ -351,6 +351,28 @@ impl<'a> Checker<'a> {
         }
         self.error(d);
         None
+    }
+}
+
+impl Checker<'_> {
+    /// Whether a line that could not be read starts with `name`, like a cast
+    /// entry with a syntax error: unknown-name errors would be cascades.
+    fn on_unreadable_line(&self, name: &str) -> bool {
+        self.diags
+            .iter()
+            .filter(|d| d.is_error() && d.code.starts_with("E00"))
+            .filter_map(Diagnostic::span)
+            .any(|s| {
+                let text = &self.sources.get(s.file).text;
+                let at = (s.start as usize).min(text.len());
+                let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+                let line = text[line_start..].trim_start();
+                line.strip_prefix(name).is_some_and(|rest| {
+                    !rest.starts_with(|c: char| {
+                        c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.')
+                    })
+                })
+            })
     }
 }
 
