@@ -383,3 +383,32 @@ fn fmt_leaves_unparsable_files_alone() {
         assert_eq!(s.listing(), before, "fmt left files behind");
     }
 }
+
+/// 300,000 unreadable lines: the first ones are explained, the rest
+/// counted, so memory and output stay bounded.
+#[test]
+fn hundreds_of_thousands_of_bad_lines() {
+    let s = Scratch::new("bad-lines");
+    let input = s.write("lines.ekonte", "x\n".repeat(300_000));
+    refused(&s, &input, "E0011");
+    let check = ekonte(&["check".as_ref(), input.as_os_str()]);
+    assert!(
+        check.stderr.contains("more lines could not be read"),
+        "{}",
+        &check.stderr[check.stderr.len().saturating_sub(2000)..]
+    );
+    assert!(
+        check.stderr.len() < 1_000_000,
+        "{} bytes of diagnostics",
+        check.stderr.len()
+    );
+    // A line of a million stray braces is one problem, shown once.
+    let input = s.write("braces.ekonte", "}".repeat(1_000_000));
+    refused(&s, &input, "E0007");
+    let check = ekonte(&["check".as_ref(), input.as_os_str()]);
+    assert!(
+        check.stderr.len() < 3_000_000,
+        "{} bytes of diagnostics",
+        check.stderr.len()
+    );
+}

@@ -6,6 +6,7 @@ use super::explain::explain_bad_line;
 use super::grammar::{EkonteParser, Rule};
 use super::prelex;
 use crate::diag::{Diagnostic, Diagnostics};
+use crate::limits::MAX_DIAGNOSTICS;
 use crate::source::{FileId, Span};
 use pest::iterators::Pair;
 use pest::Parser;
@@ -26,6 +27,7 @@ pub fn parse(file: FileId, text: &str) -> (File, Diagnostics) {
         file,
         text,
         diags: Vec::new(),
+        unexplained: None,
     };
     let items = match EkonteParser::parse(Rule::file, text) {
         Ok(mut pairs) => {
@@ -40,6 +42,15 @@ pub fn parse(file: FileId, text: &str) -> (File, Diagnostics) {
             Block::default()
         }
     };
+    if let Some((count, first)) = builder.unexplained {
+        builder.diags.push(
+            Diagnostic::error(
+                "E0099",
+                format!("{count} more lines could not be read; fix these first"),
+            )
+            .at(first, "the first of them"),
+        );
+    }
     (File { items }, builder.diags)
 }
 
@@ -47,6 +58,10 @@ struct Builder<'t> {
     file: FileId,
     text: &'t str,
     diags: Diagnostics,
+    /// Bad lines past [`MAX_DIAGNOSTICS`], counted but not explained (a file
+    /// of millions of bad lines must not build millions of diagnostics),
+    /// with the span of the first.
+    unexplained: Option<(usize, Span)>,
 }
 
 impl<'t> Builder<'t> {
@@ -100,8 +115,14 @@ impl<'t> Builder<'t> {
                     last_end = span.end();
                 }
                 Rule::bad_line | Rule::bad_item => {
-                    let d = explain_bad_line(self.file, span.start(), child.as_str(), context);
-                    self.diags.push(d);
+                    if self.diags.len() + 1 < MAX_DIAGNOSTICS {
+                        let d = explain_bad_line(self.file, span.start(), child.as_str(), context);
+                        self.diags.push(d);
+                    } else {
+                        let first = self.unexplained.map_or(self.span(&child), |(_, s)| s);
+                        let count = self.unexplained.map_or(0, |(n, _)| n);
+                        self.unexplained = Some((count + 1, first));
+                    }
                     last_entry_end = None;
                     last_end = span.end();
                 }

@@ -6,7 +6,7 @@
 //! sharper messages than a grammar error would.
 
 use crate::diag::{Diagnostic, Diagnostics};
-use crate::limits::{MAX_FILE_BYTES, MAX_NESTING};
+use crate::limits::{MAX_DIAGNOSTICS, MAX_FILE_BYTES, MAX_NESTING};
 use crate::source::{FileId, Span};
 
 /// Decodes a file's bytes as UTF-8, or explains why it cannot be read.
@@ -47,12 +47,30 @@ pub fn decode(file: FileId, bytes: &[u8]) -> Result<String, (String, Diagnostic)
     }
 }
 
+/// Keeps the first problem of each line, and at most [`MAX_DIAGNOSTICS`]:
+/// a line of a million `}` must not build a million diagnostics, each of
+/// which would show the whole line.
+fn report(
+    diags: &mut Diagnostics,
+    reported_line: &mut Option<usize>,
+    line_start: usize,
+    d: Diagnostic,
+) {
+    if diags.len() < MAX_DIAGNOSTICS && *reported_line != Some(line_start) {
+        diags.push(d);
+        *reported_line = Some(line_start);
+    }
+}
+
 /// Scans decoded text for problems the grammar should not have to see.
 pub fn scan(file: FileId, text: &str) -> Diagnostics {
     let mut diags = Vec::new();
     let mut stack: Vec<(char, usize)> = Vec::new();
     let mut too_deep = false;
     let mut controls = 0usize;
+    // The start of the current line, and of the last line a problem was reported on.
+    let mut line_start = 0;
+    let mut reported_line = None;
     let bytes = text.as_bytes();
     let mut i = 0;
     while i < bytes.len() {
@@ -70,7 +88,7 @@ pub fn scan(file: FileId, text: &str) -> Diagnostics {
                 loop {
                     match bytes.get(i) {
                         None | Some(b'\n') | Some(b'\r') => {
-                            diags.push(
+                            report(&mut diags, &mut reported_line, line_start,
                                 Diagnostic::error("E0004", "unterminated string")
                                     .at(Span::new(file, start, i), "this string is not closed on its line")
                                     .with_help("add the closing `\"`; a string cannot span lines (write `\\n` for a line break)"),
@@ -93,7 +111,10 @@ pub fn scan(file: FileId, text: &str) -> Diagnostics {
                     stack.push((b as char, i));
                     if stack.len() > MAX_NESTING {
                         too_deep = true;
-                        diags.push(
+                        report(
+                            &mut diags,
+                            &mut reported_line,
+                            line_start,
                             Diagnostic::error(
                                 "E0005",
                                 format!("nesting is deeper than {MAX_NESTING} levels"),
@@ -113,7 +134,10 @@ pub fn scan(file: FileId, text: &str) -> Diagnostics {
                         stack.pop();
                     }
                     Some(&(c, at)) if b == b'}' && c == '(' => {
-                        diags.push(
+                        report(
+                            &mut diags,
+                            &mut reported_line,
+                            line_start,
                             Diagnostic::error("E0006", "unclosed `(`")
                                 .at(Span::new(file, at, at + 1), "this `(` is never closed")
                                 .at(Span::new(file, i, i + 1), "the block ends here"),
@@ -123,7 +147,10 @@ pub fn scan(file: FileId, text: &str) -> Diagnostics {
                             stack.pop();
                         }
                     }
-                    _ => diags.push(
+                    _ => report(
+                        &mut diags,
+                        &mut reported_line,
+                        line_start,
                         Diagnostic::error("E0007", format!("unexpected `{}`", b as char))
                             .at(Span::new(file, i, i + 1), "nothing is open here to close"),
                     ),
@@ -136,7 +163,10 @@ pub fn scan(file: FileId, text: &str) -> Diagnostics {
                     } else {
                         format!("control character U+{b:04X}")
                     };
-                    diags.push(
+                    report(
+                        &mut diags,
+                        &mut reported_line,
+                        line_start,
                         Diagnostic::error("E0003", format!("{what} in the source"))
                             .at(Span::new(file, i, i + 1), "not allowed here")
                             .with_help(
@@ -146,6 +176,7 @@ pub fn scan(file: FileId, text: &str) -> Diagnostics {
                 }
                 controls += 1;
             }
+            b'\n' => line_start = i + 1,
             _ => {}
         }
         i += 1;
@@ -184,6 +215,9 @@ mod tests {
         assert_eq!(codes("}\n"), ["E0007"]);
         assert_eq!(codes("a\0b"), ["E0003"]);
         assert_eq!(codes(&"{".repeat(100_000)), ["E0005"]);
+        // One problem per line, however many the line holds.
+        assert_eq!(codes(&"}".repeat(100_000)), ["E0007"]);
+        assert_eq!(codes(&"}\n".repeat(100_000)).len(), MAX_DIAGNOSTICS);
         assert_eq!(
             codes("// { unclosed in a comment\n\"}\""),
             Vec::<&str>::new()
