@@ -228,7 +228,10 @@ fn invalid_utf8() {
 #[test]
 fn nul_bytes() {
     let s = Scratch::new("nul");
-    let input = s.write("nul.ekonte", GOOD.replace("fps 30", "fps 3\00\0\0"));
+    let input = s.write(
+        "nul.ekonte",
+        GOOD.replace("fps 30", "fps 3\u{0}0\u{0}\u{0}"),
+    );
     refused(&s, &input, "E0003");
 }
 
@@ -340,4 +343,72 @@ fn missing_input_file_is_a_usage_error() {
     // A folder is not a storyboard either.
     let dir = ekonte(&["check".as_ref(), s.0.as_os_str()]);
     assert_eq!(dir.code, Some(2), "stderr:\n{}", dir.stderr);
+}
+
+/// Not bad input: editors may start a UTF-8 file with a byte-order mark, or
+/// end its lines with CR LF.
+#[test]
+fn byte_order_mark_and_crlf_are_accepted() {
+    let s = Scratch::new("bom");
+    let input = s.write("bom.ekonte", format!("\u{feff}{GOOD}"));
+    let check = ekonte(&["check".as_ref(), input.as_os_str()]);
+    assert_eq!(check.code, Some(0), "stderr:\n{}", check.stderr);
+    let input = s.write("crlf.ekonte", GOOD.replace('\n', "\r\n"));
+    let check = ekonte(&["check".as_ref(), input.as_os_str()]);
+    assert_eq!(check.code, Some(0), "stderr:\n{}", check.stderr);
+}
+
+/// `ekonte fmt` on a file it cannot parse reports why, exits 1 and leaves
+/// the file exactly as it was.
+#[test]
+fn fmt_leaves_unparsable_files_alone() {
+    let s = Scratch::new("fmt");
+    let inputs: [(&str, Vec<u8>, &str); 4] = [
+        ("utf8.ekonte", b"title \"Caf\xe9\"\n".to_vec(), "E0002"),
+        ("nul.ekonte", b"fps 3\x000\n".to_vec(), "E0003"),
+        ("string.ekonte", b"title \"open\n".to_vec(), "E0004"),
+        ("nested.ekonte", "{".repeat(100_000).into_bytes(), "E0005"),
+    ];
+    for (name, bytes, code) in inputs {
+        let input = s.write(name, &bytes);
+        let before = s.listing();
+        let run = ekonte(&["fmt".as_ref(), input.as_os_str()]);
+        assert_eq!(run.code, Some(1), "fmt {name}; stderr:\n{}", run.stderr);
+        assert!(has_code(&run.stderr, code), "fmt {name}:\n{}", run.stderr);
+        assert_eq!(
+            fs::read(&input).expect("still there"),
+            bytes,
+            "fmt changed {name}"
+        );
+        assert_eq!(s.listing(), before, "fmt left files behind");
+    }
+}
+
+/// 300,000 unreadable lines: the first ones are explained, the rest
+/// counted, so memory and output stay bounded.
+#[test]
+fn hundreds_of_thousands_of_bad_lines() {
+    let s = Scratch::new("bad-lines");
+    let input = s.write("lines.ekonte", "x\n".repeat(300_000));
+    refused(&s, &input, "E0011");
+    let check = ekonte(&["check".as_ref(), input.as_os_str()]);
+    assert!(
+        check.stderr.contains("more lines could not be read"),
+        "{}",
+        &check.stderr[check.stderr.len().saturating_sub(2000)..]
+    );
+    assert!(
+        check.stderr.len() < 1_000_000,
+        "{} bytes of diagnostics",
+        check.stderr.len()
+    );
+    // A line of a million stray braces is one problem, shown once.
+    let input = s.write("braces.ekonte", "}".repeat(1_000_000));
+    refused(&s, &input, "E0007");
+    let check = ekonte(&["check".as_ref(), input.as_os_str()]);
+    assert!(
+        check.stderr.len() < 3_000_000,
+        "{} bytes of diagnostics",
+        check.stderr.len()
+    );
 }

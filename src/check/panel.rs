@@ -196,7 +196,7 @@ impl Checker<'_> {
                             continue;
                         };
                         involved.push(c);
-                        if let Some(strokes) = self.strokes(c, strokes, &mut points_total) {
+                        if let Some(strokes) = self.strokes(c, strokes, e.span, &mut points_total) {
                             self.figure(&mut panel, c, FigureSource::Strokes { strokes }, e.span);
                         }
                     }
@@ -282,8 +282,10 @@ impl Checker<'_> {
                     span,
                 )
             });
-            if let Some(cam) = self.camera(&spec, sp, &subjects, &stage) {
-                panel.camera = cam;
+            match self.camera(&spec, sp, &subjects, &stage) {
+                Some(cam) => panel.camera = cam,
+                // Reported here; the next panels do not inherit it and report it again.
+                None => camera_spec = None,
             }
             // Actions move characters by the panel's end.
             for a in &panel.actions {
@@ -313,14 +315,33 @@ impl Checker<'_> {
         let start = match &p.start {
             Some(q) => {
                 let s = self.quantity(q, Dim::Time)?;
+                let last_second = MAX_FRAMES as f64 / self.fps;
+                if s > last_second {
+                    self.error(
+                        Diagnostic::error("E0407", "panel starts after the longest animation ends")
+                            .at(q.span, format!("later than {last_second:.0}s"))
+                            .with_help(format!(
+                                "an animation has at most {MAX_FRAMES} frames, {last_second:.0}s at {} fps",
+                                self.fps
+                            )),
+                    );
+                    return None;
+                }
                 if s < prev_end - 1e-9 {
+                    let (message, help) = if s < 0.0 {
+                        (
+                            "panel starts before the animation does",
+                            "the animation starts at 0s",
+                        )
+                    } else {
+                        ("panel starts before the previous one ends", "panels are in time order and do not overlap; move this panel or shorten the one before")
+                    };
                     let mut d =
-                        Diagnostic::error("E0404", "panel starts before the previous one ends")
-                            .at(q.span, format!("starts at {s}s"));
+                        Diagnostic::error("E0404", message).at(q.span, format!("starts at {s}s"));
                     if let Some(ps) = prev_span {
                         d = d.at(ps, format!("the previous panel ends at {prev_end}s"));
                     }
-                    self.error(d.with_help("panels are in time order and do not overlap; move this panel or shorten the one before"));
+                    self.error(d.with_help(help));
                     return None;
                 }
                 if s > prev_end + 1e-9 {
@@ -414,10 +435,12 @@ impl Checker<'_> {
         });
     }
 
+    /// The strokes of a `draws` block; `at` is the whole statement.
     fn strokes(
         &mut self,
         c: usize,
         block: &ast::Block<ast::Stroke>,
+        at: Span,
         total: &mut usize,
     ) -> Option<Vec<Stroke>> {
         let mut out: Vec<Stroke> = Vec::new();
@@ -496,13 +519,9 @@ impl Checker<'_> {
         }
         if out.is_empty() && ok {
             self.error(
-                Diagnostic::error("E0406", "a drawing needs at least one stroke").at(
-                    block
-                        .entries
-                        .first()
-                        .map_or(Span::new(FileId(0), 0, 0), |e| e.span),
-                    "empty drawing",
-                ),
+                Diagnostic::error("E0406", "a drawing needs at least one stroke")
+                    .at(at, "empty drawing")
+                    .with_help("draw limbs like `arm.l (210,185) (170,270)` inside the braces, or leave the statement out"),
             );
             return None;
         }
