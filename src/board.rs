@@ -123,11 +123,13 @@ pub struct Figure {
 pub enum FigureSource {
     /// Strokes written in the storyboard.
     Strokes { strokes: Vec<Stroke> },
-    /// A group of an SVG file (read by the sketch stage).
+    /// A group of an SVG file, read by the sketch stage: its strokes, with
+    /// spans into the SVG file.
     Sketch {
         path: PathBuf,
         id: Option<String>,
         span: Span,
+        strokes: Vec<Stroke>,
     },
     /// A named pose: joint rotations relative to the rest pose.
     Pose {

@@ -4,6 +4,7 @@
 //!
 //! ```text
 //!  .ekonte text ─► syntax (pest) ─► AST with spans ─► check ─► Board (typed IR)
+//!  .svg sketches ─► sketch ─────────────────────────────┘
 //!  .bvh clips ─► mocap (parse, resample, retarget) ─► Library ─► ica ─► FeatureSpace
 //! ```
 //!
@@ -19,6 +20,7 @@ pub mod ica;
 pub mod limits;
 pub mod mocap;
 pub mod skeleton;
+pub mod sketch;
 pub mod source;
 pub mod stdlib;
 pub mod syntax;

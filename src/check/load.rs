@@ -201,6 +201,64 @@ impl Loader<'_> {
     }
 }
 
+/// Reads the SVG files the panels' sketches refer to into `map`, so the
+/// checker can read them and their diagnostics can show them. A file that
+/// cannot be read is reported here (E0701) and left out of the map;
+/// references to missing or non-SVG files are left for the checker.
+pub fn sketches(
+    files: &dyn Files,
+    map: &mut SourceMap,
+    items: &[SourcedItem],
+    diags: &mut Diagnostics,
+) {
+    let refs = items
+        .iter()
+        .filter(|it| !it.stdlib)
+        .flat_map(|it| match &it.item {
+            Item::Panel(p) => p
+                .body
+                .entries
+                .iter()
+                .filter_map(|e| match &e.value {
+                    ast::PanelStmt::Sketch { path, .. } => Some((it.file, path)),
+                    _ => None,
+                })
+                .collect(),
+            _ => Vec::new(),
+        });
+    let mut tried = std::collections::HashSet::new();
+    for (file, s) in refs {
+        let (written, _) = crate::sketch::split_reference(&s.value);
+        let path = resolve(&map.get(file).path, written);
+        let is_svg = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+        if !is_svg || !files.exists(&path) || !tried.insert(path.clone()) {
+            continue;
+        }
+        let limit = crate::sketch::MAX_SVG_BYTES;
+        let problem = match files.read(&path) {
+            Ok(bytes) if bytes.len() > limit => format!("it is larger than {} MiB", limit >> 20),
+            Ok(bytes) => match String::from_utf8(bytes) {
+                Ok(text) => {
+                    map.add(&path, text);
+                    continue;
+                }
+                Err(_) => "it is not UTF-8 text".to_string(),
+            },
+            Err(e) => io_reason(&e),
+        };
+        diags.push(
+            Diagnostic::error(
+                "E0701",
+                format!("cannot read sketch `{written}`: {problem}"),
+            )
+            .at(s.span, "sketch used here")
+            .with_help("a sketch is an SVG file saved as UTF-8, at most 4 MiB"),
+        );
+    }
+}
+
 /// A path written in `from` resolved against `from`'s folder.
 pub fn resolve(from: &Path, written: &str) -> PathBuf {
     let base = from.parent().unwrap_or(Path::new(""));

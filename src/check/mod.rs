@@ -75,6 +75,7 @@ pub fn check_bytes(files: &dyn Files, path: &Path, bytes: &[u8]) -> Checked {
     let mut diags = Vec::new();
     let loaded = load::load(files, &mut sources, path, bytes, &mut diags);
     let syntax_failed = has_errors(&diags);
+    load::sketches(files, &mut sources, &loaded.items, &mut diags);
     let mut checker = Checker::new(files, &sources, diags);
     checker.inputs = loaded.inputs;
     let board = checker.run(&loaded.items, loaded.main, syntax_failed);

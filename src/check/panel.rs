@@ -205,7 +205,7 @@ impl Checker<'_> {
                             continue;
                         };
                         involved.push(c);
-                        if let Some(src) = self.sketch(file, path) {
+                        if let Some(src) = self.sketch(c, file, path, &mut points_total) {
                             self.figure(&mut panel, c, src, e.span);
                         }
                     }
@@ -509,12 +509,15 @@ impl Checker<'_> {
         ok.then_some(out)
     }
 
-    fn sketch(&mut self, file: FileId, path: &ast::Str) -> Option<FigureSource> {
-        let (file_part, id) = match path.value.split_once('#') {
-            Some((f, i)) => (f, Some(i.to_string())),
-            None => (path.value.as_str(), None),
-        };
-        if !file_part.to_ascii_lowercase().ends_with(".svg") || id.as_deref() == Some("") {
+    fn sketch(
+        &mut self,
+        c: usize,
+        file: FileId,
+        path: &ast::Str,
+        total: &mut usize,
+    ) -> Option<FigureSource> {
+        let (file_part, id) = crate::sketch::split_reference(&path.value);
+        if !file_part.to_ascii_lowercase().ends_with(".svg") || id == Some("") {
             self.error(
                 Diagnostic::error("E0105", format!("`{}` is not an SVG reference", path.value))
                     .at(path.span, "expected `file.svg` or `file.svg#group-id`")
@@ -534,10 +537,41 @@ impl Checker<'_> {
         if !self.inputs.contains(&resolved) {
             self.inputs.push(resolved.clone());
         }
+        // Not in the map: it could not be read, which the loader reported.
+        let svg = self.sources.find(&resolved)?;
+        let character = &self.cast[c];
+        let read = crate::sketch::read_figure(&crate::sketch::Request {
+            file: svg,
+            text: &self.sources.get(svg).text,
+            group: id,
+            character: &character.name,
+            skeleton: &character.skeleton,
+            reference: path.span,
+        });
+        let strokes = match read {
+            Ok(w) => {
+                self.diags.extend(w.warnings);
+                w.value
+            }
+            Err(ds) => {
+                self.diags.extend(ds);
+                return None;
+            }
+        };
+        *total += strokes.iter().map(|s| s.points.len()).sum::<usize>();
+        if *total > MAX_POINTS {
+            self.error(
+                Diagnostic::error("E0407", "too many points")
+                    .at(path.span, "this sketch goes past the limit")
+                    .with_help(format!("a storyboard has at most {MAX_POINTS} points")),
+            );
+            return None;
+        }
         Some(FigureSource::Sketch {
             path: resolved,
-            id,
+            id: id.map(str::to_string),
             span: path.span,
+            strokes,
         })
     }
 
