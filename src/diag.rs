@@ -208,6 +208,46 @@ impl miette::Diagnostic for Report<'_> {
     }
 }
 
+/// Source lines longer than this (in bytes) are not shown: a minified SVG
+/// is one huge line, and miette cannot pad past 65,535 columns.
+const MAX_SHOWN_LINE: usize = 1000;
+
+/// Whether a label of `d` lies on a line too long to show.
+fn has_long_line(map: &SourceMap, d: &Diagnostic) -> bool {
+    d.labels.iter().any(|l| {
+        let text = &map.get(l.span.file).text;
+        let at = (l.span.start as usize).min(text.len());
+        let start = text.as_bytes()[..at]
+            .iter()
+            .rposition(|&b| b == b'\n')
+            .map_or(0, |i| i + 1);
+        let end = text.as_bytes()[at..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(text.len(), |i| at + i);
+        end - start > MAX_SHOWN_LINE
+    })
+}
+
+/// `d` with its labels written into the message as `file:line:col: text`,
+/// to render without source.
+fn locations_in_message(map: &SourceMap, d: &Diagnostic) -> Diagnostic {
+    let places: Vec<String> = d
+        .labels
+        .iter()
+        .map(|l| {
+            let f = map.get(l.span.file);
+            let (line, col) = f.line_col(l.span.start as usize);
+            format!("{}:{line}:{col}: {}", f.path.display(), l.text)
+        })
+        .collect();
+    Diagnostic {
+        message: format!("{}\n  at {}", d.message, places.join("\n  at ")),
+        labels: Vec::new(),
+        ..d.clone()
+    }
+}
+
 fn named_source(map: &SourceMap, file: FileId) -> miette::NamedSource<String> {
     let f = map.get(file);
     miette::NamedSource::new(f.path.display().to_string(), f.text.clone())
@@ -231,6 +271,13 @@ pub fn render(map: &SourceMap, diags: &[Diagnostic], color: bool, width: usize) 
         .with_links(false);
     let mut out = String::new();
     for d in diags {
+        let placed;
+        let d = if has_long_line(map, d) {
+            placed = locations_in_message(map, d);
+            &placed
+        } else {
+            d
+        };
         let file = d.span().map(|s| s.file);
         let mut related = Vec::new();
         if let Some(primary) = file {
