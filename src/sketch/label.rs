@@ -36,16 +36,14 @@ pub fn of(file: FileId, node: Node, skeleton: &Skeleton) -> Label {
         node.attribute_node("data-limb"),
         node.attribute_node((INKSCAPE, "label")),
     ];
-    for attr in explicit.into_iter().flatten() {
+    if let Some(attr) = explicit.into_iter().flatten().next() {
         let written = attr.value().trim();
+        let span = super::xml::value_span(file, &attr);
         return match resolve(written, skeleton) {
-            Some(name) => Label::Limb {
-                name,
-                span: super::xml::value_span(file, &attr),
-            },
+            Some(name) => Label::Limb { name, span },
             None => Label::Unknown {
                 written: written.to_string(),
-                span: super::xml::value_span(file, &attr),
+                span,
                 suggestion: did_you_mean(strip_suffix(written), limbs()).map(str::to_string),
             },
         };

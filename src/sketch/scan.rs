@@ -133,7 +133,7 @@ impl<'a> Scanner<'a> {
         let v: f64 = self.text[start..i]
             .parse()
             .map_err(|_| self.expected_number(start))?;
-        if !(v.abs() <= MAX_NUMBER) {
+        if !v.is_finite() || v.abs() > MAX_NUMBER {
             return Err(Bad::new(
                 start,
                 i,

@@ -41,9 +41,9 @@ pub fn length(text: &str) -> Result<Option<f64>, Bad> {
 /// A `viewBox`: min-x, min-y, width, height, with a positive size.
 pub fn view_box(text: &str) -> Result<[f64; 4], Bad> {
     let v = scan::numbers(text)?;
-    match v.as_slice() {
-        &[x, y, w, h] if w > 0.0 && h > 0.0 => Ok([x, y, w, h]),
-        &[_, _, _, _] => Err(Bad::new(
+    match *v.as_slice() {
+        [x, y, w, h] if w > 0.0 && h > 0.0 => Ok([x, y, w, h]),
+        [_, _, _, _] => Err(Bad::new(
             0,
             text.len(),
             "a viewBox needs a positive width and height",
