@@ -4,10 +4,8 @@
 use super::flatten::{flatten, TooManyPoints};
 use super::label::{self, Label};
 use super::limits::{MAX_PATH_COMMANDS, MAX_PIXELS, MAX_POINTS_PER_STROKE, MAX_STROKES};
-use super::path::{self, PathError, Segment};
-use super::scan::{self, Bad};
-use super::transform::{self, Affine};
-use super::{viewport, xml};
+use super::transform::Affine;
+use super::{shape, viewport, xml};
 use crate::diag::{Diagnostic, Diagnostics};
 use crate::skeleton::Skeleton;
 use crate::source::{FileId, Span};
@@ -73,7 +71,7 @@ pub fn collect(file: FileId, group: Node, skeleton: &Skeleton) -> Result<Drawn, 
         if walk.budget == 0 {
             break;
         }
-        let ctm = ctm.then_after(walk.own_transform(node));
+        let ctm = ctm.then_after(viewport::own_transform(file, node, &mut walk.errors));
         let name = node.tag_name().name();
         match name {
             "g" | "svg" | "a" | "switch" => {
@@ -177,77 +175,14 @@ impl Walk<'_> {
         let mut chain: Vec<Node> = node.ancestors().skip(1).filter(Node::is_element).collect();
         chain.reverse();
         chain.into_iter().fold(Affine::IDENTITY, |ctm, n| {
-            ctm.then_after(self.own_transform(n))
+            ctm.then_after(viewport::own_transform(self.file, n, &mut self.errors))
         })
-    }
-
-    /// The map from a node's user units to its parent's: its `transform`
-    /// and, for `<svg>`, its viewport.
-    fn own_transform(&mut self, node: Node) -> Affine {
-        let mut t = match node.attribute_node("transform") {
-            Some(attr) => match transform::parse(attr.value()) {
-                Ok(t) => t,
-                Err(bad) => {
-                    self.bad_value(&attr, &bad, "transform");
-                    Affine::IDENTITY
-                }
-            },
-            None => Affine::IDENTITY,
-        };
-        if node.tag_name().name() == "svg" {
-            t = t.then_after(self.viewport(node));
-        }
-        t
-    }
-
-    fn viewport(&mut self, node: Node) -> Affine {
-        let outermost = node.parent_element().is_none();
-        let mut number = |name: &str| -> Option<f64> {
-            let attr = node.attribute_node(name)?;
-            match viewport::length(attr.value()) {
-                Ok(v) => v,
-                Err(bad) => {
-                    self.bad_value(&attr, &bad, name);
-                    None
-                }
-            }
-        };
-        let (w, h) = (number("width"), number("height"));
-        let (x, y) = if outermost {
-            (0.0, 0.0)
-        } else {
-            (number("x").unwrap_or(0.0), number("y").unwrap_or(0.0))
-        };
-        let vb = node.attribute_node("viewBox").and_then(|attr| {
-            match viewport::view_box(attr.value()) {
-                Ok(vb) => Some(vb),
-                Err(bad) => {
-                    self.bad_value(&attr, &bad, "viewBox");
-                    None
-                }
-            }
-        });
-        let place = Affine::translate(x, y);
-        let Some(vb) = vb else {
-            return place;
-        };
-        // A missing or relative size takes the viewBox's, keeping its shape.
-        let size = match (w, h) {
-            (Some(w), Some(h)) => [w, h],
-            (Some(w), None) => [w, w * vb[3] / vb[2]],
-            (None, Some(h)) => [h * vb[2] / vb[3], h],
-            (None, None) => [vb[2], vb[3]],
-        };
-        place.then_after(viewport::view_box_transform(
-            vb,
-            size,
-            node.attribute("preserveAspectRatio"),
-        ))
     }
 
     /// Reads a drawing element into strokes.
     fn shape(&mut self, node: Node, ctm: &Affine) {
-        let Some(segments) = self.segments(node) else {
+        let Some(segments) = shape::segments(self.file, node, &mut self.budget, &mut self.errors)
+        else {
             return;
         };
         let span = xml::element_span(self.file, node);
@@ -306,104 +241,6 @@ impl Walk<'_> {
                 span,
             });
         }
-    }
-
-    /// The segments of a drawing element, in its user units.
-    fn segments(&mut self, node: Node) -> Option<Vec<Segment>> {
-        match node.tag_name().name() {
-            "path" => {
-                let attr = node.attribute_node("d")?;
-                match path::parse(attr.value(), &mut self.budget) {
-                    Ok(s) => Some(s),
-                    Err(PathError::Syntax(bad)) => {
-                        self.bad_value(&attr, &bad, "d");
-                        None
-                    }
-                    Err(PathError::TooMany(at)) => {
-                        let bad = Bad::new(at, at + 1, "");
-                        self.errors.push(
-                            Diagnostic::error("E0704", "the sketch has too many path commands")
-                                .at(
-                                    xml::bad_span(self.file, &attr, &bad),
-                                    format!("more than {MAX_PATH_COMMANDS} in the file"),
-                                )
-                                .with_help("simplify the paths (Inkscape: Path ▸ Simplify)"),
-                        );
-                        None
-                    }
-                }
-            }
-            "line" => {
-                let mut coord = |name: &str| -> Option<f64> {
-                    let Some(attr) = node.attribute_node(name) else {
-                        return Some(0.0);
-                    };
-                    match viewport::length(attr.value()) {
-                        Ok(Some(v)) => Some(v),
-                        Ok(None) => {
-                            let bad = Bad::new(
-                                0,
-                                attr.value().len(),
-                                "percentages are not supported here",
-                            );
-                            self.bad_value(&attr, &bad, name);
-                            None
-                        }
-                        Err(bad) => {
-                            self.bad_value(&attr, &bad, name);
-                            None
-                        }
-                    }
-                };
-                let (x1, y1, x2, y2) = (coord("x1")?, coord("y1")?, coord("x2")?, coord("y2")?);
-                Some(vec![Segment::Move([x1, y1]), Segment::Line([x2, y2])])
-            }
-            closed => {
-                let attr = node.attribute_node("points")?;
-                let v = match scan::numbers(attr.value()) {
-                    Ok(v) if v.len() % 2 == 0 => v,
-                    Ok(_) => {
-                        let bad = Bad::new(
-                            0,
-                            attr.value().len(),
-                            "points come in x,y pairs; one number is left over",
-                        );
-                        self.bad_value(&attr, &bad, "points");
-                        return None;
-                    }
-                    Err(bad) => {
-                        self.bad_value(&attr, &bad, "points");
-                        return None;
-                    }
-                };
-                let mut segs: Vec<Segment> = v
-                    .chunks(2)
-                    .enumerate()
-                    .map(|(i, p)| {
-                        if i == 0 {
-                            Segment::Move([p[0], p[1]])
-                        } else {
-                            Segment::Line([p[0], p[1]])
-                        }
-                    })
-                    .collect();
-                if segs.len() == 1 {
-                    segs.push(Segment::Line([v[0], v[1]]));
-                }
-                if closed == "polygon" && !segs.is_empty() {
-                    segs.push(Segment::Close);
-                }
-                Some(segs)
-            }
-        }
-    }
-
-    fn bad_value(&mut self, attr: &roxmltree::Attribute, bad: &Bad, name: &str) {
-        self.errors.push(
-            Diagnostic::error("E0706", format!("bad `{name}` value in the sketch"))
-                .at(xml::bad_span(self.file, attr, bad), bad.message.clone())
-                .with_help("fix the attribute in a text editor, or redraw the element"),
-        );
     }
 }
 

@@ -3,7 +3,11 @@
 //! the outermost one: panel pixels).
 
 use super::scan::{self, Bad, Scanner};
-use super::transform::Affine;
+use super::transform::{self, Affine};
+use super::xml;
+use crate::diag::Diagnostics;
+use crate::source::FileId;
+use roxmltree::Node;
 
 /// Pixels per unit of the absolute length units (CSS: 96 px per inch).
 const UNITS: [(&str, f64); 7] = [
@@ -88,6 +92,71 @@ pub fn view_box_transform(vb: [f64; 4], size: [f64; 2], aspect: Option<&str>) ->
     let tx = -vb[0] * sx + (size[0] - vb[2] * sx) * fraction("x");
     let ty = -vb[1] * sy + (size[1] - vb[3] * sy) * fraction("Y");
     Affine::new(sx, 0.0, 0.0, sy, tx, ty)
+}
+
+/// The map from a node's user units to its parent's: its `transform` and,
+/// for `<svg>`, its viewport. Bad values are reported in `errors` and
+/// count as the identity.
+pub fn own_transform(file: FileId, node: Node, errors: &mut Diagnostics) -> Affine {
+    let mut t = match node.attribute_node("transform") {
+        Some(attr) => match transform::parse(attr.value()) {
+            Ok(t) => t,
+            Err(bad) => {
+                errors.push(xml::bad_value(file, &attr, &bad, "transform"));
+                Affine::IDENTITY
+            }
+        },
+        None => Affine::IDENTITY,
+    };
+    if node.tag_name().name() == "svg" {
+        t = t.then_after(viewport(file, node, errors));
+    }
+    t
+}
+
+fn viewport(file: FileId, node: Node, errors: &mut Diagnostics) -> Affine {
+    let outermost = node.parent_element().is_none();
+    let mut number = |name: &str| -> Option<f64> {
+        let attr = node.attribute_node(name)?;
+        match length(attr.value()) {
+            Ok(v) => v,
+            Err(bad) => {
+                errors.push(xml::bad_value(file, &attr, &bad, name));
+                None
+            }
+        }
+    };
+    let (w, h) = (number("width"), number("height"));
+    let (x, y) = if outermost {
+        (0.0, 0.0)
+    } else {
+        (number("x").unwrap_or(0.0), number("y").unwrap_or(0.0))
+    };
+    let vb = node
+        .attribute_node("viewBox")
+        .and_then(|attr| match view_box(attr.value()) {
+            Ok(vb) => Some(vb),
+            Err(bad) => {
+                errors.push(xml::bad_value(file, &attr, &bad, "viewBox"));
+                None
+            }
+        });
+    let place = Affine::translate(x, y);
+    let Some(vb) = vb else {
+        return place;
+    };
+    // A missing or relative size takes the viewBox's, keeping its shape.
+    let size = match (w, h) {
+        (Some(w), Some(h)) => [w, h],
+        (Some(w), None) => [w, w * vb[3] / vb[2]],
+        (None, Some(h)) => [h * vb[2] / vb[3], h],
+        (None, None) => [vb[2], vb[3]],
+    };
+    place.then_after(view_box_transform(
+        vb,
+        size,
+        node.attribute("preserveAspectRatio"),
+    ))
 }
 
 #[cfg(test)]

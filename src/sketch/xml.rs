@@ -144,6 +144,13 @@ pub fn bad_span(file: FileId, attr: &Attribute, bad: &Bad) -> Span {
     }
 }
 
+/// The error for a bad attribute value.
+pub fn bad_value(file: FileId, attr: &Attribute, bad: &Bad, name: &str) -> Diagnostic {
+    Diagnostic::error("E0706", format!("bad `{name}` value in the sketch"))
+        .at(bad_span(file, attr, bad), bad.message.clone())
+        .with_help("fix the attribute in a text editor, or redraw the element")
+}
+
 /// The 1-based line of a span's start.
 pub fn line_of(text: &str, span: Span) -> usize {
     let at = (span.start as usize).min(text.len());
