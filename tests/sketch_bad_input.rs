@@ -215,3 +215,17 @@ fn nothing_to_read() {
         ["E0705"]
     );
 }
+
+#[test]
+fn the_largest_figure_is_inferred_quickly() {
+    // As many unlabelled strokes as allowed, each with nearly the most points.
+    let strokes: String = (0..64)
+        .map(|i| {
+            let points: String = (0..4000)
+                .map(|k| format!("{},{} ", i * 3 + k % 2, k / 10))
+                .collect();
+            format!("<polyline points=\"{points}\"/>")
+        })
+        .collect();
+    assert_eq!(refuse("largest", figure(&strokes)), ["E0709"]);
+}

@@ -287,3 +287,15 @@ fn nested_svg_viewports() {
     let s = strokes(svg, None);
     assert_eq!(limb(&s, "spine").points, [[70.0, 120.0], [70.0, 20.0]]);
 }
+
+#[test]
+fn without_a_group_the_whole_drawing_is_the_figure() {
+    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="100" height="100">
+      <polyline id="spine" points="50,90 50,40"/>
+      <g transform="translate(0,-10)"><line id="head" x1="50" y1="50" x2="50" y2="30"/></g>
+      <defs><line id="head" x1="0" y1="0" x2="9" y2="9"/></defs>
+    </svg>"#;
+    let s = strokes(svg, None);
+    assert_eq!(s.len(), 2);
+    assert_eq!(limb(&s, "head").points, [[50.0, 40.0], [50.0, 20.0]]);
+}

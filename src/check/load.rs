@@ -254,7 +254,10 @@ pub fn sketches(
                 format!("cannot read sketch `{written}`: {problem}"),
             )
             .at(s.span, "sketch used here")
-            .with_help("a sketch is an SVG file saved as UTF-8, at most 4 MiB"),
+            .with_help(format!(
+                "a sketch is an SVG file saved as UTF-8, at most {} MiB",
+                limit >> 20
+            )),
         );
     }
 }

@@ -41,6 +41,17 @@ pub fn distance_to(p: [f64; 2], points: &[[f64; 2]]) -> f64 {
     project(p, points).0
 }
 
+/// At most `n` (at least 2) points of a polyline, evenly picked, ends kept:
+/// enough for judging a figure's shape at a fraction of the cost.
+pub fn coarse(points: &[[f64; 2]], n: usize) -> Vec<[f64; 2]> {
+    let n = n.max(2);
+    if points.len() <= n {
+        return points.to_vec();
+    }
+    let last = points.len() - 1;
+    (0..n).map(|k| points[k * last / (n - 1)]).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -51,5 +62,7 @@ mod tests {
         assert_eq!(project([5.0, 3.0], &line), (3.0, 5.0));
         assert_eq!(project([12.0, 5.0], &line), (2.0, 15.0));
         assert_eq!(length(&line), 20.0);
+        assert_eq!(coarse(&line, 2), [[0.0, 0.0], [10.0, 10.0]]);
+        assert_eq!(coarse(&line, 5), line);
     }
 }

@@ -10,7 +10,7 @@
 //! right of the spine. Strokes that fit none of these, or too many strokes
 //! for one limb, stay unlabelled.
 
-use super::geometry::{distance, distance_to, length, project};
+use super::geometry::{coarse, distance, distance_to, length, project};
 use super::orient::{ends, side, spine_starts_at_base};
 use crate::skeleton::Skeleton;
 
@@ -18,8 +18,12 @@ use crate::skeleton::Skeleton;
 /// fraction of the figure's diagonal.
 const ATTACH: f64 = 0.08;
 
+/// How many points of each stroke the shape is judged on.
+pub const COARSE: usize = 64;
+
 /// Fills in the `None` labels it can tell; the rest stay `None`.
 pub fn infer(points: &[Vec<[f64; 2]>], labels: &mut [Option<String>], skeleton: &Skeleton) {
+    let points: &[Vec<[f64; 2]>] = &points.iter().map(|p| coarse(p, COARSE)).collect::<Vec<_>>();
     let r = ATTACH * diagonal(points);
     if r <= 0.0 || !r.is_finite() {
         return;

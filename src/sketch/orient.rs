@@ -7,7 +7,8 @@
 //!   figure facing the viewer) to the left one;
 //! - every other stroke starts at the end nearer the rest of the figure.
 
-use super::geometry::{distance, distance_to};
+use super::geometry::{coarse, distance, distance_to};
+use super::infer::COARSE;
 
 /// The stroke's points as (root, tip), by the nearness rule.
 pub fn ends(i: usize, points: &[Vec<[f64; 2]>]) -> ([f64; 2], [f64; 2]) {
@@ -54,7 +55,8 @@ pub fn spine_starts_at_base(
 }
 
 /// Reverses the strokes that were drawn tip first.
-pub fn orient(points: &mut [Vec<[f64; 2]>], labels: &[Option<String>]) {
+pub fn orient(all: &mut [Vec<[f64; 2]>], labels: &[Option<String>]) {
+    let points: &[Vec<[f64; 2]>] = &all.iter().map(|p| coarse(p, COARSE)).collect::<Vec<_>>();
     let spine = labels.iter().position(|l| l.as_deref() == Some("spine"));
     let axis = spine.map(|s| {
         let p = &points[s];
@@ -80,7 +82,7 @@ pub fn orient(points: &mut [Vec<[f64; 2]>], labels: &[Option<String>]) {
         }
     }
     for i in reverse {
-        points[i].reverse();
+        all[i].reverse();
     }
 }
 
