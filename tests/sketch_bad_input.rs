@@ -229,3 +229,30 @@ fn the_largest_figure_is_inferred_quickly() {
         .collect();
     assert_eq!(refuse("largest", figure(&strokes)), ["E0709"]);
 }
+
+#[test]
+fn a_minified_sketch_is_reported_by_line_and_column() {
+    // One line of 100,000 bytes: too long to show, and past miette's columns.
+    let padding = "<g/>".repeat(25_000);
+    let svg = figure(&format!(
+        "{padding}<polyline id=\"arm.k\" points=\"0,0 9,9\"/>"
+    ));
+    let mut sources = ekonte::source::SourceMap::new();
+    let file = sources.add("figure.svg", svg.clone());
+    let diags = ekonte::sketch::read_figure(&ekonte::sketch::Request {
+        file,
+        text: &svg,
+        group: Some("mika"),
+        character: "mika",
+        skeleton: ekonte::stdlib::humanoid(),
+        reference: ekonte::source::Span::new(file, 0, 0),
+    })
+    .unwrap_err();
+    let rendered = ekonte::diag::render(&sources, &diags, false, 80);
+    let col = svg.find("arm.k").unwrap() + 1;
+    assert!(
+        rendered.contains(&format!("figure.svg:1:{col}: not a limb")),
+        "{rendered}"
+    );
+    assert!(rendered.len() < 1000, "{rendered}");
+}
