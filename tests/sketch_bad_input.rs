@@ -256,3 +256,12 @@ fn a_minified_sketch_is_reported_by_line_and_column() {
     );
     assert!(rendered.len() < 1000, "{rendered}");
 }
+
+#[test]
+fn a_limb_twice_or_in_pieces() {
+    let body =
+        "<polyline id=\"spine\" points=\"0,0 0,9\"/><polyline id=\"spine-2\" points=\"5,0 5,9\"/>";
+    assert_eq!(refuse("twice", figure(body)), ["E0708"]);
+    let body = "<path id=\"spine\" d=\"M0 0 V9 M5 0 V9\"/>";
+    assert_eq!(refuse("pieces", figure(body)), ["E0713"]);
+}

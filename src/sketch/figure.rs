@@ -17,6 +17,7 @@ const SVG: &str = "http://www.w3.org/2000/svg";
 /// A stroke as drawn, before its limb is known for sure.
 #[derive(Debug, Clone)]
 pub struct RawStroke {
+    /// What the element's attributes say about its limb.
     pub label: Label,
     /// Panel pixels, in the order drawn.
     pub points: Vec<[f64; 2]>,
@@ -26,7 +27,9 @@ pub struct RawStroke {
 
 /// Everything drawn in a figure's group.
 pub struct Drawn {
+    /// The strokes, in document order.
     pub strokes: Vec<RawStroke>,
+    /// Elements that were not read.
     pub warnings: Diagnostics,
     /// The group's start tag.
     pub span: Span,
@@ -44,7 +47,8 @@ struct Walk<'s> {
     budget: usize,
 }
 
-/// Collects the strokes of `group` (all of the drawing when `None`).
+/// Collects the strokes drawn in `group` (a `<g>`, an `<svg>` or a single
+/// drawing element), mapped to panel pixels.
 pub fn collect(file: FileId, group: Node, skeleton: &Skeleton) -> Result<Drawn, Diagnostics> {
     let mut walk = Walk {
         file,
@@ -129,7 +133,7 @@ pub fn find<'a, 'i>(doc: &'a Document<'i>, name: &str) -> Vec<Node<'a, 'i>> {
 pub fn group_names(doc: &Document) -> Vec<String> {
     let mut names: Vec<String> = doc
         .descendants()
-        .filter(|n| n.has_tag_name((SVG, "g")) || n.has_tag_name("g"))
+        .filter(|n| n.has_tag_name("g"))
         .flat_map(|n| [n.attribute("id"), n.attribute((xml::INKSCAPE, "label"))])
         .flatten()
         .map(str::to_string)

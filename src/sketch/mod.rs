@@ -3,7 +3,9 @@
 //! A panel's `NAME sketch "file.svg#group"` names a group of an SVG file
 //! (found by `id`, else by `inkscape:label`; without `#group`, the group
 //! named after the character, else the whole drawing). Every `<path>`,
-//! `<polyline>`, `<polygon>` and `<line>` in it is one stroke, mapped
+//! `<polyline>`, `<polygon>` and `<line>` in it is one stroke (an
+//! unlabelled path of disconnected subpaths is one stroke per subpath; a
+//! labelled one must be connected), mapped
 //! through every `transform`, nested `<svg>` viewport and the root's
 //! `viewBox`/`width`/`height` to panel pixels (y down); curves and arcs are
 //! flattened to within [`limits::TOLERANCE`] px. Hidden elements
