@@ -299,3 +299,22 @@ fn without_a_group_the_whole_drawing_is_the_figure() {
     assert_eq!(s.len(), 2);
     assert_eq!(limb(&s, "head").points, [[50.0, 40.0], [50.0, 20.0]]);
 }
+
+#[test]
+fn an_unlabelled_path_is_one_stroke_per_subpath() {
+    let d = "M200,300 V180 M200,180 V150 M200,185 L240,230 L250,270 M200,185 L160,230 L150,270 \
+             M200,300 L220,380 L225,460 M200,300 L180,380 L175,460";
+    let svg = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg"><g id="mika"><path d="{d}"/></g></svg>"#
+    );
+    let s = strokes(&svg, None);
+    let mut names: Vec<&str> = s.iter().map(|s| s.limb.as_str()).collect();
+    names.sort_unstable();
+    assert_eq!(names, ["arm.l", "arm.r", "head", "leg.l", "leg.r", "spine"]);
+    // Labelled, touching subpaths make one limb.
+    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg"><g id="mika"><path id="spine" d="M0,100 V50 M0,50 V0"/></g></svg>"#;
+    assert_eq!(
+        limb(&strokes(svg, None), "spine").points,
+        [[0.0, 100.0], [0.0, 50.0], [0.0, 0.0]]
+    );
+}

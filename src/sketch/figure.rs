@@ -214,7 +214,12 @@ impl Walk<'_> {
             return;
         }
         let label = label::of(self.file, node, self.skeleton);
-        let pieces = join(pieces);
+        // A labelled element is one limb, perhaps combined from touching
+        // pieces; an unlabelled one may draw several limbs, one per subpath.
+        let pieces = match label {
+            Label::None => pieces,
+            _ => join(pieces),
+        };
         if pieces.iter().any(|p| p.len() > MAX_POINTS_PER_STROKE) {
             self.errors.push(
                 Diagnostic::error("E0704", "the stroke has too many points")

@@ -4,8 +4,8 @@
 //! (found by `id`, else by `inkscape:label`; without `#group`, the group
 //! named after the character, else the whole drawing). Every `<path>`,
 //! `<polyline>`, `<polygon>` and `<line>` in it is one stroke (an
-//! unlabelled path of disconnected subpaths is one stroke per subpath; a
-//! labelled one must be connected), mapped
+//! unlabelled path is one stroke per subpath; a labelled one joins the
+//! subpaths that touch and must end up in one piece), mapped
 //! through every `transform`, nested `<svg>` viewport and the root's
 //! `viewBox`/`width`/`height` to panel pixels (y down); curves and arcs are
 //! flattened to within [`limits::TOLERANCE`] px. Hidden elements
