@@ -18,6 +18,7 @@ pub mod fmt;
 pub mod ica;
 pub mod limits;
 pub mod mocap;
+pub mod motions;
 pub mod skeleton;
 pub mod source;
 pub mod stdlib;

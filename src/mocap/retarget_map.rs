@@ -33,6 +33,7 @@ pub const STDLIB_MAPS: &[(&str, &str)] = &[
     ("bandai", include_str!("../../stdlib/retarget/bandai.map")),
     ("cmu", include_str!("../../stdlib/retarget/cmu.map")),
     ("mixamo", include_str!("../../stdlib/retarget/mixamo.map")),
+    ("ekonte", include_str!("../../stdlib/retarget/ekonte.map")),
 ];
 
 /// Most lines a map may have.
