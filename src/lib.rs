@@ -19,6 +19,7 @@ pub mod fmt;
 pub mod ica;
 pub mod limits;
 pub mod mocap;
+pub mod motions;
 pub mod skeleton;
 pub mod sketch;
 pub mod source;
