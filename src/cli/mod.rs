@@ -5,6 +5,7 @@
 mod compile;
 pub mod ica;
 pub mod library;
+mod library_svg;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
