@@ -5,6 +5,7 @@
 //! ```text
 //!  .ekonte text ─► syntax (pest) ─► AST with spans ─► check ─► Board (typed IR)
 //!  .bvh clips ─► mocap (parse, resample, retarget) ─► Library ─► ica ─► FeatureSpace
+//!  Board ─► synth ─► Animation ─► emit: glTF / BVH / WebVTT
 //! ```
 //!
 //! Every stage returns `Result<_, Diagnostics>`; nothing here prints.
@@ -14,6 +15,7 @@ pub mod board;
 pub mod check;
 pub mod cli;
 pub mod diag;
+pub mod emit;
 pub mod fmt;
 pub mod ica;
 pub mod limits;
@@ -21,4 +23,5 @@ pub mod mocap;
 pub mod skeleton;
 pub mod source;
 pub mod stdlib;
+pub mod synth;
 pub mod syntax;

@@ -3,6 +3,7 @@
 use super::{BuildArgs, CheckArgs, Emit, FmtArgs, Format};
 use crate::check::{check_file, Checked};
 use crate::diag::{self, Diagnostic};
+use crate::{emit, synth};
 use crate::source::SourceMap;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
@@ -104,39 +105,81 @@ pub fn check(args: CheckArgs) -> ExitCode {
     ExitCode::from(worst)
 }
 
-/// `ekonte build FILE`.
+/// `ekonte build FILE`: compiles, computes every requested output in memory,
+/// then writes each atomically; nothing is written when anything failed.
 pub fn build(args: BuildArgs) -> ExitCode {
     if let Err(code) = readable(&args.file) {
         return code;
     }
+    let stdout = Path::new("-");
+    let main_out = args.output.clone().unwrap_or_else(|| match args.emit {
+        Emit::Gltf => args.file.with_extension("glb"),
+        Emit::Board => args.file.with_extension("board.json"),
+    });
+    if args.emit == Emit::Gltf && main_out != stdout && emit::gltf_form(&main_out).is_none() {
+        return fail(format!(
+            "the output `{}` must end in `.glb` or `.gltf`",
+            main_out.display()
+        ));
+    }
     let checked = check_file(&args.file);
     report(&checked.sources, checked.diagnostics(), args.format);
-    let Ok(board) = checked.result else {
+    let Ok(board) = &checked.result else {
         return ExitCode::from(1);
     };
-    let bytes = match args.emit {
-        Emit::Board => {
-            let mut s = serde_json::to_string_pretty(&board.value).unwrap_or_default();
-            s.push('\n');
-            s.into_bytes()
-        }
+    let board = &board.value;
+    let mut request = emit::Request {
+        gltf: None,
+        bvh: args.bvh.clone(),
+        vtt: args.vtt.clone(),
     };
-    let out = args
-        .output
-        .unwrap_or_else(|| args.file.with_extension("board.json"));
-    if out == Path::new("-") {
-        let _ = std::io::stdout().write_all(&bytes);
-        return ExitCode::SUCCESS;
-    }
-    match crate::fmt::write_atomically(&out, &bytes) {
-        Ok(()) => {
-            if args.format == Format::Human {
-                eprintln!("wrote {}", out.display());
+    let mut files = Vec::new();
+    let mut to_stdout: Option<Vec<u8>> = None;
+    match args.emit {
+        Emit::Board => {
+            let mut s = serde_json::to_string_pretty(board).unwrap_or_default();
+            s.push('\n');
+            if main_out == stdout {
+                to_stdout = Some(s.into_bytes());
+            } else {
+                files.push(emit::OutputFile {
+                    path: main_out,
+                    bytes: s.into_bytes(),
+                });
             }
-            ExitCode::SUCCESS
         }
-        Err(e) => fail(format!("cannot write `{}`: {e}", out.display())),
+        Emit::Gltf if main_out != stdout => request.gltf = Some(main_out),
+        Emit::Gltf => {}
     }
+    let wants_motion = args.emit == Emit::Gltf || request != emit::Request::default();
+    if wants_motion {
+        let anim = match synth::synthesize(board) {
+            Ok(a) => a,
+            Err(diags) => {
+                report(&checked.sources, &diags, args.format);
+                return ExitCode::from(1);
+            }
+        };
+        if args.emit == Emit::Gltf && to_stdout.is_none() && request.gltf.is_none() {
+            to_stdout = Some(emit::gltf::document(board, &anim).to_glb());
+        }
+        match emit::outputs(board, &anim, &request) {
+            Ok(more) => files.extend(more),
+            Err(message) => return fail(message),
+        }
+    }
+    if let Some(bytes) = to_stdout {
+        let _ = std::io::stdout().write_all(&bytes);
+    }
+    for f in &files {
+        if let Err(e) = crate::fmt::write_atomically(&f.path, &f.bytes) {
+            return fail(format!("cannot write `{}`: {e}", f.path.display()));
+        }
+        if args.format == Format::Human {
+            eprintln!("wrote {}", f.path.display());
+        }
+    }
+    ExitCode::SUCCESS
 }
 
 /// `ekonte fmt FILE…`.

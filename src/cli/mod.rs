@@ -18,7 +18,7 @@ use std::process::ExitCode;
 /// the motion between panels from a motion-capture library.
 ///
 /// Start with `ekonte check examples/walk.ekonte`, then
-/// `ekonte build examples/walk.ekonte --emit board -o walk.json`.
+/// `ekonte build examples/walk.ekonte -o walk.glb`.
 #[derive(Debug, Parser)]
 #[command(
     name = "ekonte",
@@ -70,9 +70,11 @@ pub struct CheckArgs {
     pub format: Format,
 }
 
-/// What `ekonte build` writes.
+/// What `ekonte build` writes as its main output.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Emit {
+    /// The animation as glTF 2.0 (`.glb`, or `.gltf` with a `.bin`).
+    Gltf,
     /// The checked storyboard (the typed Board) as JSON.
     Board,
 }
@@ -82,12 +84,20 @@ pub enum Emit {
 pub struct BuildArgs {
     /// The storyboard to compile.
     pub file: PathBuf,
-    /// What to write.
-    #[arg(long, value_enum, default_value = "board")]
+    /// What to write as the main output.
+    #[arg(long, value_enum, default_value = "gltf")]
     pub emit: Emit,
-    /// Output file (`-` for stdout); defaults to the input with the emitted kind's extension.
+    /// Main output file: `.glb` or `.gltf` (+ `.bin`) for glTF, `-` for
+    /// stdout; defaults to the input with `.glb` (`.board.json` for the Board).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// Also write each character's motion as BVH (with several characters,
+    /// `OUT.bvh` becomes `OUT.NAME.bvh`).
+    #[arg(long, value_name = "OUT")]
+    pub bvh: Option<PathBuf>,
+    /// Also write the dialogue as WebVTT subtitles.
+    #[arg(long, value_name = "OUT")]
+    pub vtt: Option<PathBuf>,
     /// How to print diagnostics.
     #[arg(long, value_enum, default_value_t)]
     pub format: Format,
