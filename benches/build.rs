@@ -35,9 +35,7 @@ fn bench_build(c: &mut Criterion) {
         group.bench_function(format!("{name}/glb"), |b| {
             b.iter(|| ekonte::emit::gltf::document(&board, &anim).to_glb())
         });
-        group.bench_function(format!("{name}/all"), |b| {
-            b.iter(|| full(&path))
-        });
+        group.bench_function(format!("{name}/all"), |b| b.iter(|| full(&path)));
     }
     group.finish();
 }

@@ -3,10 +3,10 @@
 
 mod emit_common;
 
-use emit_common::{board, build, examples, scratch, stem};
 use ekonte::emit::bvh_path;
 use ekonte::mocap::parse_bvh;
 use ekonte::source::FileId;
+use emit_common::{board, build, examples, scratch, stem};
 
 #[test]
 fn bvh_round_trips_through_the_mocap_reader() {
@@ -15,7 +15,15 @@ fn bvh_round_trips_through_the_mocap_reader() {
         let board = board(&file);
         let anim = ekonte::synth::synthesize(&board).unwrap();
         let out = dir.join(format!("{}.bvh", stem(&file)));
-        build(&file, &["-o", dir.join("x.glb").to_str().unwrap(), "--bvh", out.to_str().unwrap()]);
+        build(
+            &file,
+            &[
+                "-o",
+                dir.join("x.glb").to_str().unwrap(),
+                "--bvh",
+                out.to_str().unwrap(),
+            ],
+        );
         let several = board.cast.len() > 1;
         for track in &anim.tracks {
             let character = &board.cast[track.character];
@@ -35,7 +43,12 @@ fn bvh_round_trips_through_the_mocap_reader() {
                         continue;
                     };
                     let d = (pose.positions[ci] - nalgebra::Vector3::from(want[j])).norm();
-                    assert!(d < 1e-5, "{} {} frame {k}: off by {d}", path.display(), joint.name);
+                    assert!(
+                        d < 1e-5,
+                        "{} {} frame {k}: off by {d}",
+                        path.display(),
+                        joint.name
+                    );
                     compared += 1;
                 }
                 // Every joint with children is a BVH joint; the rest are End Sites.

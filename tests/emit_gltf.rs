@@ -93,9 +93,9 @@ fn sampled(l: &Loaded) -> (Vec<Sampled>, Vec<f32>) {
     (nodes, times)
 }
 
-/// World positions of the joints under `armature` at frame `k`, in joint
-/// order (the skin's joint order).
-fn world(l: &Loaded, nodes: &[Sampled], skin: &gltf::Skin, k: usize) -> Vec<Vector3<f64>> {
+/// World positions of a skin's joints at frame `k` (the rest pose for
+/// `None`), in the skin's joint order.
+fn world(l: &Loaded, nodes: &[Sampled], skin: &gltf::Skin, k: Option<usize>) -> Vec<Vector3<f64>> {
     let mut parent = vec![None; nodes.len()];
     for n in l.gltf.nodes() {
         for c in n.children() {
@@ -106,8 +106,13 @@ fn world(l: &Loaded, nodes: &[Sampled], skin: &gltf::Skin, k: usize) -> Vec<Vect
         let mut p = Vector3::zeros();
         loop {
             let s = &nodes[i];
-            let t = s.moves.as_ref().map_or(s.translation, |m| m[k]);
-            let r = s.turns.as_ref().map_or(s.rotation, |m| m[k]);
+            let (t, r) = match k {
+                None => (s.translation, s.rotation),
+                Some(k) => (
+                    s.moves.as_ref().map_or(s.translation, |m| m[k]),
+                    s.turns.as_ref().map_or(s.rotation, |m| m[k]),
+                ),
+            };
             // p is in i's frame: move it to i's parent frame.
             p = t + r * p;
             match parent[i] {
@@ -128,9 +133,17 @@ fn check_readback(file: &Path, out: &Path) {
     let fps = f64::from(board.fps);
     assert!((f64::from(*times.last().unwrap()) - (board.frames - 1) as f64 / fps).abs() < 1e-4);
     assert!((board.frames as f64 / fps - board.duration).abs() < 0.5 / fps);
-    let extras: serde_json::Value =
-        serde_json::from_str(l.gltf.scenes().next().unwrap().extras().as_ref().unwrap().get())
-            .unwrap();
+    let extras: serde_json::Value = serde_json::from_str(
+        l.gltf
+            .scenes()
+            .next()
+            .unwrap()
+            .extras()
+            .as_ref()
+            .unwrap()
+            .get(),
+    )
+    .unwrap();
     assert_eq!(extras["frames"], board.frames);
     assert_eq!(extras["duration"], board.duration);
     assert_eq!(
@@ -150,8 +163,22 @@ fn check_readback(file: &Path, out: &Path) {
             .map(|j| j.name.as_str())
             .collect();
         assert_eq!(names, want, "stdlib joint names");
+        // The bind pose is the rest pose: each inverse bind matrix undoes its
+        // joint's rest transform (a translation, as rest rotations are identity).
+        let rest = world(&l, &nodes, &skin, None);
+        let ibms: Vec<[[f32; 4]; 4]> = skin
+            .reader(|_| Some(&l.buffer))
+            .read_inverse_bind_matrices()
+            .unwrap()
+            .collect();
+        assert_eq!(ibms.len(), rest.len());
+        for (m, p) in ibms.iter().zip(&rest) {
+            let m = nalgebra::Matrix4::from(*m).cast::<f64>();
+            let t = nalgebra::Matrix4::new_translation(p);
+            assert!((m * t - nalgebra::Matrix4::identity()).norm() < 1e-5);
+        }
         for k in [0, 1, frames / 3, frames / 2, 2 * frames / 3, frames - 1] {
-            let got = world(&l, &nodes, &skin, k);
+            let got = world(&l, &nodes, &skin, Some(k));
             let expected = track.world_positions(&character.skeleton, character.height, k);
             for (j, (g, e)) in got.iter().zip(&expected).enumerate() {
                 let d = (g - Vector3::from(*e)).norm();
@@ -214,12 +241,32 @@ fn two_builds_are_byte_identical() {
         for name in ["a.glb", "a.gltf"] {
             let out = dir.join(name);
             let bin = out.with_extension("bin");
-            build(&file, &["-o", out.to_str().unwrap(), "--bvh", dir.join("a.bvh").to_str().unwrap()]);
+            build(
+                &file,
+                &[
+                    "-o",
+                    out.to_str().unwrap(),
+                    "--bvh",
+                    dir.join("a.bvh").to_str().unwrap(),
+                ],
+            );
             let first = (std::fs::read(&out).unwrap(), std::fs::read(&bin).ok());
             std::fs::remove_file(&out).unwrap();
-            build(&file, &["-o", out.to_str().unwrap(), "--bvh", dir.join("a.bvh").to_str().unwrap()]);
+            build(
+                &file,
+                &[
+                    "-o",
+                    out.to_str().unwrap(),
+                    "--bvh",
+                    dir.join("a.bvh").to_str().unwrap(),
+                ],
+            );
             let second = (std::fs::read(&out).unwrap(), std::fs::read(&bin).ok());
-            assert!(first == second, "{} {name} differs between builds", file.display());
+            assert!(
+                first == second,
+                "{} {name} differs between builds",
+                file.display()
+            );
         }
     }
 }
@@ -242,12 +289,23 @@ fn the_camera_cuts_at_every_panel_start() {
         .collect();
     assert_eq!(channels.len(), 2);
     for ch in channels {
-        assert_eq!(ch.sampler().interpolation(), gltf::animation::Interpolation::Step);
-        let times: Vec<f32> = ch.reader(|_| Some(&l.buffer)).read_inputs().unwrap().collect();
+        assert_eq!(
+            ch.sampler().interpolation(),
+            gltf::animation::Interpolation::Step
+        );
+        let times: Vec<f32> = ch
+            .reader(|_| Some(&l.buffer))
+            .read_inputs()
+            .unwrap()
+            .collect();
         let starts: Vec<f32> = board.panels.iter().map(|p| p.start as f32).collect();
         assert_eq!(times, starts);
         if let Some(ReadOutputs::Translations(t)) = ch.reader(|_| Some(&l.buffer)).read_outputs() {
-            let eyes: Vec<[f32; 3]> = board.panels.iter().map(|p| p.camera.eye.map(|v| v as f32)).collect();
+            let eyes: Vec<[f32; 3]> = board
+                .panels
+                .iter()
+                .map(|p| p.camera.eye.map(|v| v as f32))
+                .collect();
             assert_eq!(t.collect::<Vec<_>>(), eyes);
         }
     }

@@ -13,7 +13,12 @@ fn subtitles_match_the_golden_file() {
     let out = dir.join("subtitles.vtt");
     build(
         &golden_dir.join("subtitles.ekonte"),
-        &["-o", dir.join("s.glb").to_str().unwrap(), "--vtt", out.to_str().unwrap()],
+        &[
+            "-o",
+            dir.join("s.glb").to_str().unwrap(),
+            "--vtt",
+            out.to_str().unwrap(),
+        ],
     );
     let got = std::fs::read_to_string(&out).unwrap();
     let want = std::fs::read_to_string(golden_dir.join("subtitles.vtt")).unwrap();

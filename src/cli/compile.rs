@@ -3,8 +3,8 @@
 use super::{BuildArgs, CheckArgs, Emit, FmtArgs, Format};
 use crate::check::{check_file, Checked};
 use crate::diag::{self, Diagnostic};
-use crate::{emit, synth};
 use crate::source::SourceMap;
+use crate::{emit, synth};
 use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::process::ExitCode;

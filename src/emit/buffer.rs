@@ -122,7 +122,7 @@ impl Bin {
 
     /// Pads the buffer with zeros to a multiple of 4 bytes.
     pub fn pad(&mut self) {
-        while self.bytes.len() % 4 != 0 {
+        while !self.bytes.len().is_multiple_of(4) {
             self.bytes.push(0);
         }
     }
@@ -163,7 +163,8 @@ fn bounds_of(values: &[f32], width: usize) -> (serde_json::Value, serde_json::Va
             hi[i] = hi[i].max(v);
         }
     }
-    let json = |v: Vec<f32>| serde_json::Value::from(v.into_iter().map(f64::from).collect::<Vec<_>>());
+    let json =
+        |v: Vec<f32>| serde_json::Value::from(v.into_iter().map(f64::from).collect::<Vec<_>>());
     (json(lo), json(hi))
 }
 
@@ -176,7 +177,13 @@ mod tests {
         let mut root = Root::default();
         let mut bin = Bin::default();
         bin.u16s(&mut root, &[1, 2, 3], Type::Scalar, Usage::Index);
-        let a = bin.f32s(&mut root, &[0.1, 5.0, -0.3, 2.0], Type::Vec2, Usage::Vertex, true);
+        let a = bin.f32s(
+            &mut root,
+            &[0.1, 5.0, -0.3, 2.0],
+            Type::Vec2,
+            Usage::Vertex,
+            true,
+        );
         assert_eq!(root.buffer_views[1].byte_offset, Some(USize64(8)));
         assert_eq!(root.buffer_views[1].byte_stride, Some(Stride(8)));
         let acc = &root.accessors[a.value()];

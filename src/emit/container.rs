@@ -38,7 +38,10 @@ mod tests {
     fn chunks_are_padded_and_the_length_is_the_file_length() {
         let out = glb(b"{}", &[1, 2, 3, 4, 5]);
         assert_eq!(out.len(), 12 + 8 + 4 + 8 + 8);
-        assert_eq!(u32::from_le_bytes(out[8..12].try_into().unwrap()) as usize, out.len());
+        assert_eq!(
+            u32::from_le_bytes(out[8..12].try_into().unwrap()) as usize,
+            out.len()
+        );
         assert_eq!(&out[20..24], b"{}  ");
         assert_eq!(&out[32..40], &[1, 2, 3, 4, 5, 0, 0, 0]);
     }

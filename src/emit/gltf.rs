@@ -314,10 +314,22 @@ fn animate_character(
             previous = q;
         }
         let output = bin.f32s(root, &values, Type::Vec4, Usage::Other, false);
-        animation.add(node, Property::Rotation, times, output, Interpolation::Linear);
+        animation.add(
+            node,
+            Property::Rotation,
+            times,
+            output,
+            Interpolation::Linear,
+        );
         if j == 0 {
             let output = bin.f32s(root, &translations, Type::Vec3, Usage::Other, false);
-            animation.add(node, Property::Translation, times, output, Interpolation::Linear);
+            animation.add(
+                node,
+                Property::Translation,
+                times,
+                output,
+                Interpolation::Linear,
+            );
         }
     }
 }

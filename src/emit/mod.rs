@@ -144,7 +144,10 @@ mod tests {
         let p = Path::new("out/scene.bvh");
         assert_eq!(bvh_path(p, "aki", false), PathBuf::from("out/scene.bvh"));
         assert_eq!(bvh_path(p, "aki", true), PathBuf::from("out/scene.aki.bvh"));
-        assert_eq!(bvh_path(Path::new("motion"), "ren", true), PathBuf::from("motion.ren"));
+        assert_eq!(
+            bvh_path(Path::new("motion"), "ren", true),
+            PathBuf::from("motion.ren")
+        );
     }
 
     #[test]

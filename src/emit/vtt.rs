@@ -15,10 +15,7 @@ pub fn vtt(board: &Board) -> String {
             cue += 1;
             let start = panel.start + share * i as f64;
             let end = panel.start + share * (i + 1) as f64;
-            let speaker = board
-                .cast
-                .get(line.speaker)
-                .map_or("", |c| c.name.as_str());
+            let speaker = board.cast.get(line.speaker).map_or("", |c| c.name.as_str());
             let _ = write!(
                 out,
                 "\n{cue}\n{} --> {}\n<v {}>{}\n",

@@ -183,7 +183,11 @@ fn stage_at(board: &Board, c: usize, k: usize) -> ([f64; 2], f64) {
     let length = panel.end - panel.start;
     let t = (k as f64 / board.fps as f64).clamp(panel.start, panel.end) - panel.start;
     let u = if length > 0.0 { t / length } else { 1.0 };
-    let turn_time = if turns { length } else { TURN_SECONDS.min(length) };
+    let turn_time = if turns {
+        length
+    } else {
+        TURN_SECONDS.min(length)
+    };
     let v = if turn_time > 0.0 {
         smoothstep((t / turn_time).min(1.0))
     } else {
@@ -214,7 +218,10 @@ fn end_of(panel: &Panel, start: &StagePose) -> (StagePose, bool) {
                 end.facing = heading_to(end.position, *position, end.facing);
                 end.position = *position;
             }
-            (Verb::Walks | Verb::Runs | Verb::Turns, Some(ActionTarget::Character { character })) => {
+            (
+                Verb::Walks | Verb::Runs | Verb::Turns,
+                Some(ActionTarget::Character { character }),
+            ) => {
                 if let Some(other) = stage_of(panel, *character) {
                     end.facing = heading_to(end.position, other.position, end.facing);
                 }
@@ -274,7 +281,10 @@ fn lowest_joint(skeleton: &Skeleton, height: f64, pose: &Pose) -> f64 {
             None => (Vector3::zeros(), pose[j]),
             Some(parent) => {
                 let (pp, pr) = world[parent];
-                (pp + pr * (Vector3::from(joint.offset) * height), pr * pose[j])
+                (
+                    pp + pr * (Vector3::from(joint.offset) * height),
+                    pr * pose[j],
+                )
             }
         };
         lowest = lowest.min(p.y);
@@ -336,7 +346,10 @@ mod tests {
                 .iter()
                 .map(|p| p[1])
                 .fold(f64::INFINITY, f64::min);
-            assert!((lowest - rest).abs() < 1e-9, "frame {k}: {lowest} vs {rest}");
+            assert!(
+                (lowest - rest).abs() < 1e-9,
+                "frame {k}: {lowest} vs {rest}"
+            );
         }
     }
 

@@ -40,7 +40,10 @@ pub fn synthesize(board: &Board) -> Result<Animation, Diagnostics> {
             "keep frames × joints of all characters under {MAX_JOINT_SAMPLES}: shorten the panels, lower the fps or split the storyboard"
         ));
         if let Some(last) = board.panels.last() {
-            d = d.at(last.span, format!("the animation ends here, at frame {}", board.frames));
+            d = d.at(
+                last.span,
+                format!("the animation ends here, at frame {}", board.frames),
+            );
         }
         return Err(vec![d]);
     }
