@@ -39,7 +39,7 @@ fn an_output_that_is_not_gltf_is_a_usage_error() {
         OsStr::new("build"),
         file.as_os_str(),
         OsStr::new("-o"),
-        dir.join("walk.json").as_os_str(),
+        dir.join("walk.txt").as_os_str(),
     ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains(".glb"));

@@ -112,11 +112,12 @@ pub fn build(args: BuildArgs) -> ExitCode {
         return code;
     }
     let stdout = Path::new("-");
-    let main_out = args.output.clone().unwrap_or_else(|| match args.emit {
+    let kind = args.emit_kind();
+    let main_out = args.output.clone().unwrap_or_else(|| match kind {
         Emit::Gltf => args.file.with_extension("glb"),
         Emit::Board => args.file.with_extension("board.json"),
     });
-    if args.emit == Emit::Gltf && main_out != stdout && emit::gltf_form(&main_out).is_none() {
+    if kind == Emit::Gltf && main_out != stdout && emit::gltf_form(&main_out).is_none() {
         return fail(format!(
             "the output `{}` must end in `.glb` or `.gltf`",
             main_out.display()
@@ -135,7 +136,7 @@ pub fn build(args: BuildArgs) -> ExitCode {
     };
     let mut files = Vec::new();
     let mut to_stdout: Option<Vec<u8>> = None;
-    match args.emit {
+    match kind {
         Emit::Board => {
             let mut s = serde_json::to_string_pretty(board).unwrap_or_default();
             s.push('\n');
@@ -151,7 +152,7 @@ pub fn build(args: BuildArgs) -> ExitCode {
         Emit::Gltf if main_out != stdout => request.gltf = Some(main_out),
         Emit::Gltf => {}
     }
-    let wants_motion = args.emit == Emit::Gltf || request != emit::Request::default();
+    let wants_motion = kind == Emit::Gltf || request != emit::Request::default();
     if wants_motion {
         let anim = match synth::synthesize(board) {
             Ok(a) => a,
@@ -160,7 +161,7 @@ pub fn build(args: BuildArgs) -> ExitCode {
                 return ExitCode::from(1);
             }
         };
-        if args.emit == Emit::Gltf && to_stdout.is_none() && request.gltf.is_none() {
+        if kind == Emit::Gltf && to_stdout.is_none() && request.gltf.is_none() {
             to_stdout = Some(emit::gltf::document(board, &anim).to_glb());
         }
         match emit::outputs(board, &anim, &request) {

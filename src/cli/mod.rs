@@ -84,9 +84,10 @@ pub enum Emit {
 pub struct BuildArgs {
     /// The storyboard to compile.
     pub file: PathBuf,
-    /// What to write as the main output.
-    #[arg(long, value_enum, default_value = "gltf")]
-    pub emit: Emit,
+    /// What to write as the main output; by default the Board when the
+    /// output ends in `.json`, glTF otherwise.
+    #[arg(long, value_enum)]
+    pub emit: Option<Emit>,
     /// Main output file: `.glb` or `.gltf` (+ `.bin`) for glTF, `-` for
     /// stdout; defaults to the input with `.glb` (`.board.json` for the Board).
     #[arg(short, long)]
@@ -101,6 +102,24 @@ pub struct BuildArgs {
     /// How to print diagnostics.
     #[arg(long, value_enum, default_value_t)]
     pub format: Format,
+}
+
+impl BuildArgs {
+    /// What to emit: `--emit`, or else what the output's extension suggests.
+    pub fn emit_kind(&self) -> Emit {
+        self.emit.unwrap_or_else(|| {
+            let json = self
+                .output
+                .as_ref()
+                .and_then(|o| o.extension())
+                .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+            if json {
+                Emit::Board
+            } else {
+                Emit::Gltf
+            }
+        })
+    }
 }
 
 /// Arguments of `ekonte fmt`.

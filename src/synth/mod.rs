@@ -49,3 +49,19 @@ pub fn synthesize(board: &Board) -> Result<Animation, Diagnostics> {
     }
     Ok(keyframes::interpolate(board))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_animation_too_large_to_hold_is_refused_with_a_diagnostic() {
+        let text = "fps 240\ncast {\n  a: humanoid(height: 1.7m)\n}\npanel 3300s {\n  a idles\n}\n";
+        let checked = crate::check::check_text(std::path::Path::new("t.ekonte"), text);
+        let board = checked.result.expect("checks").value;
+        assert!(board.frames * board.cast[0].skeleton.joints.len() as u64 > MAX_JOINT_SAMPLES);
+        let err = synthesize(&board).unwrap_err();
+        assert_eq!(err[0].code, "E0601");
+        assert!(err[0].span().is_some());
+    }
+}
