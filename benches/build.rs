@@ -1,6 +1,9 @@
 //! How long `build` takes on the examples: checking, key-pose synthesis and
 //! glTF packing, each example alone and the whole pipeline together.
 //!
+//! Also a generated ten-minute storyboard with two characters (18,000
+//! frames at 30 fps), to see how the back end scales.
+//!
 //! Run with `cargo bench --bench build`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -37,7 +40,39 @@ fn bench_build(c: &mut Criterion) {
         });
         group.bench_function(format!("{name}/all"), |b| b.iter(|| full(&path)));
     }
+    let text = long_storyboard(300);
+    let path = Path::new("generated.ekonte");
+    let board = ekonte::check::check_text(path, &text)
+        .result
+        .expect("the generated storyboard checks clean")
+        .value;
+    assert_eq!(board.frames, 18_000);
+    let anim = ekonte::synth::synthesize(&board).expect("synthesises");
+    group.bench_function("10min/synth", |b| {
+        b.iter(|| ekonte::synth::synthesize(&board))
+    });
+    group.bench_function("10min/glb", |b| {
+        b.iter(|| ekonte::emit::gltf::document(&board, &anim).to_glb())
+    });
     group.finish();
+}
+
+/// `panels` two-second panels in which two characters walk, turn and take
+/// named poses in turn.
+fn long_storyboard(panels: usize) -> String {
+    let mut s = String::from(
+        "fps 30\ncast {\n  a: humanoid(height: 1.6m)\n  b: humanoid(height: 1.8m)\n}\n",
+    );
+    for i in 0..panels {
+        let x = (i % 5) as f64 - 2.0;
+        let body = match i % 3 {
+            0 => format!("  camera full front\n  a walks to ({x}m, 1m)\n  b pose bow\n"),
+            1 => "  say a \"Line.\"\n  a turns left\n  b pose stand\n".to_string(),
+            _ => format!("  camera medium side on b\n  b runs to ({x}m, -1m)\n  a pose arms-up\n"),
+        };
+        s.push_str(&format!("panel \"P{i}\" 2s {{\n{body}}}\n"));
+    }
+    s
 }
 
 /// Everything `ekonte build FILE --bvh … --vtt …` computes before writing.
