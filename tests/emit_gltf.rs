@@ -5,7 +5,7 @@
 
 mod emit_common;
 
-use emit_common::{board, build, examples, scratch, stem};
+use emit_common::{board, build, edge_cases, examples, scratch, stem};
 use gltf::animation::util::ReadOutputs;
 use gltf::Gltf;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -197,7 +197,10 @@ fn check_readback(file: &Path, out: &Path) {
 #[test]
 fn every_example_reads_back_with_the_synthesised_joint_positions() {
     let dir = scratch("emit_gltf_readback");
-    for file in examples() {
+    for file in examples()
+        .into_iter()
+        .chain(edge_cases().into_iter().take(1))
+    {
         for ext in ["glb", "gltf"] {
             let out = dir.join(format!("{}.{ext}", stem(&file)));
             build(&file, &["-o", out.to_str().unwrap()]);
@@ -269,6 +272,18 @@ fn two_builds_are_byte_identical() {
             );
         }
     }
+}
+
+#[test]
+fn a_storyboard_without_panels_has_bodies_but_no_animation() {
+    let file = &edge_cases()[1];
+    let dir = scratch("emit_gltf_no_panels");
+    let out = dir.join("n.glb");
+    build(file, &["-o", out.to_str().unwrap()]);
+    let l = load(&out);
+    assert_eq!(l.gltf.animations().count(), 0);
+    assert_eq!(l.gltf.cameras().count(), 0);
+    assert_eq!(l.gltf.skins().count(), 1);
 }
 
 #[test]

@@ -1,5 +1,6 @@
-//! Every example built to `.glb` and to `.gltf` + `.bin` passes the Khronos
-//! glTF-Validator with no errors, warnings or infos.
+//! Every example (and the edge cases of `tests/emit_golden`) built to `.glb`
+//! and to `.gltf` + `.bin` passes the Khronos glTF-Validator with no errors,
+//! warnings or infos.
 //!
 //! The validator runs under node from the npm prefix in
 //! `EKONTE_GLTF_VALIDATOR_DIR` (default `target/node`, where `.ci/run`
@@ -9,7 +10,7 @@
 
 mod emit_common;
 
-use emit_common::{build, examples, scratch, stem};
+use emit_common::{build, edge_cases, examples, scratch, stem};
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -33,7 +34,7 @@ fn absent(why: &str) {
 fn every_example_passes_the_khronos_validator() {
     let dir = scratch("emit_validator");
     let mut files = Vec::new();
-    for file in examples() {
+    for file in examples().into_iter().chain(edge_cases()) {
         for ext in ["glb", "gltf"] {
             let out = dir.join(format!("{}.{ext}", stem(&file)));
             build(&file, &["-o", out.to_str().unwrap()]);

@@ -18,6 +18,13 @@ pub fn examples() -> Vec<PathBuf> {
     out
 }
 
+/// The edge-case storyboards of `tests/emit_golden` besides the examples:
+/// unusual cameras, gaps, one-frame panels, no panels at all.
+pub fn edge_cases() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/emit_golden");
+    vec![dir.join("cameras.ekonte"), dir.join("no_panels.ekonte")]
+}
+
 /// A fresh, empty scratch folder for one test.
 pub fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
