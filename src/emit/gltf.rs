@@ -9,6 +9,10 @@
 //! (T-)pose so each inverse bind matrix is a pure translation, and each
 //! character's joint nodes hang under an untransformed node named after the
 //! character.
+//!
+//! Core glTF cannot animate a camera's projection, so the one camera object
+//! has the first panel's projection; every cut's own eye, target and
+//! projection are listed in the camera node's `extras` (`cuts`).
 
 use super::body::body;
 use super::buffer::{Bin, Usage};
