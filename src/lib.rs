@@ -6,6 +6,7 @@
 //!  .ekonte text ─► syntax (pest) ─► AST with spans ─► check ─► Board (typed IR)
 //!  .svg sketches ─► sketch ─────────────────────────────┘
 //!  .bvh clips ─► mocap (parse, resample, retarget) ─► Library ─► ica ─► FeatureSpace
+//!  Board ─► synth ─► Animation ─► emit: glTF / BVH / WebVTT
 //! ```
 //!
 //! Every stage returns `Result<_, Diagnostics>`; nothing here prints.
@@ -15,6 +16,7 @@ pub mod board;
 pub mod check;
 pub mod cli;
 pub mod diag;
+pub mod emit;
 pub mod fmt;
 pub mod ica;
 pub mod limits;
@@ -25,3 +27,4 @@ pub mod sketch;
 pub mod source;
 pub mod stdlib;
 pub mod syntax;
+pub mod synth;
