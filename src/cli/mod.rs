@@ -5,6 +5,7 @@
 mod compile;
 pub mod ica;
 pub mod library;
+pub mod watch;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -47,6 +48,8 @@ pub enum Command {
     Ica(ica::IcaArgs),
     /// Build or inspect a motion library (a folder of BVH clips).
     Library(library::LibraryArgs),
+    /// Compile a storyboard, then recompile it on every save until Ctrl-C.
+    Watch(watch::WatchArgs),
 }
 
 /// How diagnostics are printed.
@@ -116,5 +119,6 @@ pub fn main() -> ExitCode {
         Command::Fmt(args) => compile::fmt(args),
         Command::Ica(args) => ica::run(args),
         Command::Library(args) => library::run(args),
+        Command::Watch(args) => watch::run(args),
     }
 }

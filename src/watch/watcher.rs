@@ -1,0 +1,112 @@
+//! The file watcher: notify with a debouncer, watching a changing set of
+//! directories and forwarding batches of changed paths as [`Signal`]s.
+
+use notify_debouncer_full::notify::event::{EventKind, ModifyKind};
+use notify_debouncer_full::notify::{self, RecommendedWatcher, RecursiveMode};
+use notify_debouncer_full::{new_debouncer, DebounceEventResult, Debouncer, RecommendedCache};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::mpsc::Sender;
+use std::time::Duration;
+
+/// How long a path must stay quiet before its events are delivered. The
+/// debouncer delivers every event at most this long plus a quarter of it
+/// after it happened, so a long burst of saves still rebuilds every 125 ms.
+pub const DEBOUNCE: Duration = Duration::from_millis(100);
+
+/// What the watch loop waits for.
+#[derive(Debug)]
+pub enum Signal {
+    /// Paths that changed (created, written, renamed or removed).
+    Changed {
+        /// The paths named by the events.
+        paths: Vec<PathBuf>,
+        /// Events were lost (the kernel queue overflowed): anything may have changed.
+        rescan: bool,
+    },
+    /// The watcher reported a problem.
+    Error(String),
+    /// Stop watching (Ctrl-C).
+    Stop,
+}
+
+/// Watches directories and sends what changed in them.
+pub struct FsWatcher {
+    debouncer: Debouncer<RecommendedWatcher, RecommendedCache>,
+    watched: BTreeMap<PathBuf, RecursiveMode>,
+}
+
+impl FsWatcher {
+    /// A watcher that watches nothing yet and sends to `signals`.
+    pub fn new(signals: Sender<Signal>) -> notify::Result<FsWatcher> {
+        let debouncer = new_debouncer(DEBOUNCE, None, move |result: DebounceEventResult| {
+            let signal = match result {
+                Ok(events) => {
+                    let rescan = events.iter().any(|e| e.event.need_rescan());
+                    let paths: Vec<PathBuf> = events
+                        .into_iter()
+                        .filter(|e| is_change(&e.event.kind))
+                        .flat_map(|e| e.event.paths)
+                        .collect();
+                    if paths.is_empty() && !rescan {
+                        return;
+                    }
+                    Signal::Changed { paths, rescan }
+                }
+                Err(errors) => Signal::Error(
+                    errors
+                        .iter()
+                        .map(ToString::to_string)
+                        .collect::<Vec<_>>()
+                        .join("; "),
+                ),
+            };
+            // The receiver is gone only when the watch loop has ended.
+            let _ = signals.send(signal);
+        })?;
+        Ok(FsWatcher {
+            debouncer,
+            watched: BTreeMap::new(),
+        })
+    }
+
+    /// Watches exactly these directories from now on. Directories that cannot
+    /// be watched (missing ones) are skipped and tried again on the next call;
+    /// the problems are returned.
+    pub fn watch_only(&mut self, dirs: &BTreeMap<PathBuf, RecursiveMode>) -> Vec<String> {
+        let mut problems = Vec::new();
+        let stale: Vec<PathBuf> = self
+            .watched
+            .iter()
+            .filter(|(dir, mode)| dirs.get(*dir) != Some(mode))
+            .map(|(dir, _)| dir.clone())
+            .collect();
+        for dir in stale {
+            self.watched.remove(&dir);
+            // Fails when the directory is already gone, which is what we want.
+            let _ = self.debouncer.unwatch(&dir);
+        }
+        for (dir, mode) in dirs {
+            if self.watched.contains_key(dir) {
+                continue;
+            }
+            match self.debouncer.watch(dir, *mode) {
+                Ok(()) => {
+                    self.watched.insert(dir.clone(), *mode);
+                }
+                Err(e) => problems.push(format!("cannot watch `{}`: {e}", dir.display())),
+            }
+        }
+        problems
+    }
+}
+
+/// Whether an event changes what a compilation would read. Reading a file
+/// (an access event) must not count, or every rebuild would trigger the next;
+/// nor do changes of metadata alone.
+fn is_change(kind: &EventKind) -> bool {
+    !matches!(
+        kind,
+        EventKind::Access(_) | EventKind::Modify(ModifyKind::Metadata(_))
+    )
+}
