@@ -1,0 +1,214 @@
+//! `ekonte watch` end to end: the real binary watching real files in a
+//! temporary folder, edited the ways editors save them.
+//!
+//! Unix only: the watcher is stopped with SIGINT, as Ctrl-C would.
+#![cfg(unix)]
+
+use std::fs;
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+/// How long any one condition may take to come true on a loaded machine;
+/// conditions are polled, so passing runs take far less.
+const PATIENCE: Duration = Duration::from_secs(15);
+
+const CAST: &str = "cast {\n  aki: humanoid(height: 1.62m)\n}\n";
+
+const SKETCH: &str = r#"<svg xmlns="http://www.w3.org/2000/svg" width="400" height="500">
+  <g id="aki">
+    <polyline id="spine" points="200,280 215,170 225,140"/>
+    <polyline id="leg.l" points="200,280 198,370 196,460"/>
+  </g>
+</svg>
+"#;
+
+/// A storyboard with this title that includes the cast and uses the sketch.
+fn storyboard(title: &str) -> String {
+    format!(
+        "title \"{title}\"\nfps 30\ninclude \"shared/cast.ekonte\"\n\n\
+         panel \"One\" 1s {{\n  camera full front\n  aki at (0m, 0m) facing right\n}}\n\n\
+         panel \"Two\" 1s {{\n  aki sketch \"panels/aki.svg#aki\"\n}}\n"
+    )
+}
+
+/// A fresh folder holding the storyboard, its include and its sketch.
+fn project(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("watch-{name}"));
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(dir.join("shared")).unwrap();
+    fs::create_dir_all(dir.join("panels")).unwrap();
+    fs::write(dir.join("scene.ekonte"), storyboard("v0")).unwrap();
+    fs::write(dir.join("shared/cast.ekonte"), CAST).unwrap();
+    fs::write(dir.join("panels/aki.svg"), SKETCH).unwrap();
+    dir
+}
+
+/// A running `ekonte watch`, its stderr collected as it comes.
+struct Watcher {
+    child: Child,
+    stderr: Arc<Mutex<String>>,
+}
+
+impl Watcher {
+    fn start(dir: &Path) -> Watcher {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_ekonte"))
+            .args(["watch", "scene.ekonte", "-o", "out.json"])
+            .current_dir(dir)
+            .env("NO_COLOR", "1")
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("ekonte starts");
+        let stderr = Arc::new(Mutex::new(String::new()));
+        let pipe = child.stderr.take().unwrap();
+        let sink = stderr.clone();
+        std::thread::spawn(move || {
+            for line in BufReader::new(pipe).lines().map_while(Result::ok) {
+                let mut s = sink.lock().unwrap();
+                s.push_str(&line);
+                s.push('\n');
+            }
+        });
+        Watcher { child, stderr }
+    }
+
+    fn log(&self) -> String {
+        self.stderr.lock().unwrap().clone()
+    }
+
+    /// Number of successful compilations reported so far.
+    fn compiled(&self) -> usize {
+        self.log()
+            .lines()
+            .filter(|l| l.starts_with("compiled in ") && l.ends_with(" ms → out.json"))
+            .count()
+    }
+
+    /// Number of failed compilations reported so far.
+    fn failed(&self) -> usize {
+        self.log().matches("not compiled").count()
+    }
+
+    /// Polls `condition` until it holds; panics with the log if it never does.
+    fn wait_for(&self, what: &str, mut condition: impl FnMut() -> bool) {
+        let start = Instant::now();
+        while !condition() {
+            if start.elapsed() > PATIENCE {
+                panic!("timed out waiting for {what}; stderr:\n{}", self.log());
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+
+    /// Sends SIGINT (Ctrl-C) and waits for the exit.
+    fn interrupt(&mut self) -> ExitStatus {
+        let pid = self.child.id().to_string();
+        let sent = Command::new("kill").args(["-INT", &pid]).status().unwrap();
+        assert!(sent.success());
+        let start = Instant::now();
+        loop {
+            if let Some(status) = self.child.try_wait().unwrap() {
+                return status;
+            }
+            assert!(start.elapsed() < PATIENCE, "ekonte watch ignored Ctrl-C");
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+}
+
+impl Drop for Watcher {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn read(path: &Path) -> String {
+    fs::read_to_string(path).unwrap_or_default()
+}
+
+/// Waits until the output has a new compilation holding `needle`.
+fn expect_output(w: &Watcher, out: &Path, before: usize, needle: &str) {
+    w.wait_for(&format!("an output with {needle}"), || {
+        w.compiled() > before && read(out).contains(needle)
+    });
+}
+
+#[test]
+fn watch_recompiles_on_every_kind_of_save() {
+    let dir = project("saves");
+    let scene = dir.join("scene.ekonte");
+    let out = dir.join("out.json");
+    let mut w = Watcher::start(&dir);
+    expect_output(&w, &out, 0, "\"title\": \"v0\"");
+
+    // Truncate and write in place.
+    let n = w.compiled();
+    fs::write(&scene, storyboard("v1")).unwrap();
+    expect_output(&w, &out, n, "\"title\": \"v1\"");
+
+    // Write a temporary file and rename it over the storyboard.
+    let n = w.compiled();
+    let tmp = dir.join(".scene.ekonte.swp");
+    fs::write(&tmp, storyboard("v2")).unwrap();
+    fs::rename(&tmp, &scene).unwrap();
+    expect_output(&w, &out, n, "\"title\": \"v2\"");
+
+    // An error: reported, the last good output kept.
+    let good = fs::read(&out).unwrap();
+    let f = w.failed();
+    fs::write(&scene, storyboard("v3").replace("aki at", "kai at")).unwrap();
+    w.wait_for("a diagnostic", || w.failed() > f);
+    assert!(w.log().contains("E0201"), "{}", w.log());
+    assert_eq!(fs::read(&out).unwrap(), good);
+
+    // Fixed.
+    let n = w.compiled();
+    fs::write(&scene, storyboard("v3")).unwrap();
+    expect_output(&w, &out, n, "\"title\": \"v3\"");
+
+    // An included file edited.
+    let n = w.compiled();
+    fs::write(dir.join("shared/cast.ekonte"), CAST.replace("1.62m", "1.75m")).unwrap();
+    expect_output(&w, &out, n, "\"height\": 1.75");
+
+    // A sketch deleted, then recreated.
+    let good = fs::read(&out).unwrap();
+    let f = w.failed();
+    fs::remove_file(dir.join("panels/aki.svg")).unwrap();
+    w.wait_for("the missing sketch reported", || w.failed() > f);
+    assert!(w.log().contains("E0104"), "{}", w.log());
+    assert_eq!(fs::read(&out).unwrap(), good);
+    let n = w.compiled();
+    fs::write(dir.join("panels/aki.svg"), SKETCH).unwrap();
+    expect_output(&w, &out, n, "aki.svg");
+
+    // A burst of saves ends with the last one.
+    let n = w.compiled();
+    for i in 0..20 {
+        fs::write(&scene, storyboard(&format!("burst {i}"))).unwrap();
+    }
+    expect_output(&w, &out, n, "\"title\": \"burst 19\"");
+
+    let status = w.interrupt();
+    assert!(status.success(), "exit {status:?}; stderr:\n{}", w.log());
+}
+
+#[test]
+fn watch_is_idle_without_changes() {
+    let dir = project("idle");
+    let out = dir.join("out.json");
+    let w = Watcher::start(&dir);
+    expect_output(&w, &out, 0, "\"title\": \"v0\"");
+    // Writing the output and reading the inputs must not trigger a rebuild
+    // (that would loop forever); changes to files nobody read neither.
+    fs::write(dir.join("shared/notes.txt"), "unrelated").unwrap();
+    fs::write(dir.join("other.ekonte"), storyboard("other")).unwrap();
+    std::thread::sleep(5 * ekonte::watch::DEBOUNCE);
+    assert_eq!(w.compiled(), 1, "{}", w.log());
+    assert_eq!(w.failed(), 0, "{}", w.log());
+}
