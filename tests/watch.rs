@@ -173,7 +173,11 @@ fn watch_recompiles_on_every_kind_of_save() {
 
     // An included file edited.
     let n = w.compiled();
-    fs::write(dir.join("shared/cast.ekonte"), CAST.replace("1.62m", "1.75m")).unwrap();
+    fs::write(
+        dir.join("shared/cast.ekonte"),
+        CAST.replace("1.62m", "1.75m"),
+    )
+    .unwrap();
     expect_output(&w, &out, n, "\"height\": 1.75");
 
     // A sketch deleted, then recreated.
