@@ -216,3 +216,17 @@ fn watch_is_idle_without_changes() {
     assert_eq!(w.compiled(), 1, "{}", w.log());
     assert_eq!(w.failed(), 0, "{}", w.log());
 }
+
+#[test]
+fn watch_rebuilds_when_the_motion_library_changes() {
+    let dir = project("library");
+    fs::create_dir_all(dir.join("motions")).unwrap();
+    let text = storyboard("v0").replace("fps 30\n", "fps 30\nlibrary \"motions\"\n");
+    fs::write(dir.join("scene.ekonte"), text).unwrap();
+    let out = dir.join("out.json");
+    let w = Watcher::start(&dir);
+    expect_output(&w, &out, 0, "\"kind\": \"folder\"");
+    let n = w.compiled();
+    fs::write(dir.join("motions/walk.bvh"), "HIERARCHY\n").unwrap();
+    w.wait_for("a rebuild after a new clip", || w.compiled() > n);
+}
