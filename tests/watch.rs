@@ -230,3 +230,23 @@ fn watch_rebuilds_when_the_motion_library_changes() {
     fs::write(dir.join("motions/walk.bvh"), "HIERARCHY\n").unwrap();
     w.wait_for("a rebuild after a new clip", || w.compiled() > n);
 }
+
+#[test]
+fn watch_follows_a_folder_removed_and_recreated() {
+    let dir = project("folder");
+    let out = dir.join("out.json");
+    let panels = dir.join("panels");
+    let w = Watcher::start(&dir);
+    expect_output(&w, &out, 0, "\"title\": \"v0\"");
+    let f = w.failed();
+    fs::remove_dir_all(&panels).unwrap();
+    w.wait_for("the missing sketch reported", || w.failed() > f);
+    let n = w.compiled();
+    fs::create_dir(&panels).unwrap();
+    fs::write(panels.join("aki.svg"), SKETCH).unwrap();
+    w.wait_for("a rebuild with the sketch back", || w.compiled() > n);
+    // The new folder is watched, not the dead one.
+    let f = w.failed();
+    fs::remove_file(panels.join("aki.svg")).unwrap();
+    w.wait_for("the sketch removed again", || w.failed() > f);
+}

@@ -3,7 +3,9 @@
 //! Directories are watched rather than the files in them: a watch on a file
 //! follows its inode and is lost when an editor saves by renaming a temporary
 //! file over it, or deletes and recreates it, while a watch on the parent
-//! directory sees all of these and keeps working for the new file.
+//! directory sees all of these and keeps working for the new file. When a
+//! parent directory is missing, its nearest existing ancestor is watched, so
+//! that the directory's return is seen.
 
 use notify_debouncer_full::notify::RecursiveMode;
 use std::collections::{BTreeMap, BTreeSet};
@@ -36,26 +38,35 @@ impl WatchSet {
         self.files.extend(files.into_iter().map(|p| normalize(p)));
     }
 
-    /// Whether a change at `path` calls for a rebuild. Writes to the outputs
-    /// never do, even when an output is also named as an input.
+    /// Whether a change at `path` calls for a rebuild: an input, anything in
+    /// an input folder, or a directory on the way to an input (created,
+    /// removed or renamed). Writes to the outputs never do, even when an
+    /// output is also named as an input.
     pub fn is_input(&self, path: &Path) -> bool {
         if self.outputs.contains(path) {
             return false;
         }
-        self.files.contains(path) || self.folders.iter().any(|f| path.starts_with(f))
+        self.files.contains(path)
+            || self.folders.iter().any(|f| path.starts_with(f))
+            || self
+                .files
+                .iter()
+                .chain(&self.folders)
+                .any(|input| input != path && input.starts_with(path))
     }
 
     /// The directories to watch and how: the parent of every input file and
-    /// folder, and every input folder with all it contains.
+    /// folder (or its nearest existing ancestor), and every existing input
+    /// folder with all it contains.
     pub fn directories(&self) -> BTreeMap<PathBuf, RecursiveMode> {
         let mut dirs = BTreeMap::new();
         for path in self.files.iter().chain(&self.folders) {
-            if let Some(parent) = path.parent() {
-                dirs.entry(parent.to_path_buf())
+            if let Some(dir) = path.ancestors().skip(1).find(|d| d.is_dir()) {
+                dirs.entry(dir.to_path_buf())
                     .or_insert(RecursiveMode::NonRecursive);
             }
         }
-        for folder in &self.folders {
+        for folder in self.folders.iter().filter(|f| f.is_dir()) {
             dirs.insert(folder.clone(), RecursiveMode::Recursive);
         }
         dirs
@@ -94,6 +105,8 @@ mod tests {
         assert!(s.is_input(&normalize(Path::new("lib/walk/1.bvh"))));
         assert!(!s.is_input(&normalize(Path::new("a/y.ekonte"))));
         assert!(!s.is_input(&normalize(Path::new("out.json"))));
+        assert!(s.is_input(&normalize(Path::new("a"))));
+        assert!(!s.is_input(&normalize(Path::new("b"))));
     }
 
     #[test]
@@ -105,6 +118,17 @@ mod tests {
         assert_eq!(dirs.len(), 2);
         assert_eq!(dirs[&src], RecursiveMode::NonRecursive);
         assert_eq!(dirs[&watch], RecursiveMode::Recursive);
+    }
+
+    #[test]
+    fn a_missing_directory_is_watched_through_its_nearest_ancestor() {
+        let s = set(&["src/gone/deeper/x.ekonte"], &["src/gone/lib"], &[]);
+        let dirs = s.directories();
+        assert_eq!(dirs.len(), 1);
+        assert_eq!(
+            dirs[&normalize(Path::new("src"))],
+            RecursiveMode::NonRecursive
+        );
     }
 
     #[test]

@@ -102,6 +102,7 @@ impl<C: Compiler> Watch<C> {
                 Signal::Stop => return None,
                 Signal::Changed { paths, rescan } => {
                     changed |= rescan || paths.iter().any(|p| self.inputs.is_input(p));
+                    self.watcher.forget(&paths);
                 }
                 Signal::Error(e) => report(Status::Problem(format!("watching: {e}"))),
             }

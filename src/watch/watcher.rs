@@ -70,9 +70,8 @@ impl FsWatcher {
         })
     }
 
-    /// Watches exactly these directories from now on. Directories that cannot
-    /// be watched (missing ones) are skipped and tried again on the next call;
-    /// the problems are returned.
+    /// Watches exactly these directories from now on; returns the problems.
+    /// Directories that cannot be watched are tried again on the next call.
     pub fn watch_only(&mut self, dirs: &BTreeMap<PathBuf, RecursiveMode>) -> Vec<String> {
         let mut problems = Vec::new();
         let stale: Vec<PathBuf> = self
@@ -94,10 +93,26 @@ impl FsWatcher {
                 Ok(()) => {
                     self.watched.insert(dir.clone(), *mode);
                 }
-                Err(e) => problems.push(format!("cannot watch `{}`: {e}", dir.display())),
+                Err(e) => {
+                    self.watched.remove(dir);
+                    problems.push(format!("cannot watch `{}`: {e}", dir.display()));
+                }
             }
         }
         problems
+    }
+
+    /// Drops the watches of these paths where they are watched directories:
+    /// an event about a directory itself means it was removed, replaced or
+    /// renamed, and its watch died with it. The next [`FsWatcher::watch_only`]
+    /// watches it afresh.
+    pub fn forget<'a>(&mut self, paths: impl IntoIterator<Item = &'a PathBuf>) {
+        for path in paths {
+            if self.watched.remove(path).is_some() {
+                // Fails when the directory is gone, which is fine.
+                let _ = self.debouncer.unwatch(path);
+            }
+        }
     }
 }
 
