@@ -238,6 +238,8 @@ fn watch_follows_a_folder_removed_and_recreated() {
     let panels = dir.join("panels");
     let w = Watcher::start(&dir);
     expect_output(&w, &out, 0, "\"title\": \"v0\"");
+
+    // Removed for a while: the loss is reported, the return noticed.
     let f = w.failed();
     fs::remove_dir_all(&panels).unwrap();
     w.wait_for("the missing sketch reported", || w.failed() > f);
@@ -245,6 +247,14 @@ fn watch_follows_a_folder_removed_and_recreated() {
     fs::create_dir(&panels).unwrap();
     fs::write(panels.join("aki.svg"), SKETCH).unwrap();
     w.wait_for("a rebuild with the sketch back", || w.compiled() > n);
+
+    // Replaced at once, as a checkout or a copy does.
+    let n = w.compiled();
+    fs::remove_dir_all(&panels).unwrap();
+    fs::create_dir(&panels).unwrap();
+    fs::write(panels.join("aki.svg"), SKETCH).unwrap();
+    w.wait_for("a rebuild after the replacement", || w.compiled() > n);
+
     // The new folder is watched, not the dead one.
     let f = w.failed();
     fs::remove_file(panels.join("aki.svg")).unwrap();
