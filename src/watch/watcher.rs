@@ -9,9 +9,10 @@ use std::path::PathBuf;
 use std::sync::mpsc::Sender;
 use std::time::Duration;
 
-/// How long a path must stay quiet before its events are delivered. The
-/// debouncer delivers every event at most this long plus a quarter of it
-/// after it happened, so a long burst of saves still rebuilds every 125 ms.
+/// How long the debouncer holds an event, so that the events of one save
+/// (truncate, write, close; or create, write, rename) arrive in one batch.
+/// It looks every quarter of this, so an event arrives 100–125 ms after it
+/// happened, also in the middle of a long burst of saves.
 pub const DEBOUNCE: Duration = Duration::from_millis(100);
 
 /// What the watch loop waits for.
