@@ -196,7 +196,7 @@ impl Checker<'_> {
                             continue;
                         };
                         involved.push(c);
-                        if let Some(strokes) = self.strokes(c, strokes, &mut points_total) {
+                        if let Some(strokes) = self.strokes(c, strokes, e.span, &mut points_total) {
                             self.figure(&mut panel, c, FigureSource::Strokes { strokes }, e.span);
                         }
                     }
@@ -205,7 +205,7 @@ impl Checker<'_> {
                             continue;
                         };
                         involved.push(c);
-                        if let Some(src) = self.sketch(file, path) {
+                        if let Some(src) = self.sketch(c, file, path, &mut points_total) {
                             self.figure(&mut panel, c, src, e.span);
                         }
                     }
@@ -282,8 +282,10 @@ impl Checker<'_> {
                     span,
                 )
             });
-            if let Some(cam) = self.camera(&spec, sp, &subjects, &stage) {
-                panel.camera = cam;
+            match self.camera(&spec, sp, &subjects, &stage) {
+                Some(cam) => panel.camera = cam,
+                // Reported here; the next panels do not inherit it and report it again.
+                None => camera_spec = None,
             }
             // Actions move characters by the panel's end.
             for a in &panel.actions {
@@ -313,14 +315,33 @@ impl Checker<'_> {
         let start = match &p.start {
             Some(q) => {
                 let s = self.quantity(q, Dim::Time)?;
+                let last_second = MAX_FRAMES as f64 / self.fps;
+                if s > last_second {
+                    self.error(
+                        Diagnostic::error("E0407", "panel starts after the longest animation ends")
+                            .at(q.span, format!("later than {last_second:.0}s"))
+                            .with_help(format!(
+                                "an animation has at most {MAX_FRAMES} frames, {last_second:.0}s at {} fps",
+                                self.fps
+                            )),
+                    );
+                    return None;
+                }
                 if s < prev_end - 1e-9 {
+                    let (message, help) = if s < 0.0 {
+                        (
+                            "panel starts before the animation does",
+                            "the animation starts at 0s",
+                        )
+                    } else {
+                        ("panel starts before the previous one ends", "panels are in time order and do not overlap; move this panel or shorten the one before")
+                    };
                     let mut d =
-                        Diagnostic::error("E0404", "panel starts before the previous one ends")
-                            .at(q.span, format!("starts at {s}s"));
+                        Diagnostic::error("E0404", message).at(q.span, format!("starts at {s}s"));
                     if let Some(ps) = prev_span {
                         d = d.at(ps, format!("the previous panel ends at {prev_end}s"));
                     }
-                    self.error(d.with_help("panels are in time order and do not overlap; move this panel or shorten the one before"));
+                    self.error(d.with_help(help));
                     return None;
                 }
                 if s > prev_end + 1e-9 {
@@ -414,10 +435,12 @@ impl Checker<'_> {
         });
     }
 
+    /// The strokes of a `draws` block; `at` is the whole statement.
     fn strokes(
         &mut self,
         c: usize,
         block: &ast::Block<ast::Stroke>,
+        at: Span,
         total: &mut usize,
     ) -> Option<Vec<Stroke>> {
         let mut out: Vec<Stroke> = Vec::new();
@@ -496,25 +519,24 @@ impl Checker<'_> {
         }
         if out.is_empty() && ok {
             self.error(
-                Diagnostic::error("E0406", "a drawing needs at least one stroke").at(
-                    block
-                        .entries
-                        .first()
-                        .map_or(Span::new(FileId(0), 0, 0), |e| e.span),
-                    "empty drawing",
-                ),
+                Diagnostic::error("E0406", "a drawing needs at least one stroke")
+                    .at(at, "empty drawing")
+                    .with_help("draw limbs like `arm.l (210,185) (170,270)` inside the braces, or leave the statement out"),
             );
             return None;
         }
         ok.then_some(out)
     }
 
-    fn sketch(&mut self, file: FileId, path: &ast::Str) -> Option<FigureSource> {
-        let (file_part, id) = match path.value.split_once('#') {
-            Some((f, i)) => (f, Some(i.to_string())),
-            None => (path.value.as_str(), None),
-        };
-        if !file_part.to_ascii_lowercase().ends_with(".svg") || id.as_deref() == Some("") {
+    fn sketch(
+        &mut self,
+        c: usize,
+        file: FileId,
+        path: &ast::Str,
+        total: &mut usize,
+    ) -> Option<FigureSource> {
+        let (file_part, id) = crate::sketch::split_reference(&path.value);
+        if !file_part.to_ascii_lowercase().ends_with(".svg") || id == Some("") {
             self.error(
                 Diagnostic::error("E0105", format!("`{}` is not an SVG reference", path.value))
                     .at(path.span, "expected `file.svg` or `file.svg#group-id`")
@@ -534,10 +556,41 @@ impl Checker<'_> {
         if !self.inputs.contains(&resolved) {
             self.inputs.push(resolved.clone());
         }
+        // Not in the map: it could not be read, which the loader reported.
+        let svg = self.sources.find(&resolved)?;
+        let character = &self.cast[c];
+        let read = crate::sketch::read_figure(&crate::sketch::Request {
+            file: svg,
+            text: &self.sources.get(svg).text,
+            group: id,
+            character: &character.name,
+            skeleton: &character.skeleton,
+            reference: path.span,
+        });
+        let strokes = match read {
+            Ok(w) => {
+                self.diags.extend(w.warnings);
+                w.value
+            }
+            Err(ds) => {
+                self.diags.extend(ds);
+                return None;
+            }
+        };
+        *total += strokes.iter().map(|s| s.points.len()).sum::<usize>();
+        if *total > MAX_POINTS {
+            self.error(
+                Diagnostic::error("E0407", "too many points")
+                    .at(path.span, "this sketch goes past the limit")
+                    .with_help(format!("a storyboard has at most {MAX_POINTS} points")),
+            );
+            return None;
+        }
         Some(FigureSource::Sketch {
             path: resolved,
-            id,
+            id: id.map(str::to_string),
             span: path.span,
+            strokes,
         })
     }
 
