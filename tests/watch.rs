@@ -180,6 +180,15 @@ fn watch_recompiles_on_every_kind_of_save() {
     .unwrap();
     expect_output(&w, &out, n, "\"height\": 1.75");
 
+    // A sketch edited.
+    let n = w.compiled();
+    fs::write(
+        dir.join("panels/aki.svg"),
+        SKETCH.replace("225,140", "227,141"),
+    )
+    .unwrap();
+    expect_output(&w, &out, n, "227.0");
+
     // A sketch deleted, then recreated.
     let good = fs::read(&out).unwrap();
     let f = w.failed();
