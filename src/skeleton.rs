@@ -27,8 +27,8 @@ pub struct Joint {
     /// units of the character's height.
     pub offset: [f64; 3],
     /// Allowed rotation about the joint's X, Y and Z axes, in radians
-    /// (`(min, max)`), as Euler angles applied X then Y then Z relative to the
-    /// rest pose.
+    /// (`(min, max)`), as Euler angles relative to the rest pose composed as
+    /// `R = Rx(x) · Ry(y) · Rz(z)` (about X, then the new Y, then the new Z).
     pub limits: [(f64, f64); 3],
 }
 

@@ -6,6 +6,7 @@ mod compile;
 pub mod ica;
 pub mod library;
 mod library_svg;
+pub mod watch;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -71,6 +72,8 @@ pub enum Command {
     Ica(ica::IcaArgs),
     /// Build or inspect a motion library (a folder of BVH clips).
     Library(library::LibraryArgs),
+    /// Compile a storyboard, then recompile it on every save until Ctrl-C.
+    Watch(watch::WatchArgs),
 }
 
 /// How diagnostics are printed.
@@ -169,5 +172,6 @@ pub fn main() -> ExitCode {
         Command::Fmt(args) => compile::fmt(args),
         Command::Ica(args) => ica::run(args),
         Command::Library(args) => library::run(args),
+        Command::Watch(args) => watch::run(args),
     }
 }
