@@ -1,7 +1,7 @@
 //! `ekonte watch FILE`: recompile on every save until Ctrl-C.
 
 use super::compile::fail;
-use crate::watch::{BoardCompiler, Status, Watch};
+use crate::watch::{AnimationCompiler, BoardCompiler, Compiler, Status, Watch};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -11,9 +11,16 @@ use std::process::ExitCode;
 pub struct WatchArgs {
     /// The storyboard to compile and watch.
     pub file: PathBuf,
-    /// Output file; defaults to the input with the extension `.board.json`.
+    /// Output file: `.glb`, or `.gltf` (with a `.bin` beside it), or `.json`
+    /// for the checked Board; defaults to the input with `.glb`.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// Also write each character's motion as BVH.
+    #[arg(long)]
+    pub bvh: Option<PathBuf>,
+    /// Also write the dialogue as WebVTT subtitles.
+    #[arg(long)]
+    pub vtt: Option<PathBuf>,
 }
 
 /// Runs `ekonte watch`: exit code 0 when stopped by Ctrl-C, 2 when watching
@@ -21,7 +28,8 @@ pub struct WatchArgs {
 pub fn run(args: WatchArgs) -> ExitCode {
     let output = args
         .output
-        .unwrap_or_else(|| args.file.with_extension("board.json"));
+        .clone()
+        .unwrap_or_else(|| args.file.with_extension("glb"));
     if output == Path::new("-") {
         return fail("`watch` writes files; give an output path instead of `-`");
     }
@@ -30,10 +38,29 @@ pub fn run(args: WatchArgs) -> ExitCode {
         .ok()
         .and_then(|c| c.parse().ok())
         .unwrap_or(100);
-    let compiler = BoardCompiler {
-        output,
-        color,
-        width,
+    let board_only = output.extension().is_some_and(|e| e == "json");
+    if !board_only && crate::emit::gltf_form(&output).is_none() {
+        return fail(format!(
+            "`{}`: the output must end in .glb, .gltf or .json",
+            output.display()
+        ));
+    }
+    let compiler: Box<dyn Compiler> = if board_only {
+        Box::new(BoardCompiler {
+            output,
+            color,
+            width,
+        })
+    } else {
+        Box::new(AnimationCompiler {
+            request: crate::emit::Request {
+                gltf: Some(output),
+                bvh: args.bvh.clone(),
+                vtt: args.vtt.clone(),
+            },
+            color,
+            width,
+        })
     };
     let watch = match Watch::new(&args.file, compiler) {
         Ok(w) => w,

@@ -34,10 +34,53 @@ pub trait Compiler {
     fn compile(&mut self, main: &Path) -> Result<Compiled, Failed>;
 }
 
+impl<C: Compiler + ?Sized> Compiler for Box<C> {
+    fn compile(&mut self, main: &Path) -> Result<Compiled, Failed> {
+        (**self).compile(main)
+    }
+}
+
+/// A checked storyboard with what the watcher needs to know about it.
+struct Checked {
+    board: crate::board::Board,
+    sources: crate::source::SourceMap,
+    inputs: Vec<PathBuf>,
+    folders: Vec<PathBuf>,
+    warnings: String,
+}
+
+/// Checks `main`, rendering diagnostics for the terminal.
+fn check(main: &Path, color: bool, width: usize) -> Result<Checked, Failed> {
+    let checked = check_file(main);
+    let rendered = diag::render(&checked.sources, checked.diagnostics(), color, width);
+    match checked.result {
+        Ok(board) => {
+            let folders = match &board.value.library {
+                crate::board::LibraryRef::Folder { path, .. } => vec![path.clone()],
+                crate::board::LibraryRef::Stdlib => Vec::new(),
+            };
+            Ok(Checked {
+                inputs: board.value.inputs.clone(),
+                board: board.value,
+                sources: checked.sources,
+                folders,
+                warnings: rendered,
+            })
+        }
+        Err(_) => Err(Failed {
+            // The stdlib is compiled in; every other source was read from disk.
+            inputs: checked
+                .sources
+                .files()
+                .map(|(_, f)| f.path.clone())
+                .filter(|p| !p.starts_with("<stdlib>"))
+                .collect(),
+            diagnostics: rendered,
+        }),
+    }
+}
+
 /// Compiles a storyboard to its Board JSON, like `ekonte build --emit board`.
-///
-/// This is where the fitted feature space of the motion library will be
-/// cached between rebuilds once the animation back end lands.
 #[derive(Debug, Clone)]
 pub struct BoardCompiler {
     /// Where the Board JSON goes.
@@ -50,38 +93,50 @@ pub struct BoardCompiler {
 
 impl Compiler for BoardCompiler {
     fn compile(&mut self, main: &Path) -> Result<Compiled, Failed> {
-        let checked = check_file(main);
-        let rendered = diag::render(
-            &checked.sources,
-            checked.diagnostics(),
-            self.color,
-            self.width,
-        );
-        match checked.result {
-            Ok(board) => {
-                let mut json = serde_json::to_string_pretty(&board.value).unwrap_or_default();
-                json.push('\n');
-                let folders = match &board.value.library {
-                    crate::board::LibraryRef::Folder { path, .. } => vec![path.clone()],
-                    crate::board::LibraryRef::Stdlib => Vec::new(),
-                };
-                Ok(Compiled {
-                    inputs: board.value.inputs.clone(),
-                    folders,
-                    outputs: vec![(self.output.clone(), json.into_bytes())],
-                    warnings: rendered,
-                })
-            }
-            Err(_) => Err(Failed {
-                // The stdlib is compiled in; every other source was read from disk.
-                inputs: checked
-                    .sources
-                    .files()
-                    .map(|(_, f)| f.path.clone())
-                    .filter(|p| !p.starts_with("<stdlib>"))
-                    .collect(),
-                diagnostics: rendered,
-            }),
-        }
+        let c = check(main, self.color, self.width)?;
+        let mut json = serde_json::to_string_pretty(&c.board).unwrap_or_default();
+        json.push('\n');
+        Ok(Compiled {
+            inputs: c.inputs,
+            folders: c.folders,
+            outputs: vec![(self.output.clone(), json.into_bytes())],
+            warnings: c.warnings,
+        })
+    }
+}
+
+/// Compiles a storyboard to its animation outputs, like `ekonte build`:
+/// glTF (`.glb` or `.gltf` + `.bin`), and optionally BVH and WebVTT.
+///
+/// This is where the fitted feature space of the motion library is to be
+/// kept between rebuilds once the example-based synthesis uses it.
+#[derive(Debug, Clone)]
+pub struct AnimationCompiler {
+    /// Which files to produce.
+    pub request: crate::emit::Request,
+    /// Whether diagnostics are rendered with colours.
+    pub color: bool,
+    /// The width diagnostics are wrapped to.
+    pub width: usize,
+}
+
+impl Compiler for AnimationCompiler {
+    fn compile(&mut self, main: &Path) -> Result<Compiled, Failed> {
+        let c = check(main, self.color, self.width)?;
+        let anim = crate::synth::synthesize(&c.board).map_err(|d| Failed {
+            inputs: c.inputs.clone(),
+            diagnostics: diag::render(&c.sources, &d, self.color, self.width),
+        })?;
+        let files =
+            crate::emit::outputs(&c.board, &anim, &self.request).map_err(|message| Failed {
+                inputs: c.inputs.clone(),
+                diagnostics: format!("error: {message}\n"),
+            })?;
+        Ok(Compiled {
+            inputs: c.inputs,
+            folders: c.folders,
+            outputs: files.into_iter().map(|f| (f.path, f.bytes)).collect(),
+            warnings: c.warnings,
+        })
     }
 }

@@ -16,7 +16,7 @@ mod inputs;
 mod session;
 mod watcher;
 
-pub use compile::{BoardCompiler, Compiled, Compiler, Failed};
+pub use compile::{AnimationCompiler, BoardCompiler, Compiled, Compiler, Failed};
 pub use inputs::{normalize, WatchSet};
 pub use session::{Status, Stopper, Watch};
 pub use watcher::DEBOUNCE;
