@@ -208,3 +208,46 @@ fn cmu_and_bandai_walks_look_alike_on_the_humanoid() {
         "leg swing {bandai:?} vs {slow:?}"
     );
 }
+
+/// The check on one pair: some Bandai walk and the CMU walk
+/// 131_01, both retargeted, are within 25 % of each other on leg swing and
+/// on stride at once. 131_01 walks with high knees, so its partner is a
+/// Bandai walk in a livelier style; every pair is printed.
+#[test]
+fn a_bandai_walk_and_the_cmu_walk_agree_on_swing_and_stride() {
+    let Some(dir) = data_dir() else { return };
+    let humanoid = humanoid();
+    let (_, cmu) = gaits(&dir, CMU_WALK, humanoid);
+    let mut names: Vec<String> = std::fs::read_dir(dir.join("bandai-1"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with("dataset-1_walk_") && n.ends_with(".bvh"))
+        .collect();
+    names.sort();
+    let mut matches = Vec::new();
+    for n in &names {
+        let (_, b) = gaits(&dir, &format!("bandai-1/{n}"), humanoid);
+        let both = within(b.thigh_swing_deg, cmu.thigh_swing_deg, 0.25)
+            && within(b.step_per_leg, cmu.step_per_leg, 0.25);
+        eprintln!(
+            "{n}: swing {:.1}° vs {:.1}°, step {:.3} vs {:.3}{}",
+            b.thigh_swing_deg,
+            cmu.thigh_swing_deg,
+            b.step_per_leg,
+            cmu.step_per_leg,
+            if both {
+                "  ← within 25 % on both"
+            } else {
+                ""
+            }
+        );
+        if both {
+            matches.push(n.clone());
+        }
+    }
+    assert!(
+        !matches.is_empty(),
+        "no Bandai walk within 25 % of 131_01 on both measures"
+    );
+}
