@@ -3,6 +3,7 @@
 //! 0 clean (warnings allowed), 1 errors in the sources, 2 usage or I/O problems.
 
 mod compile;
+pub mod eval_inbetween;
 pub mod ica;
 pub mod library;
 
@@ -47,6 +48,9 @@ pub enum Command {
     Ica(ica::IcaArgs),
     /// Build or inspect a motion library (a folder of BVH clips).
     Library(library::LibraryArgs),
+    /// Run a benchmark of the evaluation protocols.
+    #[command(subcommand)]
+    Eval(eval_inbetween::Eval),
 }
 
 /// How diagnostics are printed.
@@ -116,5 +120,6 @@ pub fn main() -> ExitCode {
         Command::Fmt(args) => compile::fmt(args),
         Command::Ica(args) => ica::run(args),
         Command::Library(args) => library::run(args),
+        Command::Eval(eval) => eval_inbetween::run(eval),
     }
 }

@@ -1,0 +1,5 @@
+//! Synthesis (paper section 3.3–3.4): the motion between key poses from the
+//! sample clips, joined smoothly, and component edits that change its style.
+
+pub mod baseline;
+pub mod inbetween;
