@@ -340,7 +340,7 @@ fn score_window(
     b: usize,
     sums: &mut Sums,
 ) {
-    let mut gt_q = Vec::with_capacity(b - a - 1);
+    let mut gt_q: Vec<Vec<f64>> = Vec::with_capacity(b - a - 1);
     let mut pred_q = Vec::with_capacity(b - a - 1);
     for f in a + 1..b {
         let (g, p) = (&truth.poses[f], &pred[f]);
