@@ -1,12 +1,305 @@
-//! Stub.
-use crate::eval::inbetween::NamedClip;
-use crate::mocap::Clip;
-use crate::diag::Diagnostics;
-/// Stub.
-pub struct ClipInbetweener;
-impl ClipInbetweener {
-    /// Stub.
-    pub fn train(_c: &[NamedClip]) -> Result<Self, Diagnostics> { Ok(ClipInbetweener) }
-    /// Stub.
-    pub fn fill(&self, c: &Clip, k: &[usize]) -> Clip { crate::synth::baseline::inbetween(c, k, crate::synth::baseline::Baseline::Interp) }
+//! Example-based in-betweening in the ICA feature space (paper section 3.3;
+//! brief, "Synthesis"), for any skeleton a [`PostureSpace`] describes.
+//!
+//! For each pair of consecutive keys: project both into the feature space,
+//! find the cheapest clip piece ([`MotionDatabase::best_piece`]), time-warp
+//! it to the gap, place its root path at the first key, and bend posture and
+//! root through both keys with a smooth displacement whose slopes give one
+//! velocity at every key, so that consecutive pieces join without a jump.
+//! Where no piece is cheap enough, a spline in feature space is used instead
+//! and a warning names the two keys.
+
+use super::displacement::{displace, Base, Ends};
+use super::hermite::segment;
+use super::matching::{theta_of_features, MatchOptions, MotionDatabase, Piece, ROOT_RATES};
+use super::root::{nearest_turn, relative, RootState};
+use super::timewarp::{sample_row, slope, warp, warp_times};
+use crate::diag::{Diagnostic, Warned};
+use crate::mocap::posture::{unwrap, ROOT_PARAMS};
+use nalgebra::Vector3;
+use ndarray::{s, Array1, Array2, ArrayView1};
+
+/// A key pose: its θ (the root's rates are ignored), where the root is and
+/// at which output frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Key {
+    /// The posture θ.
+    pub theta: Array1<f64>,
+    /// The root on the floor.
+    pub root: RootState,
+    /// The output frame of the key; keys are in increasing frame order.
+    pub frame: usize,
+    /// How warnings name the key (e.g. the panel's name).
+    pub label: String,
+}
+
+/// Knobs of [`synthesize`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InbetweenOptions {
+    /// The piece search.
+    pub matching: MatchOptions,
+    /// A piece costing more than this is refused for the spline fallback.
+    pub fallback_cost: f64,
+}
+
+impl Default for InbetweenOptions {
+    fn default() -> InbetweenOptions {
+        InbetweenOptions {
+            matching: MatchOptions::default(),
+            fallback_cost: 60.0,
+        }
+    }
+}
+
+/// The synthesised motion from the first key's frame to the last's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Synthesis {
+    /// θ of every frame (the root's rates are those of `root`).
+    pub theta: Array2<f64>,
+    /// The root on the floor in every frame.
+    pub root: Vec<RootState>,
+    /// Per frame, whether each toe is planted (from the pieces' clips).
+    pub contacts: Vec<[bool; 2]>,
+    /// The piece used for each gap (`None`: the spline fallback).
+    pub pieces: Vec<Option<Piece>>,
+}
+
+/// One gap's curves before the displacement: posture, root and contacts.
+struct Segment {
+    theta: Base,
+    root: Base,
+    contacts: Vec<[bool; 2]>,
+    piece: Option<Piece>,
+}
+
+/// `key`'s θ with every joint's rotation vector unwrapped to the one nearest
+/// `near` (the same rotation, without a jump of a full turn).
+fn unwrapped(key: ArrayView1<f64>, near: ArrayView1<f64>) -> Vec<f64> {
+    let mut out = key.to_vec();
+    let mut i = ROOT_PARAMS;
+    while i + 3 <= out.len() {
+        let v = unwrap(
+            Vector3::new(out[i], out[i + 1], out[i + 2]),
+            &Vector3::new(near[i], near[i + 1], near[i + 2]),
+        );
+        out[i..i + 3].copy_from_slice(v.as_slice());
+        i += 3;
+    }
+    out
+}
+
+/// The time-warped piece of `piece`'s clip, its root placed at key `a`.
+fn piece_segment(db: &MotionDatabase, piece: Piece, a: &Key, gap: usize) -> Segment {
+    let clip = &db.clips[piece.clip];
+    let (ta, tb) = (piece.ta as f64, piece.tb as f64);
+    let rate = (tb - ta) / gap as f64;
+    let times = warp_times(ta, tb, gap);
+    let theta = warp(clip.theta.view(), &times);
+    let scale = |v: Vec<f64>| v.into_iter().map(|x| x * rate).collect::<Vec<f64>>();
+    let theta = Base {
+        start_slope: scale(slope(clip.theta.view(), ta)),
+        end_slope: scale(slope(clip.theta.view(), tb)),
+        rows: theta,
+    };
+    // The root path turned and shifted so that it starts at key a.
+    let rows = clip.root_rows();
+    let start = RootState::from_channels(sample_row(rows.view(), ta).try_into().unwrap_or([0.0; 3]));
+    let turn = a.root.heading - start.heading;
+    let place = |c: &[f64]| -> [f64; 3] {
+        let s = RootState::from_channels([c[0], c[1], c[2]]);
+        let r = relative(&start, &s);
+        let v = crate::mocap::posture::yaw(a.root.heading) * Vector3::new(r[0], 0.0, r[1]);
+        [a.root.position.x + v.x, a.root.position.y + v.z, s.heading + turn]
+    };
+    let mut root = Array2::zeros((times.len(), 3));
+    for (i, &t) in times.iter().enumerate() {
+        root.row_mut(i).assign(&ndarray::arr1(&place(&sample_row(rows.view(), t))));
+    }
+    let placed_slope = |t: f64| -> Vec<f64> {
+        let last = (rows.nrows() - 1) as f64;
+        let (x, y) = ((t - 0.5).max(0.0), (t + 0.5).min(last));
+        if y <= x {
+            return vec![0.0; 3];
+        }
+        let (p, q) = (place(&sample_row(rows.view(), x)), place(&sample_row(rows.view(), y)));
+        (0..3).map(|k| (q[k] - p[k]) / (y - x) * rate).collect()
+    };
+    let root = Base {
+        start_slope: placed_slope(ta),
+        end_slope: placed_slope(tb),
+        rows: root,
+    };
+    let contacts = times
+        .iter()
+        .map(|t| clip.contacts[(t.round() as usize).min(clip.contacts.len() - 1)])
+        .collect();
+    Segment {
+        theta,
+        root,
+        contacts,
+        piece: Some(piece),
+    }
+}
+
+/// The fallback: a cubic spline in feature space from key `k` to `k + 1`
+/// (Catmull-Rom slopes from the neighbouring keys), the root in a straight
+/// line.
+fn spline_segment(db: &MotionDatabase, keys: &[Key], ys: &[Array1<f64>], k: usize) -> Segment {
+    let (a, b) = (&keys[k], &keys[k + 1]);
+    let gap = b.frame - a.frame;
+    let (p, n) = (k.saturating_sub(1), (k + 2).min(keys.len() - 1));
+    let span = |i: usize, j: usize| (keys[j].frame - keys[i].frame).max(1) as f64;
+    let m = ys[k].len();
+    let ma: Vec<f64> = (0..m).map(|c| (ys[k + 1][c] - ys[p][c]) / span(p, k + 1)).collect();
+    let mb: Vec<f64> = (0..m).map(|c| (ys[n][c] - ys[k][c]) / span(k, n)).collect();
+    let d = gap as f64;
+    let y_at = |u: f64| -> Array1<f64> {
+        (0..m)
+            .map(|c| segment(ys[k][c], ys[k + 1][c], ma[c] * d, mb[c] * d, u))
+            .collect()
+    };
+    let theta_at = |u: f64| theta_of_features(db.features.reconstruct(y_at(u).view()).view());
+    let dim = a.theta.len();
+    let mut rows = Array2::zeros((gap + 1, dim));
+    for i in 0..=gap {
+        rows.row_mut(i).assign(&theta_at(i as f64 / d));
+    }
+    let h = 0.5 / d;
+    let slope_at = |u: f64| -> Vec<f64> {
+        let (x, y) = ((u - h).max(0.0), (u + h).min(1.0));
+        let (p, q) = (theta_at(x), theta_at(y));
+        (0..dim).map(|c| (q[c] - p[c]) / ((y - x) * d)).collect()
+    };
+    let (ra, rb) = (a.root.channels(), b.root.channels());
+    let line = (0..3).map(|c| (rb[c] - ra[c]) / d).collect::<Vec<f64>>();
+    let mut root = Array2::zeros((gap + 1, 3));
+    for i in 0..=gap {
+        for c in 0..3 {
+            root[[i, c]] = ra[c] + line[c] * i as f64;
+        }
+    }
+    Segment {
+        theta: Base {
+            rows,
+            start_slope: slope_at(0.0),
+            end_slope: slope_at(1.0),
+        },
+        root: Base {
+            rows: root,
+            start_slope: line.clone(),
+            end_slope: line,
+        },
+        contacts: vec![[false; 2]; gap + 1],
+        piece: None,
+    }
+}
+
+/// The warning of a gap filled by the spline fallback.
+fn fallback_warning(db: &MotionDatabase, a: &Key, b: &Key, piece: Option<&Piece>) -> Diagnostic {
+    let near = piece
+        .and_then(|p| db.clips[p.clip].content.clone())
+        .map(|c| format!(" (the closest is a `{c}` clip)"))
+        .unwrap_or_default();
+    Diagnostic::warning(
+        "W0501",
+        format!(
+            "no clip of the library moves from the pose of {} to the pose of {} in {} frames{near}; the motion between them is a spline",
+            a.label,
+            b.label,
+            b.frame - a.frame
+        ),
+    )
+    .with_help("add a clip with this kind of motion (from the first pose to the second at this pace) to the library")
+}
+
+/// Synthesises the motion through `keys` (at least one; frames increasing).
+pub fn synthesize(db: &MotionDatabase, keys: &[Key], options: &InbetweenOptions) -> Warned<Synthesis> {
+    let mut warnings = Vec::new();
+    let ys: Vec<Array1<f64>> = keys.iter().map(|k| db.project(k.theta.view())).collect();
+    let mut segments: Vec<Segment> = Vec::new();
+    for k in 0..keys.len().saturating_sub(1) {
+        let (a, b) = (&keys[k], &keys[k + 1]);
+        let gap = b.frame.saturating_sub(a.frame).max(1);
+        let travel = relative(&a.root, &b.root);
+        let piece = db.best_piece(ys[k].view(), ys[k + 1].view(), travel, gap, &options.matching);
+        let segment = match piece {
+            Some(p) if p.cost <= options.fallback_cost => piece_segment(db, p, a, gap),
+            _ => {
+                warnings.push(fallback_warning(db, a, b, piece.as_ref()));
+                spline_segment(db, keys, &ys, k)
+            }
+        };
+        segments.push(segment);
+    }
+    // The keys' values, unwrapped and with headings nearest each piece's.
+    let key_theta = |k: usize, near: ArrayView1<f64>| unwrapped(keys[k].theta.view(), near);
+    let key_root = |k: usize, near: ArrayView1<f64>| {
+        let mut c = keys[k].root.channels();
+        c[2] = nearest_turn(c[2], near[2]);
+        c.to_vec()
+    };
+    // One velocity per key: the mean of the two pieces' velocities there.
+    let velocity = |k: usize, pick: fn(&Segment) -> &Base| -> Vec<f64> {
+        let before = k.checked_sub(1).map(|i| &pick(&segments[i]).end_slope);
+        let after = segments.get(k).map(|s| &pick(s).start_slope);
+        match (before, after) {
+            (Some(x), Some(y)) => x.iter().zip(y).map(|(p, q)| 0.5 * (p + q)).collect(),
+            (Some(x), None) | (None, Some(x)) => x.clone(),
+            (None, None) => Vec::new(),
+        }
+    };
+    let first = keys.first().map_or(0, |k| k.frame);
+    let frames = keys.last().map_or(0, |k| k.frame + 1 - first);
+    let dim = db.posture.dim();
+    let mut theta = Array2::zeros((frames, dim));
+    let mut root = vec![RootState::default(); frames];
+    let mut contacts = vec![[false; 2]; frames];
+    for (k, seg) in segments.iter().enumerate() {
+        let last = seg.theta.rows.nrows() - 1;
+        let (ta, tb) = (
+            key_theta(k, seg.theta.rows.row(0)),
+            key_theta(k + 1, seg.theta.rows.row(last)),
+        );
+        let (ra, rb) = (
+            key_root(k, seg.root.rows.row(0)),
+            key_root(k + 1, seg.root.rows.row(last)),
+        );
+        let mut bent = displace(
+            &seg.theta,
+            &Ends {
+                values: (&ta, &tb),
+                velocities: (&velocity(k, |s| &s.theta), &velocity(k + 1, |s| &s.theta)),
+            },
+        );
+        let path = displace(
+            &seg.root,
+            &Ends {
+                values: (&ra, &rb),
+                velocities: (&velocity(k, |s| &s.root), &velocity(k + 1, |s| &s.root)),
+            },
+        );
+        bent.slice_mut(s![.., ROOT_RATES]).fill(0.0);
+        let offset = keys[k].frame - first;
+        for i in 0..=last {
+            theta.row_mut(offset + i).assign(&bent.row(i));
+            let r = path.row(i);
+            root[offset + i] = RootState::from_channels([r[0], r[1], r[2]]);
+            contacts[offset + i] = seg.contacts[i];
+        }
+    }
+    // Keys exactly as given (their θ as encoded, not unwrapped).
+    for key in keys {
+        let f = key.frame - first;
+        theta.row_mut(f).assign(&key.theta);
+        root[f] = key.root;
+    }
+    Warned {
+        value: Synthesis {
+            theta,
+            root,
+            contacts,
+            pieces: segments.iter().map(|s| s.piece).collect(),
+        },
+        warnings,
+    }
 }

@@ -3,3 +3,10 @@
 
 pub mod baseline;
 pub mod inbetween;
+pub mod clip_adapter;
+pub mod contact;
+pub mod displacement;
+pub mod hermite;
+pub mod matching;
+pub mod root;
+pub mod timewarp;

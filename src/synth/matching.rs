@@ -1,0 +1,263 @@
+//! The motion database of the sample clips in the ICA feature space, and the
+//! search for the clip piece that best joins two key poses (paper section
+//! 3.3; brief, "Synthesis").
+//!
+//! For keys a, b with gap d frames the cost of clip c and times τa < τb is
+//! ‖y_c(τa) − y_a‖² + ‖y_c(τb) − y_b‖² + λ·log²((τb−τa)/d)
+//! + μ·‖r_c(τa, τb) − r_ab‖², where the last term, our addition, compares the
+//! root's travel (displacement in the heading frame and turn) of the piece
+//! with the one between the keys.
+
+use super::root::{relative, root_path, RootState};
+use crate::diag::{Diagnostics, Warned};
+use crate::ica::{FeatureSpace, IcaSettings};
+use crate::mocap::posture::ROOT_PARAMS;
+use crate::mocap::{Clip, PostureSpace};
+use ndarray::{s, Array1, Array2, ArrayView1, Axis};
+
+/// Indices of θ that are rates of the root (velocity x, z and yaw rate):
+/// a single key pose does not know them, so they are not pose features.
+pub const ROOT_RATES: std::ops::Range<usize> = 1..ROOT_PARAMS;
+
+/// The pose features of θ: every entry except the root's rates.
+pub fn pose_features(theta: ArrayView1<f64>) -> Array1<f64> {
+    theta
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !ROOT_RATES.contains(i))
+        .map(|(_, v)| *v)
+        .collect()
+}
+
+/// θ (rates zero) of pose features.
+pub fn theta_of_features(features: ArrayView1<f64>) -> Array1<f64> {
+    let mut out = Array1::zeros(features.len() + ROOT_RATES.len());
+    out[0] = features[0];
+    out.slice_mut(s![ROOT_PARAMS..])
+        .assign(&features.slice(s![1..]));
+    out
+}
+
+/// One sample clip of the database.
+#[derive(Debug, Clone)]
+pub struct DbClip {
+    /// The clip's name.
+    pub name: String,
+    /// Its content label (`walk`, `bow`, …) where known.
+    pub content: Option<String>,
+    /// θ of every frame (T × n).
+    pub theta: Array2<f64>,
+    /// Feature-space sources of every frame (T × m).
+    pub y: Array2<f64>,
+    /// Root state of every frame.
+    pub root: Vec<RootState>,
+    /// Per frame, whether the left and right toe are planted.
+    pub contacts: Vec<[bool; 2]>,
+}
+
+impl DbClip {
+    /// The root states as a T×3 matrix (x, z, heading), for warping.
+    pub fn root_rows(&self) -> Array2<f64> {
+        let mut out = Array2::zeros((self.root.len(), 3));
+        for (mut row, s) in out.axis_iter_mut(Axis(0)).zip(&self.root) {
+            row.assign(&ndarray::arr1(&s.channels()));
+        }
+        out
+    }
+}
+
+/// A clip given to [`MotionDatabase::build`].
+#[derive(Debug, Clone, Copy)]
+pub struct SampleClip<'a> {
+    /// Its name.
+    pub name: &'a str,
+    /// Its content label.
+    pub content: Option<&'a str>,
+    /// The motion, on the skeleton of the posture space.
+    pub clip: &'a Clip,
+    /// Per frame, whether each toe is planted (empty: none).
+    pub contacts: &'a [[bool; 2]],
+}
+
+/// The sample clips in posture and feature space.
+#[derive(Debug, Clone)]
+pub struct MotionDatabase {
+    /// The posture parametrisation θ.
+    pub posture: PostureSpace,
+    /// The ICA feature space fitted on the pose features of every frame.
+    pub features: FeatureSpace,
+    /// The clips.
+    pub clips: Vec<DbClip>,
+    /// Every frame's sources stacked, with (clip, frame) of each row.
+    stacked: Array2<f64>,
+    owners: Vec<(usize, usize)>,
+}
+
+/// Knobs of the piece search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MatchOptions {
+    /// Nearest frames kept for τa.
+    pub k: usize,
+    /// Weight λ of the time-stretch term.
+    pub lambda: f64,
+    /// Weight μ of the root-travel term (per m² and rad²).
+    pub mu: f64,
+    /// Shortest and longest piece relative to the gap.
+    pub stretch: (f64, f64),
+}
+
+impl Default for MatchOptions {
+    fn default() -> MatchOptions {
+        MatchOptions {
+            k: 48,
+            lambda: 4.0,
+            mu: 20.0,
+            stretch: (0.5, 2.0),
+        }
+    }
+}
+
+/// The piece of a clip chosen for one gap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Piece {
+    /// Index of the clip in the database.
+    pub clip: usize,
+    /// Start frame τa.
+    pub ta: usize,
+    /// End frame τb.
+    pub tb: usize,
+    /// Its cost.
+    pub cost: f64,
+}
+
+impl MotionDatabase {
+    /// Builds the database: θ of every clip, the feature space fitted on
+    /// their pose features with `settings`, and every frame's sources.
+    pub fn build(
+        posture: PostureSpace,
+        samples: &[SampleClip<'_>],
+        settings: &IcaSettings,
+    ) -> Result<Warned<MotionDatabase>, Diagnostics> {
+        let thetas: Vec<Array2<f64>> = samples.iter().map(|c| posture.encode(c.clip)).collect();
+        let rows: usize = thetas.iter().map(|t| t.nrows()).sum();
+        let width = posture.dim() - ROOT_RATES.len();
+        let mut data = Array2::zeros((rows, width));
+        let mut r = 0;
+        for t in &thetas {
+            for row in t.rows() {
+                data.row_mut(r).assign(&pose_features(row));
+                r += 1;
+            }
+        }
+        let Warned {
+            value: features,
+            warnings,
+        } = FeatureSpace::fit(data.view(), settings)?;
+        let stacked = features.project_all(data.view());
+        let mut owners = Vec::with_capacity(rows);
+        let mut clips = Vec::with_capacity(samples.len());
+        let mut start = 0;
+        for (c, (sample, theta)) in samples.iter().zip(thetas).enumerate() {
+            let t = theta.nrows();
+            owners.extend((0..t).map(|f| (c, f)));
+            let mut contacts = sample.contacts.to_vec();
+            contacts.resize(t, [false; 2]);
+            clips.push(DbClip {
+                name: sample.name.to_string(),
+                content: sample.content.map(str::to_string),
+                y: stacked.slice(s![start..start + t, ..]).to_owned(),
+                theta,
+                root: root_path(sample.clip, &posture.forward),
+                contacts,
+            });
+            start += t;
+        }
+        Ok(Warned {
+            value: MotionDatabase {
+                posture,
+                features,
+                clips,
+                stacked,
+                owners,
+            },
+            warnings,
+        })
+    }
+
+    /// The sources y of a posture θ (section 3.1).
+    pub fn project(&self, theta: ArrayView1<f64>) -> Array1<f64> {
+        self.features.project(pose_features(theta).view())
+    }
+
+    /// The `k` frames nearest `y` as (squared distance, clip, frame), nearest
+    /// first; exact, by a scan that drops a frame as soon as its partial
+    /// distance exceeds the k-th best (ties broken by frame order).
+    pub fn nearest(&self, y: ArrayView1<f64>, k: usize) -> Vec<(f64, usize, usize)> {
+        let mut best: Vec<(f64, usize)> = Vec::with_capacity(k + 1);
+        for (i, row) in self.stacked.rows().into_iter().enumerate() {
+            let bound = if best.len() == k {
+                best[k - 1].0
+            } else {
+                f64::INFINITY
+            };
+            let mut d = 0.0;
+            for (a, b) in row.iter().zip(y.iter()) {
+                d += (a - b) * (a - b);
+                if d >= bound {
+                    break;
+                }
+            }
+            if d < bound {
+                let at = best.partition_point(|(x, _)| *x <= d);
+                best.insert(at, (d, i));
+                best.truncate(k);
+            }
+        }
+        best.into_iter()
+            .map(|(d, i)| (d, self.owners[i].0, self.owners[i].1))
+            .collect()
+    }
+
+    /// The cheapest piece joining sources `ya` to `yb` over `gap` frames with
+    /// the root travel `travel` (see [`relative`]), or `None` when no clip
+    /// is long enough.
+    pub fn best_piece(
+        &self,
+        ya: ArrayView1<f64>,
+        yb: ArrayView1<f64>,
+        travel: [f64; 3],
+        gap: usize,
+        options: &MatchOptions,
+    ) -> Option<Piece> {
+        let d = gap.max(1) as f64;
+        let shortest = ((options.stretch.0 * d).ceil() as usize).max(1);
+        let longest = ((options.stretch.1 * d).floor() as usize).max(shortest);
+        let mut best: Option<Piece> = None;
+        for (da, c, ta) in self.nearest(ya, options.k.max(1)) {
+            let clip = &self.clips[c];
+            let last = clip.y.nrows().saturating_sub(1);
+            for tb in ta + shortest..=(ta + longest).min(last) {
+                let db: f64 = clip
+                    .y
+                    .row(tb)
+                    .iter()
+                    .zip(yb.iter())
+                    .map(|(a, b)| (a - b) * (a - b))
+                    .sum();
+                let stretch = ((tb - ta) as f64 / d).ln();
+                let r = relative(&clip.root[ta], &clip.root[tb]);
+                let travel_err: f64 = r.iter().zip(&travel).map(|(a, b)| (a - b).powi(2)).sum();
+                let cost = da + db + options.lambda * stretch * stretch + options.mu * travel_err;
+                if best.is_none_or(|p| cost < p.cost) {
+                    best = Some(Piece {
+                        clip: c,
+                        ta,
+                        tb,
+                        cost,
+                    });
+                }
+            }
+        }
+        best
+    }
+}

@@ -1,0 +1,91 @@
+//! The root's state on the floor and the clip's root path (brief,
+//! "Synthesis": follow the clip's root velocity in the heading frame, bent to
+//! reach the keys' root positions and headings).
+
+use crate::mocap::posture::{heading, yaw};
+use crate::mocap::Clip;
+use nalgebra::{Vector2, Vector3};
+
+/// Where the root is on the floor and which way it faces.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RootState {
+    /// Horizontal position (x, z), metres.
+    pub position: Vector2<f64>,
+    /// Heading about +Y, radians (0 faces +Z); unwrapped along a motion.
+    pub heading: f64,
+}
+
+impl RootState {
+    /// The state as the three channels (x, z, heading) the displacement acts on.
+    pub fn channels(&self) -> [f64; 3] {
+        [self.position.x, self.position.y, self.heading]
+    }
+
+    /// The state of three channels (x, z, heading).
+    pub fn from_channels(c: [f64; 3]) -> RootState {
+        RootState {
+            position: Vector2::new(c[0], c[1]),
+            heading: c[2],
+        }
+    }
+
+    /// Linear interpolation (heading unwrapped).
+    pub fn lerp(&self, other: &RootState, u: f64) -> RootState {
+        RootState {
+            position: self.position.lerp(&other.position, u),
+            heading: self.heading + (other.heading - self.heading) * u,
+        }
+    }
+}
+
+/// The root states of every frame of `clip`, headings unwrapped so that
+/// they change continuously; `forward` is the root's forward axis.
+pub fn root_path(clip: &Clip, forward: &Vector3<f64>) -> Vec<RootState> {
+    let mut out: Vec<RootState> = Vec::with_capacity(clip.frames());
+    for f in 0..clip.frames() {
+        let p = clip.root_translation[f];
+        let mut psi = heading(&clip.rotation(f, 0), forward);
+        if let Some(prev) = out.last() {
+            psi = nearest_turn(psi, prev.heading);
+        }
+        out.push(RootState {
+            position: Vector2::new(p.x, p.z),
+            heading: psi,
+        });
+    }
+    out
+}
+
+/// `angle` plus the whole number of turns that brings it nearest `reference`.
+pub fn nearest_turn(angle: f64, reference: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    angle - ((angle - reference) / tau).round() * tau
+}
+
+/// The path `path` moved rigidly (a turn about +Y and a shift on the floor)
+/// so that its first state sits at `start` with heading `start.heading + turn`
+/// applied to the whole path.
+pub fn place(path: &[RootState], start: &RootState, turn: f64) -> Vec<RootState> {
+    let Some(first) = path.first() else {
+        return Vec::new();
+    };
+    let r = yaw(turn);
+    path.iter()
+        .map(|s| {
+            let d = s.position - first.position;
+            let v = r * Vector3::new(d.x, 0.0, d.y);
+            RootState {
+                position: start.position + Vector2::new(v.x, v.z),
+                heading: s.heading + turn,
+            }
+        })
+        .collect()
+}
+
+/// Where `to` is seen from `from`: the displacement in `from`'s heading
+/// frame (x left, z forward) and the change of heading.
+pub fn relative(from: &RootState, to: &RootState) -> [f64; 3] {
+    let d = to.position - from.position;
+    let v = yaw(-from.heading) * Vector3::new(d.x, 0.0, d.y);
+    [v.x, v.z, to.heading - from.heading]
+}
