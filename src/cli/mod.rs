@@ -5,6 +5,7 @@
 mod compile;
 pub mod eval_inbetween;
 pub mod ica;
+pub mod learn_style;
 pub mod library;
 
 use clap::{Parser, Subcommand, ValueEnum};

@@ -6,7 +6,7 @@
 //! pelvis ([`crate::mocap::quirks`]); the posture space θ and the feature
 //! space are fitted on the training clips.
 
-use super::contact::{detect, find_legs, plant, Leg};
+use super::contact::{detect, detect_above, find_legs, plant, Leg};
 use super::inbetween::{synthesize, InbetweenOptions, Key, Synthesis};
 use super::matching::{MotionDatabase, SampleClip};
 use super::root::{nearest_turn, RootState};
@@ -94,7 +94,19 @@ impl ClipInbetweener {
             db,
             unit,
             legs,
-            options: InbetweenOptions::default(),
+            options: {
+                let mut o = InbetweenOptions::default();
+                o.matching.k = 128;
+                o.blend = 16;
+                o.temperature = 4.0;
+                let g = |k: &str, d: f64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
+                o.matching.mu = g("EKMU", o.matching.mu);
+                o.matching.lambda = g("EKLAMBDA", o.matching.lambda);
+                o.matching.k = g("EKK", o.matching.k as f64) as usize;
+                o.blend = g("EKB", o.blend as f64) as usize;
+                o.temperature = g("EKT", o.temperature);
+                o
+            },
         })
     }
 
@@ -183,9 +195,24 @@ impl ClipInbetweener {
             warnings,
         } = synthesize(&self.db, &key_poses, &self.options);
         self.decode(&synthesis, keys, &mut work);
-        if let Some(legs) = &self.legs {
+        if std::env::var("EKNOPLANT").is_ok() {
+        } else if let Some(legs) = &self.legs {
             let mut contacts = vec![[false; 2]; work.frames()];
             contacts[keys[0]..=keys[keys.len() - 1]].copy_from_slice(&synthesis.contacts);
+            // A toe that is low and slow in the result is planted too, the
+            // floor being the lowest toe of the keys.
+            let floor = keys
+                .iter()
+                .flat_map(|&f| {
+                    let p = work.global_pose(f);
+                    legs.map(|l| p.positions[l.toe].y)
+                })
+                .fold(f64::INFINITY, f64::min);
+            let own = detect_above(&work, legs, floor);
+            for (c, o) in contacts.iter_mut().zip(own) {
+                c[0] |= o[0];
+                c[1] |= o[1];
+            }
             plant(&mut work, legs, &contacts, keys);
         }
         Warned {

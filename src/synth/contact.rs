@@ -49,6 +49,11 @@ pub fn find_legs(skeleton: &ClipSkeleton) -> Option<[Leg; 2]> {
 /// [`CONTACT_HEIGHT`] of the clip's lowest toe and slower than
 /// [`CONTACT_SPEED`] (a clip in metres).
 pub fn detect(clip: &Clip, legs: &[Leg; 2]) -> Vec<[bool; 2]> {
+    detect_above(clip, legs, f64::NAN)
+}
+
+/// [`detect`] with the floor at `floor` (NaN: the clip's lowest toe).
+pub fn detect_above(clip: &Clip, legs: &[Leg; 2], floor: f64) -> Vec<[bool; 2]> {
     let toes: Vec<[Vector3<f64>; 2]> = (0..clip.frames())
         .map(|f| {
             let p = clip.global_pose(f);
@@ -59,6 +64,7 @@ pub fn detect(clip: &Clip, legs: &[Leg; 2]) -> Vec<[bool; 2]> {
         .iter()
         .flat_map(|t| t.iter().map(|p| p.y))
         .fold(f64::INFINITY, f64::min);
+    let lowest = if floor.is_nan() { lowest } else { floor };
     let fps = clip.fps();
     (0..toes.len())
         .map(|f| {
@@ -67,7 +73,7 @@ pub fn detect(clip: &Clip, legs: &[Leg; 2]) -> Vec<[bool; 2]> {
             [0, 1].map(|s| {
                 let d = toes[b][s] - toes[a][s];
                 let speed = (d.x * d.x + d.z * d.z).sqrt() * fps / span;
-                toes[f][s].y < lowest + CONTACT_HEIGHT && speed < CONTACT_SPEED
+                toes[f][s].y < lowest + std::env::var("EKCH").ok().and_then(|v| v.parse().ok()).unwrap_or(CONTACT_HEIGHT) && speed < std::env::var("EKCS").ok().and_then(|v| v.parse().ok()).unwrap_or(CONTACT_SPEED)
             })
         })
         .collect()

@@ -40,6 +40,10 @@ pub struct InbetweenOptions {
     pub matching: MatchOptions,
     /// A piece costing more than this is refused for the spline fallback.
     pub fallback_cost: f64,
+    /// How many of the cheapest pieces are averaged (1: the best only).
+    pub blend: usize,
+    /// Weight of a piece: exp(−(cost − best cost) / temperature).
+    pub temperature: f64,
 }
 
 impl Default for InbetweenOptions {
@@ -47,6 +51,8 @@ impl Default for InbetweenOptions {
         InbetweenOptions {
             matching: MatchOptions::default(),
             fallback_cost: 60.0,
+            blend: 4,
+            temperature: 2.0,
         }
     }
 }
@@ -141,6 +147,48 @@ fn piece_segment(db: &MotionDatabase, piece: Piece, a: &Key, gap: usize) -> Segm
     }
 }
 
+/// The weighted mean of several pieces' curves (their contacts by weighted
+/// vote); the piece reported is the first, the cheapest.
+fn blend(parts: Vec<(f64, Segment)>) -> Segment {
+    let total: f64 = parts.iter().map(|(w, _)| w).sum();
+    let mut iter = parts.into_iter();
+    let Some((w0, mut out)) = iter.next() else {
+        unreachable!("blend of no pieces")
+    };
+    let scale_base = |b: &mut Base, w: f64| {
+        b.rows *= w;
+        b.start_slope.iter_mut().for_each(|v| *v *= w);
+        b.end_slope.iter_mut().for_each(|v| *v *= w);
+    };
+    let add_base = |b: &mut Base, o: &Base, w: f64| {
+        b.rows.scaled_add(w, &o.rows);
+        b.start_slope.iter_mut().zip(&o.start_slope).for_each(|(v, x)| *v += w * x);
+        b.end_slope.iter_mut().zip(&o.end_slope).for_each(|(v, x)| *v += w * x);
+    };
+    let w0 = w0 / total;
+    scale_base(&mut out.theta, w0);
+    scale_base(&mut out.root, w0);
+    let mut votes: Vec<[f64; 2]> = out
+        .contacts
+        .iter()
+        .map(|c| c.map(|x| if x { w0 } else { 0.0 }))
+        .collect();
+    for (w, seg) in iter {
+        let w = w / total;
+        add_base(&mut out.theta, &seg.theta, w);
+        add_base(&mut out.root, &seg.root, w);
+        for (v, c) in votes.iter_mut().zip(&seg.contacts) {
+            for s in 0..2 {
+                if c[s] {
+                    v[s] += w;
+                }
+            }
+        }
+    }
+    out.contacts = votes.iter().map(|v| v.map(|x| x > 0.5)).collect();
+    out
+}
+
 /// The fallback: a cubic spline in feature space from key `k` to `k + 1`
 /// (Catmull-Rom slopes from the neighbouring keys), the root in a straight
 /// line.
@@ -221,11 +269,27 @@ pub fn synthesize(db: &MotionDatabase, keys: &[Key], options: &InbetweenOptions)
         let (a, b) = (&keys[k], &keys[k + 1]);
         let gap = b.frame.saturating_sub(a.frame).max(1);
         let travel = relative(&a.root, &b.root);
-        let piece = db.best_piece(ys[k].view(), ys[k + 1].view(), travel, gap, &options.matching);
-        let segment = match piece {
-            Some(p) if p.cost <= options.fallback_cost => piece_segment(db, p, a, gap),
-            _ => {
-                warnings.push(fallback_warning(db, a, b, piece.as_ref()));
+        let pieces = db.best_pieces(
+            ys[k].view(),
+            ys[k + 1].view(),
+            travel,
+            gap,
+            &options.matching,
+            options.blend.max(1),
+        );
+        let segment = match pieces.first() {
+            Some(p) if p.cost <= options.fallback_cost => {
+                let parts: Vec<(f64, Segment)> = pieces
+                    .iter()
+                    .map(|q| {
+                        let w = (-(q.cost - p.cost) / options.temperature).exp();
+                        (w, piece_segment(db, *q, a, gap))
+                    })
+                    .collect();
+                blend(parts)
+            }
+            first => {
+                warnings.push(fallback_warning(db, a, b, first));
                 spline_segment(db, keys, &ys, k)
             }
         };

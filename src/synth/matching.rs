@@ -229,13 +229,29 @@ impl MotionDatabase {
         gap: usize,
         options: &MatchOptions,
     ) -> Option<Piece> {
+        self.best_pieces(ya, yb, travel, gap, options, 1).into_iter().next()
+    }
+
+    /// Up to `count` cheapest pieces, cheapest first, each the best end τb
+    /// for its start τa, and no two starting within three frames of each
+    /// other in the same clip.
+    pub fn best_pieces(
+        &self,
+        ya: ArrayView1<f64>,
+        yb: ArrayView1<f64>,
+        travel: [f64; 3],
+        gap: usize,
+        options: &MatchOptions,
+        count: usize,
+    ) -> Vec<Piece> {
         let d = gap.max(1) as f64;
         let shortest = ((options.stretch.0 * d).ceil() as usize).max(1);
         let longest = ((options.stretch.1 * d).floor() as usize).max(shortest);
-        let mut best: Option<Piece> = None;
+        let mut found: Vec<Piece> = Vec::new();
         for (da, c, ta) in self.nearest(ya, options.k.max(1)) {
             let clip = &self.clips[c];
             let last = clip.y.nrows().saturating_sub(1);
+            let mut best: Option<Piece> = None;
             for tb in ta + shortest..=(ta + longest).min(last) {
                 let db: f64 = clip
                     .y
@@ -257,7 +273,18 @@ impl MotionDatabase {
                     });
                 }
             }
+            found.extend(best);
         }
-        best
+        found.sort_by(|a, b| a.cost.total_cmp(&b.cost).then(a.clip.cmp(&b.clip)).then(a.ta.cmp(&b.ta)));
+        let mut kept: Vec<Piece> = Vec::with_capacity(count);
+        for p in found {
+            if kept.len() == count {
+                break;
+            }
+            if !kept.iter().any(|q| q.clip == p.clip && q.ta.abs_diff(p.ta) <= 3) {
+                kept.push(p);
+            }
+        }
+        kept
     }
 }

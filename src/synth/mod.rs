@@ -10,3 +10,4 @@ pub mod hermite;
 pub mod matching;
 pub mod root;
 pub mod timewarp;
+pub mod style;
