@@ -22,5 +22,5 @@ pub mod mocap;
 pub mod skeleton;
 pub mod source;
 pub mod stdlib;
-pub mod synth;
 pub mod syntax;
+pub mod synth;

@@ -72,7 +72,10 @@ fn run_inbetween(args: InbetweenArgs) -> ExitCode {
             }
         }
         _ => {
-            let d = Diagnostic::error("E0542", "give --train and --test, or --split dev --data DIR");
+            let d = Diagnostic::error(
+                "E0542",
+                "give --train and --test, or --split dev --data DIR",
+            );
             return fail(&sources, &[d], 2);
         }
     };
@@ -114,7 +117,10 @@ fn run_inbetween(args: InbetweenArgs) -> ExitCode {
     };
     print!("{}", inbetween::table(&report));
     let frames: usize = test.iter().map(|c| c.clip.frames()).sum();
-    println!("\n{} test clips, {frames} frames; seconds generating per method:", test.len());
+    println!(
+        "\n{} test clips, {frames} frames; seconds generating per method:",
+        test.len()
+    );
     for (name, s) in &report.seconds {
         println!("  {name}: {s:.2} s");
     }

@@ -26,14 +26,21 @@ pub struct LearnStyleArgs {
     /// The name printed; defaults to --to.
     #[arg(long)]
     pub name: Option<String>,
-    /// Only clips with this content label (e.g. `walk`).
-    #[arg(long)]
-    pub content: Option<String>,
-    /// Learn without clips of this content, then report how close the style
-    /// brings that content's --from clip to its --to clip (joint position
-    /// error after time alignment, with and without the style).
+    /// Only clips with these content labels (comma-separated, e.g.
+    /// `walk-left,walk-right`); clips are paired by content.
+    #[arg(long, value_delimiter = ',')]
+    pub content: Vec<String>,
+    /// Kinds of edit to learn, comma-separated.
+    #[arg(long, value_delimiter = ',', default_values_t = ["gain".to_string(), "offset".to_string()], value_parser = ["gain", "offset", "speed"])]
+    pub kinds: Vec<String>,
+    /// Report how close the style brings this content's --from clip to its
+    /// --to clip (joint position error after time alignment, with and
+    /// without the style).
     #[arg(long, value_name = "CONTENT")]
-    pub holdout: Option<String>,
+    pub check: Option<String>,
+    /// Learn without the clips of the --check content (a held-out check).
+    #[arg(long, requires = "check")]
+    pub holdout: bool,
     /// Smallest change printed (gain and speed relative, offset in std).
     #[arg(long, default_value_t = 0.05)]
     pub threshold: f64,
@@ -47,26 +54,48 @@ fn fail(sources: &SourceMap, diags: &[Diagnostic], code: u8) -> ExitCode {
 
 /// The sources of the library's clips with `style` (and `content`, and not
 /// `without`).
-fn sources_of(
+/// Pairs of (`from`, `to`) sources of the library's clips of one content,
+/// keeping the contents in `content` (all when empty) and not `without`.
+fn pairs_of(
     lib: &Library,
     space: &FeatureSpace,
-    style: &str,
-    content: Option<&str>,
+    (from, to): (&str, &str),
+    content: &[String],
     without: Option<&str>,
-) -> Vec<(usize, Array2<f64>)> {
-    lib.clips
+) -> Vec<(Array2<f64>, Array2<f64>)> {
+    let find = |style: &str, what: &str| {
+        lib.clips.iter().position(|c| {
+            c.labels.style.as_deref() == Some(style) && c.labels.content.as_deref() == Some(what)
+        })
+    };
+    let mut contents: Vec<&str> = lib
+        .clips
         .iter()
-        .enumerate()
-        .filter(|(_, c)| c.labels.style.as_deref() == Some(style))
-        .filter(|(_, c)| content.is_none_or(|x| c.labels.content.as_deref() == Some(x)))
-        .filter(|(_, c)| without.is_none_or(|x| c.labels.content.as_deref() != Some(x)))
-        .map(|(i, _)| (i, space.project_all(lib.clip_theta(i))))
+        .filter_map(|c| c.labels.content.as_deref())
+        .filter(|c| content.is_empty() || content.iter().any(|x| x == c))
+        .filter(|c| without != Some(*c))
+        .collect();
+    contents.sort_unstable();
+    contents.dedup();
+    contents
+        .into_iter()
+        .filter_map(|what| Some((find(from, what)?, find(to, what)?)))
+        .map(|(a, b)| {
+            (
+                space.project_all(lib.clip_theta(a)),
+                space.project_all(lib.clip_theta(b)),
+            )
+        })
         .collect()
 }
 
 /// Joint positions of a θ motion on the library's humanoid, relative to the
 /// root's floor point and heading at each frame.
-fn local_positions(lib: &Library, clip: usize, theta: ArrayView2<f64>) -> Vec<Vec<nalgebra::Vector3<f64>>> {
+fn local_positions(
+    lib: &Library,
+    clip: usize,
+    theta: ArrayView2<f64>,
+) -> Vec<Vec<nalgebra::Vector3<f64>>> {
     let c = &lib.clips[clip].clip;
     let motion = lib
         .posture
@@ -93,7 +122,11 @@ pub fn aligned_error(a: &[Vec<nalgebra::Vector3<f64>>], b: &[Vec<nalgebra::Vecto
         return f64::NAN;
     }
     let cost = |i: usize, j: usize| {
-        a[i].iter().zip(&b[j]).map(|(p, q)| (p - q).norm()).sum::<f64>() / a[i].len().max(1) as f64
+        a[i].iter()
+            .zip(&b[j])
+            .map(|(p, q)| (p - q).norm())
+            .sum::<f64>()
+            / a[i].len().max(1) as f64
     };
     let mut dp = vec![vec![(f64::INFINITY, 0usize); m]; n];
     for i in 0..n {
@@ -103,7 +136,11 @@ pub fn aligned_error(a: &[Vec<nalgebra::Vector3<f64>>], b: &[Vec<nalgebra::Vecto
                 (0.0, 0)
             } else {
                 let mut b = (f64::INFINITY, 0);
-                for (x, y) in [(i.wrapping_sub(1), j), (i, j.wrapping_sub(1)), (i.wrapping_sub(1), j.wrapping_sub(1))] {
+                for (x, y) in [
+                    (i.wrapping_sub(1), j),
+                    (i, j.wrapping_sub(1)),
+                    (i.wrapping_sub(1), j.wrapping_sub(1)),
+                ] {
                     if x < n && y < m && dp[x][y].0 < b.0 {
                         b = dp[x][y];
                     }
@@ -120,7 +157,12 @@ pub fn aligned_error(a: &[Vec<nalgebra::Vector3<f64>>], b: &[Vec<nalgebra::Vecto
 /// Runs `ekonte library learn-style`.
 pub fn run(args: LearnStyleArgs) -> ExitCode {
     let mut sources = SourceMap::default();
-    let lib = match load_library(&args.dir, crate::stdlib::humanoid(), &LibraryOptions::default(), &mut sources) {
+    let lib = match load_library(
+        &args.dir,
+        crate::stdlib::humanoid(),
+        &LibraryOptions::default(),
+        &mut sources,
+    ) {
         Ok(l) => l,
         Err(d) => return fail(&sources, &d, 1),
     };
@@ -128,36 +170,63 @@ pub fn run(args: LearnStyleArgs) -> ExitCode {
         Ok(w) => w.value,
         Err(d) => return fail(&sources, &d, 1),
     };
-    let content = args.content.as_deref();
-    let without = args.holdout.as_deref();
-    let from = sources_of(&lib, &space, &args.from, content, without);
-    let to = sources_of(&lib, &space, &args.to, content, without);
-    if from.is_empty() || to.is_empty() {
-        let missing = if from.is_empty() { &args.from } else { &args.to };
-        let d = Diagnostic::error("E0546", format!("the library has no clips of style `{missing}`"))
-            .with_help("styles come from file names (`dataset-1_walk_tired_001.bvh`) or labels.txt");
+    let pairs = pairs_of(
+        &lib,
+        &space,
+        (&args.from, &args.to),
+        &args.content,
+        args.check.as_deref().filter(|_| args.holdout),
+    );
+    if pairs.is_empty() {
+        let d = Diagnostic::error(
+            "E0546",
+            format!(
+                "the library has no content with clips of both styles `{}` and `{}`",
+                args.from, args.to
+            ),
+        )
+        .with_help("styles and contents come from file names (`dataset-1_walk_tired_001.bvh`) or labels.txt");
         return fail(&sources, &[d], 1);
     }
-    let strip = |v: Vec<(usize, Array2<f64>)>| v.into_iter().map(|(_, y)| y).collect::<Vec<_>>();
-    let edits = learn_style(&strip(from), &strip(to), args.threshold);
-    print!("{}", render_style(args.name.as_deref().unwrap_or(&args.to), &edits));
-    if let Some(held) = &args.holdout {
+    let mut edits = learn_style(&pairs, args.threshold);
+    edits.retain(|e| {
+        let kind = match e {
+            crate::board::StyleEdit::Gain { .. } => "gain",
+            crate::board::StyleEdit::Offset { .. } => "offset",
+            crate::board::StyleEdit::Speed { .. } => "speed",
+            crate::board::StyleEdit::Hermite { .. } => "hermite",
+        };
+        args.kinds.iter().any(|k| k == kind)
+    });
+    print!(
+        "{}",
+        render_style(args.name.as_deref().unwrap_or(&args.to), &edits)
+    );
+    if let Some(held) = &args.check {
         let pick = |style: &str| {
             lib.clips.iter().position(|c| {
-                c.labels.style.as_deref() == Some(style) && c.labels.content.as_deref() == Some(held)
+                c.labels.style.as_deref() == Some(style)
+                    && c.labels.content.as_deref() == Some(held)
             })
         };
         let (Some(a), Some(b)) = (pick(&args.from), pick(&args.to)) else {
-            let d = Diagnostic::error("E0547", format!("no `{held}` clips of both styles to check on"));
+            let d = Diagnostic::error(
+                "E0547",
+                format!("no `{held}` clips of both styles to check on"),
+            );
             return fail(&sources, &[d], 1);
         };
         let target = local_positions(&lib, b, lib.clip_theta(b));
         let plain = local_positions(&lib, a, lib.clip_theta(a));
         let styled_theta = apply_style(&space, lib.clip_theta(a), &edits);
         let styled = local_positions(&lib, a, styled_theta.view());
-        let (e0, e1) = (aligned_error(&plain, &target), aligned_error(&styled, &target));
+        let (e0, e1) = (
+            aligned_error(&plain, &target),
+            aligned_error(&styled, &target),
+        );
         println!(
-            "// held-out `{held}`: {} → {}: joint position error after time alignment {:.1} mm unedited, {:.1} mm with the style ({})",
+            "// {} `{held}`: {} → {}: joint position error after time alignment {:.1} mm unedited, {:.1} mm with the style ({})",
+            if args.holdout { "held-out" } else { "learnt-on" },
             lib.clips[a].name,
             lib.clips[b].name,
             e0 * 1000.0,

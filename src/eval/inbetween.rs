@@ -55,9 +55,8 @@ pub fn dev_split(dir: &Path) -> Result<(Vec<PathBuf>, Vec<PathBuf>), Diagnostic>
 
 /// The `.bvh` files of `dir`, sorted by name.
 pub fn bvh_files(dir: &Path) -> Result<Vec<PathBuf>, Diagnostic> {
-    let entries = std::fs::read_dir(dir).map_err(|e| {
-        Diagnostic::error("E0530", format!("cannot read `{}`: {e}", dir.display()))
-    })?;
+    let entries = std::fs::read_dir(dir)
+        .map_err(|e| Diagnostic::error("E0530", format!("cannot read `{}`: {e}", dir.display())))?;
     let mut files: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x.eq_ignore_ascii_case("bvh")))
@@ -67,7 +66,10 @@ pub fn bvh_files(dir: &Path) -> Result<Vec<PathBuf>, Diagnostic> {
 }
 
 /// Reads every file of `paths`; all errors are reported together.
-pub fn read_clips(paths: &[PathBuf], sources: &mut SourceMap) -> Result<Vec<NamedClip>, Diagnostics> {
+pub fn read_clips(
+    paths: &[PathBuf],
+    sources: &mut SourceMap,
+) -> Result<Vec<NamedClip>, Diagnostics> {
     let mut clips = Vec::new();
     let mut errors = Vec::new();
     for path in paths {
@@ -112,7 +114,9 @@ impl Roles {
                 "E0540",
                 format!("the clip's skeleton has no joint for the {what}"),
             )
-            .with_help("the benchmark knows Bandai Namco (`Hips`, `UpperLeg_L`, `Toes_L`) and CMU names")
+            .with_help(
+                "the benchmark knows Bandai Namco (`Hips`, `UpperLeg_L`, `Toes_L`) and CMU names",
+            )
         };
         let pelvis = any(&["Hips", "hips", "pelvis"]).ok_or_else(|| missing("pelvis"))?;
         let hip_l = any(&["UpperLeg_L", "LeftUpLeg", "LHipJoint", "LeftHip"]);
@@ -267,7 +271,15 @@ fn truth(clip: &Clip, roles: &Roles) -> Truth {
 
 /// Horizontal speeds (per frame) of the toes on frames `a+1..b` while each is
 /// below `height`, judged on `poses`' own heights.
-fn skate(poses: &[GlobalPose], roles: &Roles, a: usize, b: usize, height: f64, sums: &mut Sums, fps: f64) {
+fn skate(
+    poses: &[GlobalPose],
+    roles: &Roles,
+    a: usize,
+    b: usize,
+    height: f64,
+    sums: &mut Sums,
+    fps: f64,
+) {
     for f in a + 1..b {
         for t in roles.toes {
             let p = poses[f].positions[t];
@@ -414,7 +426,15 @@ pub fn evaluate(
                 windows += keys.len() - 1;
                 frames += (keys.len() - 1) * gap;
                 for w in keys.windows(2) {
-                    skate(&t.poses, &roles, w[0], w[1], t.contact_height, &mut gt, c.clip.fps());
+                    skate(
+                        &t.poses,
+                        &roles,
+                        w[0],
+                        w[1],
+                        t.contact_height,
+                        &mut gt,
+                        c.clip.fps(),
+                    );
                 }
                 for (m, (name, method)) in methods.iter().enumerate() {
                     let start = std::time::Instant::now();
@@ -425,7 +445,15 @@ pub fn evaluate(
                         (0..out.frames()).map(|f| out.global_pose(f)).collect();
                     for w in keys.windows(2) {
                         score_window(&pred, t, &scale, w[0], w[1], &mut sums[m]);
-                        skate(&pred, &roles, w[0], w[1], t.contact_height, &mut sums[m], c.clip.fps());
+                        skate(
+                            &pred,
+                            &roles,
+                            w[0],
+                            w[1],
+                            t.contact_height,
+                            &mut sums[m],
+                            c.clip.fps(),
+                        );
                     }
                 }
             }

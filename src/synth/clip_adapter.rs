@@ -94,19 +94,7 @@ impl ClipInbetweener {
             db,
             unit,
             legs,
-            options: {
-                let mut o = InbetweenOptions::default();
-                o.matching.k = 128;
-                o.blend = 16;
-                o.temperature = 4.0;
-                let g = |k: &str, d: f64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
-                o.matching.mu = g("EKMU", o.matching.mu);
-                o.matching.lambda = g("EKLAMBDA", o.matching.lambda);
-                o.matching.k = g("EKK", o.matching.k as f64) as usize;
-                o.blend = g("EKB", o.blend as f64) as usize;
-                o.temperature = g("EKT", o.temperature);
-                o
-            },
+            options: InbetweenOptions::default(),
         })
     }
 
@@ -195,8 +183,7 @@ impl ClipInbetweener {
             warnings,
         } = synthesize(&self.db, &key_poses, &self.options);
         self.decode(&synthesis, keys, &mut work);
-        if std::env::var("EKNOPLANT").is_ok() {
-        } else if let Some(legs) = &self.legs {
+        if let Some(legs) = &self.legs {
             let mut contacts = vec![[false; 2]; work.frames()];
             contacts[keys[0]..=keys[keys.len() - 1]].copy_from_slice(&synthesis.contacts);
             // A toe that is low and slow in the result is planted too, the
@@ -241,7 +228,9 @@ pub fn unprepare(original: &Clip, work: &Clip, keys: &[usize], unit: f64) -> Cli
             let (root_q, root_t) = if folded {
                 (
                     slerp(&original.rotation(w[0], 0), &original.rotation(w[1], 0), u),
-                    original.translation(w[0], 0).lerp(&original.translation(w[1], 0), u),
+                    original
+                        .translation(w[0], 0)
+                        .lerp(&original.translation(w[1], 0), u),
                 )
             } else {
                 (Default::default(), Vector3::zeros())

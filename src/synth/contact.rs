@@ -73,7 +73,7 @@ pub fn detect_above(clip: &Clip, legs: &[Leg; 2], floor: f64) -> Vec<[bool; 2]> 
             [0, 1].map(|s| {
                 let d = toes[b][s] - toes[a][s];
                 let speed = (d.x * d.x + d.z * d.z).sqrt() * fps / span;
-                toes[f][s].y < lowest + std::env::var("EKCH").ok().and_then(|v| v.parse().ok()).unwrap_or(CONTACT_HEIGHT) && speed < std::env::var("EKCS").ok().and_then(|v| v.parse().ok()).unwrap_or(CONTACT_SPEED)
+                toes[f][s].y < lowest + CONTACT_HEIGHT && speed < CONTACT_SPEED
             })
         })
         .collect()
@@ -99,8 +99,12 @@ pub fn reach(clip: &mut Clip, f: usize, leg: &Leg, shift: Vector3<f64>) {
     let ac_ab_0 = angle(c - a, b - a);
     let ba_bc_0 = angle(a - b, c - b);
     let ac_at_0 = angle(c - a, t - a);
-    let ac_ab_1 = ((lcb * lcb - lab * lab - lat * lat) / (-2.0 * lab * lat)).clamp(-1.0, 1.0).acos();
-    let ba_bc_1 = ((lat * lat - lab * lab - lcb * lcb) / (-2.0 * lab * lcb)).clamp(-1.0, 1.0).acos();
+    let ac_ab_1 = ((lcb * lcb - lab * lab - lat * lat) / (-2.0 * lab * lat))
+        .clamp(-1.0, 1.0)
+        .acos();
+    let ba_bc_1 = ((lat * lat - lab * lab - lcb * lcb) / (-2.0 * lab * lcb))
+        .clamp(-1.0, 1.0)
+        .acos();
     let (Some(axis0), Some(axis1)) = (
         Unit::try_new((c - a).cross(&(b - a)), 1e-12),
         Unit::try_new((c - a).cross(&(t - a)), 1e-12),
@@ -109,7 +113,10 @@ pub fn reach(clip: &mut Clip, f: usize, leg: &Leg, shift: Vector3<f64>) {
     };
     let (ga, gb) = (pose.rotations[leg.hip], pose.rotations[leg.knee]);
     let local = |g: &UnitQuaternion<f64>, axis: &Unit<Vector3<f64>>, angle: f64| {
-        UnitQuaternion::from_axis_angle(&Unit::new_normalize(g.inverse() * axis.into_inner()), angle)
+        UnitQuaternion::from_axis_angle(
+            &Unit::new_normalize(g.inverse() * axis.into_inner()),
+            angle,
+        )
     };
     let r0 = local(&ga, &axis0, ac_ab_1 - ac_ab_0);
     let r1 = local(&gb, &axis0, ba_bc_1 - ba_bc_0);
@@ -148,7 +155,9 @@ pub fn plant(clip: &mut Clip, legs: &[Leg; 2], contacts: &[[bool; 2]], keys: &[u
                 let (pa, pb) = (toe(clip, start), toe(clip, end));
                 let anchor = |g: usize| -> Vector3<f64> {
                     match (start == a, end == b) {
-                        (true, true) => pa.lerp(&pb, (g - start) as f64 / (end - start).max(1) as f64),
+                        (true, true) => {
+                            pa.lerp(&pb, (g - start) as f64 / (end - start).max(1) as f64)
+                        }
                         (true, false) => pa,
                         (false, true) => pb,
                         (false, false) => toe(clip, (start + end) / 2),

@@ -109,7 +109,10 @@ impl HermiteCurve {
         if idx.last() != Some(&last) {
             idx.push(last);
         }
-        let points: Vec<f64> = idx.iter().map(|&i| samples.get(i).copied().unwrap_or(0.0)).collect();
+        let points: Vec<f64> = idx
+            .iter()
+            .map(|&i| samples.get(i).copied().unwrap_or(0.0))
+            .collect();
         let tangents = unit_tangents(&points);
         let n = points.len();
         let weights = (0..n)

@@ -51,8 +51,8 @@ impl Default for InbetweenOptions {
         InbetweenOptions {
             matching: MatchOptions::default(),
             fallback_cost: 60.0,
-            blend: 4,
-            temperature: 2.0,
+            blend: 16,
+            temperature: 4.0,
         }
     }
 }
@@ -109,17 +109,23 @@ fn piece_segment(db: &MotionDatabase, piece: Piece, a: &Key, gap: usize) -> Segm
     };
     // The root path turned and shifted so that it starts at key a.
     let rows = clip.root_rows();
-    let start = RootState::from_channels(sample_row(rows.view(), ta).try_into().unwrap_or([0.0; 3]));
+    let start =
+        RootState::from_channels(sample_row(rows.view(), ta).try_into().unwrap_or([0.0; 3]));
     let turn = a.root.heading - start.heading;
     let place = |c: &[f64]| -> [f64; 3] {
         let s = RootState::from_channels([c[0], c[1], c[2]]);
         let r = relative(&start, &s);
         let v = crate::mocap::posture::yaw(a.root.heading) * Vector3::new(r[0], 0.0, r[1]);
-        [a.root.position.x + v.x, a.root.position.y + v.z, s.heading + turn]
+        [
+            a.root.position.x + v.x,
+            a.root.position.y + v.z,
+            s.heading + turn,
+        ]
     };
     let mut root = Array2::zeros((times.len(), 3));
     for (i, &t) in times.iter().enumerate() {
-        root.row_mut(i).assign(&ndarray::arr1(&place(&sample_row(rows.view(), t))));
+        root.row_mut(i)
+            .assign(&ndarray::arr1(&place(&sample_row(rows.view(), t))));
     }
     let placed_slope = |t: f64| -> Vec<f64> {
         let last = (rows.nrows() - 1) as f64;
@@ -127,7 +133,10 @@ fn piece_segment(db: &MotionDatabase, piece: Piece, a: &Key, gap: usize) -> Segm
         if y <= x {
             return vec![0.0; 3];
         }
-        let (p, q) = (place(&sample_row(rows.view(), x)), place(&sample_row(rows.view(), y)));
+        let (p, q) = (
+            place(&sample_row(rows.view(), x)),
+            place(&sample_row(rows.view(), y)),
+        );
         (0..3).map(|k| (q[k] - p[k]) / (y - x) * rate).collect()
     };
     let root = Base {
@@ -162,8 +171,14 @@ fn blend(parts: Vec<(f64, Segment)>) -> Segment {
     };
     let add_base = |b: &mut Base, o: &Base, w: f64| {
         b.rows.scaled_add(w, &o.rows);
-        b.start_slope.iter_mut().zip(&o.start_slope).for_each(|(v, x)| *v += w * x);
-        b.end_slope.iter_mut().zip(&o.end_slope).for_each(|(v, x)| *v += w * x);
+        b.start_slope
+            .iter_mut()
+            .zip(&o.start_slope)
+            .for_each(|(v, x)| *v += w * x);
+        b.end_slope
+            .iter_mut()
+            .zip(&o.end_slope)
+            .for_each(|(v, x)| *v += w * x);
     };
     let w0 = w0 / total;
     scale_base(&mut out.theta, w0);
@@ -198,7 +213,9 @@ fn spline_segment(db: &MotionDatabase, keys: &[Key], ys: &[Array1<f64>], k: usiz
     let (p, n) = (k.saturating_sub(1), (k + 2).min(keys.len() - 1));
     let span = |i: usize, j: usize| (keys[j].frame - keys[i].frame).max(1) as f64;
     let m = ys[k].len();
-    let ma: Vec<f64> = (0..m).map(|c| (ys[k + 1][c] - ys[p][c]) / span(p, k + 1)).collect();
+    let ma: Vec<f64> = (0..m)
+        .map(|c| (ys[k + 1][c] - ys[p][c]) / span(p, k + 1))
+        .collect();
     let mb: Vec<f64> = (0..m).map(|c| (ys[n][c] - ys[k][c]) / span(k, n)).collect();
     let d = gap as f64;
     let y_at = |u: f64| -> Array1<f64> {
@@ -261,7 +278,11 @@ fn fallback_warning(db: &MotionDatabase, a: &Key, b: &Key, piece: Option<&Piece>
 }
 
 /// Synthesises the motion through `keys` (at least one; frames increasing).
-pub fn synthesize(db: &MotionDatabase, keys: &[Key], options: &InbetweenOptions) -> Warned<Synthesis> {
+pub fn synthesize(
+    db: &MotionDatabase,
+    keys: &[Key],
+    options: &InbetweenOptions,
+) -> Warned<Synthesis> {
     let mut warnings = Vec::new();
     let ys: Vec<Array1<f64>> = keys.iter().map(|k| db.project(k.theta.view())).collect();
     let mut segments: Vec<Segment> = Vec::new();

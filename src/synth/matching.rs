@@ -109,7 +109,7 @@ pub struct MatchOptions {
 impl Default for MatchOptions {
     fn default() -> MatchOptions {
         MatchOptions {
-            k: 48,
+            k: 128,
             lambda: 4.0,
             mu: 20.0,
             stretch: (0.5, 2.0),
@@ -229,7 +229,9 @@ impl MotionDatabase {
         gap: usize,
         options: &MatchOptions,
     ) -> Option<Piece> {
-        self.best_pieces(ya, yb, travel, gap, options, 1).into_iter().next()
+        self.best_pieces(ya, yb, travel, gap, options, 1)
+            .into_iter()
+            .next()
     }
 
     /// Up to `count` cheapest pieces, cheapest first, each the best end τb
@@ -275,13 +277,21 @@ impl MotionDatabase {
             }
             found.extend(best);
         }
-        found.sort_by(|a, b| a.cost.total_cmp(&b.cost).then(a.clip.cmp(&b.clip)).then(a.ta.cmp(&b.ta)));
+        found.sort_by(|a, b| {
+            a.cost
+                .total_cmp(&b.cost)
+                .then(a.clip.cmp(&b.clip))
+                .then(a.ta.cmp(&b.ta))
+        });
         let mut kept: Vec<Piece> = Vec::with_capacity(count);
         for p in found {
             if kept.len() == count {
                 break;
             }
-            if !kept.iter().any(|q| q.clip == p.clip && q.ta.abs_diff(p.ta) <= 3) {
+            if !kept
+                .iter()
+                .any(|q| q.clip == p.clip && q.ta.abs_diff(p.ta) <= 3)
+            {
                 kept.push(p);
             }
         }

@@ -2,12 +2,12 @@
 //! sample clips, joined smoothly, and component edits that change its style.
 
 pub mod baseline;
-pub mod inbetween;
 pub mod clip_adapter;
 pub mod contact;
 pub mod displacement;
 pub mod hermite;
+pub mod inbetween;
 pub mod matching;
 pub mod root;
-pub mod timewarp;
 pub mod style;
+pub mod timewarp;

@@ -90,7 +90,14 @@ fn hermite_edit(y: &[f64], points: &[HermitePoint]) -> Vec<f64> {
         .collect();
     let own: Vec<(f64, f64, f64, f64)> = points
         .iter()
-        .map(|p| (p.phase, sample_row(rows.view(), p.phase * last)[0], 0.0, 0.0))
+        .map(|p| {
+            (
+                p.phase,
+                sample_row(rows.view(), p.phase * last)[0],
+                0.0,
+                0.0,
+            )
+        })
         .collect();
     (0..t)
         .map(|i| {
@@ -116,7 +123,11 @@ pub fn edit_sources(y: ArrayView2<f64>, edits: &[StyleEdit]) -> Array2<f64> {
 }
 
 /// θ (T × n) of a motion under `edits` in `space`: θ + A (y' − y).
-pub fn apply_style(space: &FeatureSpace, theta: ArrayView2<f64>, edits: &[StyleEdit]) -> Array2<f64> {
+pub fn apply_style(
+    space: &FeatureSpace,
+    theta: ArrayView2<f64>,
+    edits: &[StyleEdit],
+) -> Array2<f64> {
     let y = space.project_all(theta);
     let delta = edit_sources(y.view(), edits) - &y;
     let mut out = theta.to_owned();
@@ -184,24 +195,41 @@ pub fn dominant_frequency(x: &[f64]) -> f64 {
     (k as f64 + shift) / t as f64
 }
 
-/// The style that turns motions like `from` into motions like `to`
-/// (sources of each set's clips): per component a gain (ratio of std), an
+/// The style that turns motions like the first of each pair into motions
+/// like the second (the sources of two clips of the same content, e.g. the
+/// normal and the tired walk): per component a gain (ratio of std), an
 /// offset (difference of means) and a speed (ratio of dominant
-/// frequencies); changes smaller than `threshold` (relative for gains and
-/// speeds, in std units for offsets) are left out.
-pub fn learn_style(from: &[Array2<f64>], to: &[Array2<f64>], threshold: f64) -> Vec<StyleEdit> {
-    let (a, b) = (component_stats(from), component_stats(to));
+/// frequencies), each averaged over the pairs (ratios geometrically), so
+/// that differences between contents cancel; changes smaller than
+/// `threshold` (relative for gains and speeds, in std units for offsets)
+/// are left out.
+pub fn learn_style(pairs: &[(Array2<f64>, Array2<f64>)], threshold: f64) -> Vec<StyleEdit> {
+    let m = pairs.first().map_or(0, |p| p.0.ncols());
+    let mut sums = vec![[0.0; 3]; m];
+    let mut speeds = vec![0usize; m];
+    for (from, to) in pairs {
+        let (a, b) = (
+            component_stats(std::slice::from_ref(from)),
+            component_stats(std::slice::from_ref(to)),
+        );
+        for i in 0..m.min(a.len()).min(b.len()) {
+            if a[i][1] > 1e-9 && b[i][1] > 1e-9 {
+                sums[i][0] += (b[i][1] / a[i][1]).ln();
+            }
+            sums[i][1] += b[i][0] - a[i][0];
+            if a[i][2] > 1e-9 && b[i][2] > 1e-9 {
+                sums[i][2] += (b[i][2] / a[i][2]).ln();
+                speeds[i] += 1;
+            }
+        }
+    }
+    let n = pairs.len().max(1) as f64;
     let mut edits = Vec::new();
-    for (i, (sa, sb)) in a.iter().zip(&b).enumerate() {
+    for (i, s) in sums.iter().enumerate() {
         let ic = i + 1;
-        let gain = if sa[1] > 1e-9 { sb[1] / sa[1] } else { 1.0 };
-        // A gain about the mean keeps the mean, so the offset moves it.
-        let offset = sb[0] - sa[0];
-        let speed = if sa[2] > 1e-9 && sb[2] > 1e-9 {
-            sb[2] / sa[2]
-        } else {
-            1.0
-        };
+        let gain = (s[0] / n).exp();
+        let offset = s[1] / n;
+        let speed = (s[2] / speeds[i].max(1) as f64).exp();
         if (gain - 1.0).abs() > threshold {
             edits.push(StyleEdit::Gain { ic, gain });
         }

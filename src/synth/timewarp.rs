@@ -7,7 +7,9 @@ use ndarray::{Array2, ArrayView2};
 /// at `tb` (a uniform time warp).
 pub fn warp_times(ta: f64, tb: f64, d: usize) -> Vec<f64> {
     let d = d.max(1);
-    (0..=d).map(|i| ta + (tb - ta) * i as f64 / d as f64).collect()
+    (0..=d)
+        .map(|i| ta + (tb - ta) * i as f64 / d as f64)
+        .collect()
 }
 
 /// Row `t` of `rows` at a fractional frame, by linear interpolation between
