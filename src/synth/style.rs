@@ -66,7 +66,11 @@ pub fn edit_curve(y: &[f64], edit: &StyleEdit) -> Vec<f64> {
             // motion keeps going (the curve's ends may not join exactly).
             let period = (t.max(2) - 1) as f64;
             (0..t)
-                .map(|i| sample_row(rows.view(), (i as f64 * speed).rem_euclid(period))[0])
+                .map(|i| {
+                    let at = i as f64 * speed;
+                    let at = if at > period { at.rem_euclid(period) } else { at };
+                    sample_row(rows.view(), at)[0]
+                })
                 .collect()
         }
         StyleEdit::Hermite { points, .. } => hermite_edit(y, points),
