@@ -79,7 +79,7 @@ fn keys_are_hit_exactly() {
         let psi = heading(&work.rotation(f, 0), &fx.model.db.posture.forward);
         let d = (r.heading - psi).rem_euclid(std::f64::consts::TAU);
         assert!(
-            d < 1e-9 || d > std::f64::consts::TAU - 1e-9,
+            !(1e-9..=std::f64::consts::TAU - 1e-9).contains(&d),
             "key {k} heading"
         );
     }
@@ -94,7 +94,7 @@ fn keys_are_hit_exactly() {
 }
 
 /// Second differences of joint positions (cm per frame²): the velocity
-/// change at each key of the filled motion must stay within three times
+/// change at each key of the filled motion must stay within twice
 /// the largest one between keys, and below 3 cm/frame² (a jump of 0.9 m/s).
 #[test]
 fn no_velocity_jump_at_keys() {
@@ -120,7 +120,7 @@ fn no_velocity_jump_at_keys() {
         .map(accel)
         .fold(0.0, f64::max);
     eprintln!("mean joint acceleration: at keys ≤ {at_keys:.3}, between ≤ {between:.3} cm/frame²");
-    assert!(at_keys <= 3.0 * between, "{at_keys} vs {between}");
+    assert!(at_keys <= 2.0 * between, "{at_keys} vs {between}");
     assert!(at_keys < 3.0, "{at_keys}");
 }
 

@@ -354,8 +354,7 @@ fn score_window(
 ) {
     let mut gt_q: Vec<Vec<f64>> = Vec::with_capacity(b - a - 1);
     let mut pred_q = Vec::with_capacity(b - a - 1);
-    for f in a + 1..b {
-        let (g, p) = (&truth.poses[f], &pred[f]);
+    for (g, p) in truth.poses[a + 1..b].iter().zip(&pred[a + 1..b]) {
         let (mut l2q, mut l2p, mut mpjpe) = (0.0, 0.0, 0.0);
         let mut gq = Vec::with_capacity(4 * g.rotations.len());
         let mut pq = Vec::with_capacity(4 * g.rotations.len());
@@ -498,7 +497,8 @@ pub fn table(report: &Report) -> String {
     out.push_str("\n|---|---|");
     out.push_str(&"---|".repeat(report.gaps.len()));
     out.push('\n');
-    let metrics: [(&str, fn(&Scores) -> &Vec<f64>, usize); 5] = [
+    type Getter = fn(&Scores) -> &Vec<f64>;
+    let metrics: [(&str, Getter, usize); 5] = [
         ("L2Q", |s| &s.l2q, 3),
         ("L2P", |s| &s.l2p, 2),
         ("MPJPE cm", |s| &s.mpjpe_cm, 2),

@@ -178,7 +178,7 @@ pub fn plant(clip: &mut Clip, legs: &[Leg; 2], contacts: &[[bool; 2]], keys: &[u
                 }
                 for k in 1..=FADE {
                     let wgt = 1.0 - k as f64 / (FADE + 1) as f64;
-                    if start >= a + k + 1 {
+                    if start > a + k {
                         reach(clip, start - k, leg, first * wgt);
                     }
                     if end + k < b {

@@ -3,8 +3,8 @@
 //! 3.3; brief, "Synthesis").
 //!
 //! For keys a, b with gap d frames the cost of clip c and times τa < τb is
-//! ‖y_c(τa) − y_a‖² + ‖y_c(τb) − y_b‖² + λ·log²((τb−τa)/d)
-//! + μ·‖r_c(τa, τb) − r_ab‖², where the last term, our addition, compares the
+//! ‖y_c(τa) − y_a‖² + ‖y_c(τb) − y_b‖² + λ·log²((τb−τa)/d) plus
+//! μ·‖r_c(τa, τb) − r_ab‖², where the last term, our addition, compares the
 //! root's travel (displacement in the heading frame and turn) of the piece
 //! with the one between the keys.
 

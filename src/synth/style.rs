@@ -68,7 +68,11 @@ pub fn edit_curve(y: &[f64], edit: &StyleEdit) -> Vec<f64> {
             (0..t)
                 .map(|i| {
                     let at = i as f64 * speed;
-                    let at = if at > period { at.rem_euclid(period) } else { at };
+                    let at = if at > period {
+                        at.rem_euclid(period)
+                    } else {
+                        at
+                    };
                     sample_row(rows.view(), at)[0]
                 })
                 .collect()
