@@ -164,3 +164,22 @@ fn results_are_deterministic() {
     let b = fx.model.fill(&fx.test.clip, &frames);
     assert_eq!(a, b);
 }
+
+#[test]
+fn leg_ik_moves_the_toe_by_the_shift() {
+    let Some(fx) = fixture() else { return };
+    let legs = fx.model.legs.expect("legs");
+    let mut work = prepare(&fx.test.clip, fx.model.unit);
+    let before = work.global_pose(40);
+    let shift = nalgebra::Vector3::new(0.03, 0.0, -0.02);
+    for leg in &legs {
+        ekonte::synth::contact::reach(&mut work, 40, leg, shift);
+    }
+    let after = work.global_pose(40);
+    for leg in &legs {
+        let moved = after.positions[leg.toe] - before.positions[leg.toe];
+        eprintln!("toe moved {moved:?}");
+        assert!((moved - shift).norm() < 2e-3, "{moved:?}");
+        assert!(after.rotations[leg.ankle].angle_to(&before.rotations[leg.ankle]) < 1e-9);
+    }
+}

@@ -21,6 +21,11 @@ use crate::mocap::resample::slerp;
 use crate::mocap::{Clip, PostureSpace};
 use nalgebra::{Vector2, Vector3};
 
+/// Fastest toe (m/s) of the result that is planted when it is low: much
+/// faster than in the clips, since the displacement and the blend of pieces
+/// themselves make low feet slide; only a swinging foot is left alone.
+pub const OUTPUT_CONTACT_SPEED: f64 = 2.0;
+
 /// The ekonte in-betweener trained on clips of one skeleton.
 #[derive(Debug, Clone)]
 pub struct ClipInbetweener {
@@ -195,7 +200,7 @@ impl ClipInbetweener {
                     legs.map(|l| p.positions[l.toe].y)
                 })
                 .fold(f64::INFINITY, f64::min);
-            let own = detect_above(&work, legs, floor);
+            let own = detect_above(&work, legs, floor, OUTPUT_CONTACT_SPEED);
             for (c, o) in contacts.iter_mut().zip(own) {
                 c[0] |= o[0];
                 c[1] |= o[1];

@@ -49,11 +49,13 @@ pub fn find_legs(skeleton: &ClipSkeleton) -> Option<[Leg; 2]> {
 /// [`CONTACT_HEIGHT`] of the clip's lowest toe and slower than
 /// [`CONTACT_SPEED`] (a clip in metres).
 pub fn detect(clip: &Clip, legs: &[Leg; 2]) -> Vec<[bool; 2]> {
-    detect_above(clip, legs, f64::NAN)
+    detect_above(clip, legs, f64::NAN, CONTACT_SPEED)
 }
 
-/// [`detect`] with the floor at `floor` (NaN: the clip's lowest toe).
-pub fn detect_above(clip: &Clip, legs: &[Leg; 2], floor: f64) -> Vec<[bool; 2]> {
+/// [`detect`] with the floor at `floor` (NaN: the clip's lowest toe) and
+/// the fastest planted toe at `speed` m/s.
+pub fn detect_above(clip: &Clip, legs: &[Leg; 2], floor: f64, speed: f64) -> Vec<[bool; 2]> {
+    let top_speed = speed;
     let toes: Vec<[Vector3<f64>; 2]> = (0..clip.frames())
         .map(|f| {
             let p = clip.global_pose(f);
@@ -73,7 +75,7 @@ pub fn detect_above(clip: &Clip, legs: &[Leg; 2], floor: f64) -> Vec<[bool; 2]> 
             [0, 1].map(|s| {
                 let d = toes[b][s] - toes[a][s];
                 let speed = (d.x * d.x + d.z * d.z).sqrt() * fps / span;
-                toes[f][s].y < lowest + CONTACT_HEIGHT && speed < CONTACT_SPEED
+                toes[f][s].y < lowest + CONTACT_HEIGHT && speed < top_speed
             })
         })
         .collect()
@@ -151,7 +153,8 @@ pub fn plant(clip: &mut Clip, legs: &[Leg; 2], contacts: &[[bool; 2]], keys: &[u
                 }
                 let end = f;
                 f += 1;
-                // Anchor at a key the run touches (keys stay as given).
+                // Anchor at a key the run touches (keys stay as given),
+                // else where the toe landed.
                 let (pa, pb) = (toe(clip, start), toe(clip, end));
                 let anchor = |g: usize| -> Vector3<f64> {
                     match (start == a, end == b) {
@@ -160,7 +163,7 @@ pub fn plant(clip: &mut Clip, legs: &[Leg; 2], contacts: &[[bool; 2]], keys: &[u
                         }
                         (true, false) => pa,
                         (false, true) => pb,
-                        (false, false) => toe(clip, (start + end) / 2),
+                        (false, false) => pa,
                     }
                 };
                 let anchors: Vec<Vector3<f64>> = (start..=end).map(anchor).collect();
