@@ -26,10 +26,11 @@ pub struct InbetweenArgs {
     /// Folder of test clips.
     #[arg(long, value_name = "DIR", required_unless_present = "split")]
     pub test: Option<PathBuf>,
-    /// A named split of one folder instead of --train/--test: `dev` takes
-    /// DIR = the Bandai Namco folder (--data), DEV-TEST = its happy, tired
-    /// and proud clips, DEV-TRAIN = all others.
-    #[arg(long, value_name = "NAME", value_parser = ["dev"], requires = "data")]
+    /// A named split of one folder instead of separate --train/--test
+    /// folders: `dev` splits the Bandai Namco folder (given by --data, or
+    /// --train or --test) into DEV-TEST = its happy, tired and proud clips
+    /// and DEV-TRAIN = all others.
+    #[arg(long, value_name = "NAME", value_parser = ["dev"])]
     pub split: Option<String>,
     /// The folder a named split is taken from.
     #[arg(long, value_name = "DIR")]
@@ -60,7 +61,12 @@ fn fail(sources: &SourceMap, diags: &[Diagnostic], code: u8) -> ExitCode {
 
 fn run_inbetween(args: InbetweenArgs) -> ExitCode {
     let mut sources = SourceMap::default();
-    let (train, test) = match (&args.split, &args.data, &args.train, &args.test) {
+    let split_dir = args
+        .data
+        .as_ref()
+        .or(args.train.as_ref())
+        .or(args.test.as_ref());
+    let (train, test) = match (&args.split, split_dir, &args.train, &args.test) {
         (Some(_), Some(dir), _, _) => match inbetween::dev_split(dir) {
             Ok(split) => split,
             Err(d) => return fail(&sources, &[d], 2),
