@@ -1,0 +1,37 @@
+//! `ekonte library learn-style` on the Bandai Namco walks: the printed style
+//! is storyboard text, and applied to the normal walk it comes closer to the
+//! tired walk than the unedited normal walk.
+
+use std::path::Path;
+use std::process::Command;
+
+#[test]
+fn learned_tired_style_brings_the_normal_walk_closer() {
+    let dir = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/mocap/bandai-1"
+    ));
+    if !dir.is_dir() {
+        eprintln!("skipping: mocap data not found at {}", dir.display());
+        return;
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_ekonte"))
+        .args(["library", "learn-style"])
+        .arg(dir)
+        .args(["--to", "tired", "--content", "walk", "--check", "walk"])
+        .output()
+        .expect("run ekonte");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(text.starts_with("style tired {\n  ic "), "{text}");
+    assert!(
+        text.contains(" gain ") && text.contains(" offset "),
+        "{text}"
+    );
+    let check = text.lines().last().unwrap_or_default();
+    assert!(check.contains("(closer)"), "{check}");
+}
