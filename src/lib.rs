@@ -17,6 +17,7 @@ pub mod check;
 pub mod cli;
 pub mod diag;
 pub mod emit;
+pub mod eval;
 pub mod fmt;
 pub mod ica;
 pub mod limits;

@@ -1,6 +1,7 @@
 //! `ekonte library`: build a motion library's feature space and inspect it.
 
 use super::compile::{fail, report};
+use super::learn_style;
 use super::Format;
 use crate::ica::{FeatureSpace, IcaSettings};
 use crate::mocap::library::{load_library, Library, LibraryOptions};
@@ -26,6 +27,9 @@ pub enum LibraryCommand {
     /// Print what a library holds: clips, parameters, components, the
     /// variance each explains and the joints each moves most.
     Inspect(InspectArgs),
+    /// Derive a named style from labelled clips and print it in the
+    /// storyboard language (`style tired { ic 1 gain … }`).
+    LearnStyle(learn_style::LearnStyleArgs),
 }
 
 /// Arguments of `ekonte library build`.
@@ -95,6 +99,7 @@ pub fn run(args: LibraryArgs) -> ExitCode {
     match args.command {
         LibraryCommand::Build(a) => build(a),
         LibraryCommand::Inspect(a) => inspect(a),
+        LibraryCommand::LearnStyle(a) => learn_style::run(a),
     }
 }
 

@@ -1,13 +1,23 @@
-//! Synthesis: from the checked [`Board`] to the [`Animation`] the emitters
-//! write.
+//! Synthesis (paper section 3.3–3.4): the motion between key poses from the
+//! sample clips, joined smoothly, and component edits that change its style.
 //!
-//! The example-based method of the brief (matching key poses against sample
-//! clips in the ICA feature space) is not here yet. Until it lands,
-//! [`synthesize`] uses [`keyframes`], a plain key-pose interpolation that
-//! needs no motion library: honest about what it cannot do, and
-//! deterministic.
+//! The example-based in-betweening ([`inbetween`], [`matching`], …) works on
+//! any clip skeleton and is what `ekonte eval inbetween` measures. Storyboards
+//! are not yet routed through it: [`synthesize`] turns a Board into an
+//! Animation with [`keyframes`], a plain key-pose interpolation that needs no
+//! motion library, until the drawn figures are lifted to key poses.
 
+pub mod baseline;
+pub mod clip_adapter;
+pub mod contact;
+pub mod displacement;
+pub mod hermite;
+pub mod inbetween;
 pub mod keyframes;
+pub mod matching;
+pub mod root;
+pub mod style;
+pub mod timewarp;
 
 use crate::animation::Animation;
 use crate::board::Board;
