@@ -3,6 +3,7 @@
 //! 0 clean (warnings allowed), 1 errors in the sources, 2 usage or I/O problems.
 
 mod compile;
+pub mod eval;
 pub mod ica;
 pub mod library;
 
@@ -47,6 +48,8 @@ pub enum Command {
     Ica(ica::IcaArgs),
     /// Build or inspect a motion library (a folder of BVH clips).
     Library(library::LibraryArgs),
+    /// Run a benchmark of the brief's evaluation protocols.
+    Eval(eval::EvalArgs),
 }
 
 /// How diagnostics are printed.
@@ -116,5 +119,6 @@ pub fn main() -> ExitCode {
         Command::Fmt(args) => compile::fmt(args),
         Command::Ica(args) => ica::run(args),
         Command::Library(args) => library::run(args),
+        Command::Eval(args) => eval::run(args),
     }
 }

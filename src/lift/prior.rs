@@ -1,0 +1,146 @@
+//! The library's pose prior: a Gaussian over heading-normalised bone
+//! directions (mean and Mahalanobis distance in its PCA basis), plus the
+//! library poses themselves for nearest-neighbour search.
+//!
+//! A pose is described by the unit direction of every bone, pelvis-relative
+//! and rotated about +Y so the figure faces +Z (facing = the right-to-left
+//! hip vector × up). Bone directions do not depend on the bone lengths, so
+//! one prior serves every character with the same joint tree.
+
+use super::skeleton::LiftSkeleton;
+use nalgebra::{DMatrix, DVector, Rotation3, SymmetricEigen, Vector3};
+
+/// Settings of [`PosePrior::fit`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PriorOptions {
+    /// Smallest variance kept along a principal axis (unit directions live
+    /// on spheres, so some axes have none).
+    pub variance_floor: f64,
+    /// Every how many training poses one is kept for neighbour search.
+    pub library_stride: usize,
+}
+
+impl Default for PriorOptions {
+    fn default() -> PriorOptions {
+        PriorOptions {
+            variance_floor: 2e-3,
+            library_stride: 4,
+        }
+    }
+}
+
+/// A pose prior for one joint tree.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PosePrior {
+    /// The joints whose bones are modelled (every non-root joint with a
+    /// non-zero rest offset), in order.
+    pub bones: Vec<usize>,
+    /// Mean of the stacked heading-normalised bone directions (3 per bone).
+    pub mean: DVector<f64>,
+    /// Whitening matrix: `whiten · (u − mean)` has unit covariance.
+    pub whiten: DMatrix<f64>,
+    /// Library poses for neighbour search: per pose, every joint's position
+    /// relative to the pelvis in the heading frame, divided by the pose's
+    /// summed bone length.
+    pub library: Vec<Vec<Vector3<f64>>>,
+}
+
+/// The facing direction (unit, horizontal) of a pose given in a frame where
+/// `up` is up, from its hips; `None` when the tree has no hips or they are
+/// stacked vertically.
+pub fn facing(
+    skeleton: &LiftSkeleton,
+    positions: &[Vector3<f64>],
+    up: &Vector3<f64>,
+) -> Option<Vector3<f64>> {
+    let (l, r) = skeleton.hips()?;
+    let lateral = positions[l] - positions[r];
+    let f = lateral.cross(up);
+    let f = f - up * f.dot(up);
+    (f.norm() > 1e-9).then(|| f.normalize())
+}
+
+/// The heading (radians about +Y, 0 facing +Z) of a world-frame pose; 0 when
+/// it has no facing.
+pub fn heading(skeleton: &LiftSkeleton, world: &[Vector3<f64>]) -> f64 {
+    facing(skeleton, world, &Vector3::y()).map_or(0.0, |f| f.x.atan2(f.z))
+}
+
+/// The rotation about +Y by `angle`.
+pub fn yaw(angle: f64) -> Rotation3<f64> {
+    Rotation3::from_axis_angle(&Vector3::y_axis(), angle)
+}
+
+impl PosePrior {
+    /// Fits the prior on `poses`, each the world positions (Y up, metres) of
+    /// every joint of `skeleton`.
+    pub fn fit(skeleton: &LiftSkeleton, poses: &[Vec<Vector3<f64>>], options: &PriorOptions) -> PosePrior {
+        let bones: Vec<usize> = (1..skeleton.len())
+            .filter(|&j| skeleton.offsets[j].norm() > 1e-9)
+            .collect();
+        let dim = 3 * bones.len();
+        let mut mean = DVector::zeros(dim);
+        let mut second = DMatrix::zeros(dim, dim);
+        let mut library = Vec::new();
+        for (i, pose) in poses.iter().enumerate() {
+            let u = normalised_directions(skeleton, &bones, pose);
+            mean += &u;
+            second.ger(1.0, &u, &u, 1.0);
+            if i % options.library_stride.max(1) == 0 {
+                library.push(normalised_positions(skeleton, pose));
+            }
+        }
+        let n = poses.len().max(1) as f64;
+        mean /= n;
+        let cov = second / n - &mean * mean.transpose();
+        let eig = SymmetricEigen::new(cov);
+        let mut whiten = eig.eigenvectors.transpose();
+        for (mut row, &l) in whiten.row_iter_mut().zip(eig.eigenvalues.iter()) {
+            row /= l.max(options.variance_floor).sqrt();
+        }
+        PosePrior {
+            bones,
+            mean,
+            whiten,
+            library,
+        }
+    }
+
+    /// The whitened residual `whiten · (u − mean)` of stacked
+    /// heading-normalised directions `u`.
+    pub fn residual(&self, u: &DVector<f64>) -> DVector<f64> {
+        &self.whiten * (u - &self.mean)
+    }
+
+    /// Squared Mahalanobis distance of a pose given by its positions in a
+    /// frame with rotation `to_world` to the world, heading removed.
+    pub fn energy(&self, skeleton: &LiftSkeleton, positions: &[Vector3<f64>], to_world: &Rotation3<f64>) -> f64 {
+        let world: Vec<Vector3<f64>> = positions.iter().map(|p| to_world * p).collect();
+        let u = normalised_directions(skeleton, &self.bones, &world);
+        self.residual(&u).norm_squared()
+    }
+}
+
+/// Stacked unit directions of `bones`, heading removed, of a world pose.
+pub fn normalised_directions(skeleton: &LiftSkeleton, bones: &[usize], world: &[Vector3<f64>]) -> DVector<f64> {
+    let r = yaw(-heading(skeleton, world));
+    let mut u = DVector::zeros(3 * bones.len());
+    for (i, &j) in bones.iter().enumerate() {
+        let p = skeleton.parents[j].expect("bones have parents");
+        let d = r * (world[j] - world[p]);
+        let d = d / d.norm().max(1e-12);
+        u.fixed_rows_mut::<3>(3 * i).copy_from(&d);
+    }
+    u
+}
+
+/// Pelvis-relative positions in the heading frame over the summed bone
+/// length of a world pose.
+fn normalised_positions(skeleton: &LiftSkeleton, world: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
+    let r = yaw(-heading(skeleton, world));
+    let size: f64 = (1..skeleton.len())
+        .map(|j| (world[j] - world[skeleton.parents[j].expect("non-root")]).norm())
+        .sum::<f64>()
+        .max(1e-9);
+    world.iter().map(|p| r * (p - world[0]) / size).collect()
+}

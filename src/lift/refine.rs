@@ -1,0 +1,289 @@
+//! Step 3 of lifting: Levenberg–Marquardt over all joint rotations and the
+//! root at once. Residuals: reprojection error under the camera's true
+//! projection, the pose prior's whitened distance, the distance to the
+//! neighbouring key poses and joint-limit excess. Bone lengths are fixed by
+//! construction ([`PoseState`] holds rotations, not points).
+//!
+//! Increments: each joint with children turns by a rotation vector δ in the
+//! camera frame (G ← exp(δ)·G), the root moves in the image plane (its depth
+//! is known or meaningless), and the prior's heading ψ is a variable of its
+//! own so the prior stays blind to which way the figure faces.
+
+use super::camera::LiftCamera;
+use super::lm::Problem;
+use super::pose::PoseState;
+use super::prior::{yaw, PosePrior};
+use super::skeleton::LiftSkeleton;
+use crate::mocap::euler::decompose;
+use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector2, Vector3};
+
+/// Weights of the refinement's residuals.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RefineWeights {
+    /// Expected reprojection error, metres at the pelvis.
+    pub reprojection_sigma: f64,
+    /// Weight of the prior's squared Mahalanobis distance.
+    pub prior: f64,
+    /// Expected distance of unit bone directions to the neighbouring keys'.
+    pub temporal_sigma: f64,
+    /// Expected excess over a joint limit, radians.
+    pub limit_sigma: f64,
+}
+
+/// A refinement state: the pose and the heading the prior sees it under.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RefineState {
+    /// The pose, camera frame.
+    pub pose: PoseState,
+    /// The prior's heading variable, radians about world +Y.
+    pub heading: f64,
+}
+
+/// The refinement problem of one figure.
+pub struct Refinement<'a> {
+    skeleton: &'a LiftSkeleton,
+    camera: &'a LiftCamera,
+    points: &'a [Option<Vector2<f64>>],
+    prior: Option<&'a PosePrior>,
+    temporal: &'a [Vector3<f64>],
+    weights: RefineWeights,
+    /// Parameter column of each joint's rotation (joints with children).
+    column: Vec<Option<usize>>,
+    root_column: usize,
+    heading_column: Option<usize>,
+    limited: Vec<usize>,
+    params: usize,
+}
+
+/// The matrix of v × ·.
+fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+}
+
+impl<'a> Refinement<'a> {
+    /// The problem for a drawing; `temporal` holds per joint the unit
+    /// direction (camera frame) of its bone in the neighbouring key poses, or
+    /// is empty.
+    pub fn new(
+        skeleton: &'a LiftSkeleton,
+        camera: &'a LiftCamera,
+        points: &'a [Option<Vector2<f64>>],
+        prior: Option<&'a PosePrior>,
+        temporal: &'a [Vector3<f64>],
+        weights: RefineWeights,
+    ) -> Refinement<'a> {
+        let mut column = vec![None; skeleton.len()];
+        let mut params = 0;
+        for (j, c) in column.iter_mut().enumerate() {
+            if skeleton.has_children(j) {
+                *c = Some(params);
+                params += 3;
+            }
+        }
+        let root_column = params;
+        params += 2;
+        let heading_column = prior.map(|_| {
+            params += 1;
+            params - 1
+        });
+        let limited = (0..skeleton.len())
+            .filter(|&j| {
+                skeleton.limits[j].is_some()
+                    && column[j].is_some()
+                    && skeleton.parents[j].is_some()
+            })
+            .collect();
+        Refinement {
+            skeleton,
+            camera,
+            points,
+            prior,
+            temporal,
+            weights,
+            column,
+            root_column,
+            heading_column,
+            limited,
+            params,
+        }
+    }
+
+    /// Number of residual rows.
+    fn rows(&self) -> (usize, usize, usize, usize) {
+        let reprojection = 2 * self.points.iter().filter(|p| p.is_some()).count();
+        let prior = self.prior.map_or(0, |p| p.mean.len());
+        let temporal = if self.temporal.is_empty() {
+            0
+        } else {
+            3 * (self.skeleton.len() - 1)
+        };
+        (reprojection, prior, temporal, 3 * self.limited.len())
+    }
+
+    /// Unit bone direction of joint `j` (camera frame).
+    fn direction(&self, positions: &[Vector3<f64>], j: usize) -> Vector3<f64> {
+        let p = self.skeleton.parents[j].expect("bones have parents");
+        let d = positions[j] - positions[p];
+        d / d.norm().max(1e-12)
+    }
+
+    /// The camera-to-heading-frame rotation for heading `psi`.
+    fn to_heading(&self, psi: f64) -> Matrix3<f64> {
+        yaw(-psi).into_inner() * self.camera.rotation.transpose()
+    }
+
+    /// Joint-limit excess rows of joint `j`.
+    fn limit_rows(&self, state: &RefineState, j: usize) -> [f64; 3] {
+        let p = self.skeleton.parents[j].expect("limited joints have parents");
+        let local = state.pose.global[p].inverse() * state.pose.global[j];
+        let [z, y, x] = decompose(&local, [2, 1, 0]);
+        let limits = self.skeleton.limits[j].expect("limited");
+        let mut out = [0.0; 3];
+        for (o, (a, (lo, hi))) in out.iter_mut().zip([x, y, z].into_iter().zip(limits)) {
+            *o = ((a - hi).max(0.0) + (a - lo).min(0.0)) / self.weights.limit_sigma;
+        }
+        out
+    }
+}
+
+impl Problem for Refinement<'_> {
+    type State = RefineState;
+
+    fn residuals(&self, state: &RefineState) -> DVector<f64> {
+        let (nr, np, nt, nl) = self.rows();
+        let mut r = DVector::zeros(nr + np + nt + nl);
+        let pos = state.pose.positions(self.skeleton);
+        let k = self.camera.metres_per_unit() / self.weights.reprojection_sigma;
+        let mut row = 0;
+        for (j, p) in self.points.iter().enumerate() {
+            if let Some(o) = p {
+                let e = (self.camera.project(&pos[j]) - o) * k;
+                r[row] = e.x;
+                r[row + 1] = e.y;
+                row += 2;
+            }
+        }
+        if let Some(prior) = self.prior {
+            let q = self.to_heading(state.heading);
+            let mut u = DVector::zeros(np);
+            for (i, &j) in prior.bones.iter().enumerate() {
+                u.fixed_rows_mut::<3>(3 * i)
+                    .copy_from(&(q * self.direction(&pos, j)));
+            }
+            let w = prior.residual(&u) * self.weights.prior.sqrt();
+            r.rows_mut(row, np).copy_from(&w);
+            row += np;
+        }
+        if nt > 0 {
+            for j in 1..self.skeleton.len() {
+                let e = (self.direction(&pos, j) - self.temporal[j]) / self.weights.temporal_sigma;
+                r.fixed_rows_mut::<3>(row).copy_from(&e);
+                row += 3;
+            }
+        }
+        for &j in &self.limited {
+            for v in self.limit_rows(state, j) {
+                r[row] = v;
+                row += 1;
+            }
+        }
+        r
+    }
+
+    fn linearise(&self, state: &RefineState) -> (DVector<f64>, DMatrix<f64>) {
+        let r = self.residuals(state);
+        let (nr, np, nt, _) = self.rows();
+        let mut jac = DMatrix::zeros(r.len(), self.params);
+        let pos = state.pose.positions(self.skeleton);
+        let k = self.camera.metres_per_unit() / self.weights.reprojection_sigma;
+        let mut row = 0;
+        for (j, p) in self.points.iter().enumerate() {
+            if p.is_none() {
+                continue;
+            }
+            let jp = self.camera.project_jacobian(&pos[j]);
+            let jp = nalgebra::Matrix2x3::new(
+                jp[0][0], jp[0][1], jp[0][2], jp[1][0], jp[1][1], jp[1][2],
+            ) * k;
+            jac.fixed_view_mut::<2, 2>(row, self.root_column)
+                .copy_from(&jp.fixed_columns::<2>(0));
+            let mut cur = j;
+            while let Some(a) = self.skeleton.parents[cur] {
+                let col = self.column[a].expect("ancestors have children");
+                let block = jp * (-skew(&(pos[cur] - pos[a])));
+                jac.fixed_view_mut::<2, 3>(row, col).copy_from(&block);
+                cur = a;
+            }
+            row += 2;
+        }
+        if let Some(prior) = self.prior {
+            let q = self.to_heading(state.heading);
+            let s = self.weights.prior.sqrt();
+            let hc = self.heading_column.expect("a prior has a heading");
+            for (i, &j) in prior.bones.iter().enumerate() {
+                let p = self.skeleton.parents[j].expect("bones have parents");
+                let col = self.column[p].expect("parents have children");
+                let u = self.direction(&pos, j);
+                let w = prior.whiten.columns(3 * i, 3) * s;
+                let d_rot = &w * (q * -skew(&u));
+                let mut view = jac.view_mut((row, col), (np, 3));
+                view += d_rot;
+                let d_psi = &w * (-Vector3::y().cross(&(q * u)));
+                let mut view = jac.view_mut((row, hc), (np, 1));
+                view += d_psi;
+            }
+            row += np;
+        }
+        if nt > 0 {
+            for j in 1..self.skeleton.len() {
+                let p = self.skeleton.parents[j].expect("non-root");
+                let col = self.column[p].expect("parents have children");
+                let block = -skew(&self.direction(&pos, j)) / self.weights.temporal_sigma;
+                jac.fixed_view_mut::<3, 3>(row, col).copy_from(&block);
+                row += 3;
+            }
+        }
+        debug_assert_eq!(row, nr + np + nt);
+        // Limits by central differences over the joint's and its parent's
+        // rotation: cheap, as few joints have limits, and exact enough.
+        for (i, &j) in self.limited.iter().enumerate() {
+            let p = self.skeleton.parents[j].expect("limited");
+            for owner in [j, p] {
+                let Some(col) = self.column[owner] else {
+                    continue;
+                };
+                for axis in 0..3 {
+                    let h = 1e-6;
+                    let turn = |sign: f64| {
+                        let mut s = state.clone();
+                        let mut v = Vector3::zeros();
+                        v[axis] = sign * h;
+                        s.pose.global[owner] = UnitQuaternion::from_scaled_axis(v) * s.pose.global[owner];
+                        self.limit_rows(&s, j)
+                    };
+                    let (plus, minus) = (turn(1.0), turn(-1.0));
+                    for c in 0..3 {
+                        jac[(row + 3 * i + c, col + axis)] += (plus[c] - minus[c]) / (2.0 * h);
+                    }
+                }
+            }
+        }
+        (r, jac)
+    }
+
+    fn apply(&self, state: &RefineState, delta: &DVector<f64>) -> RefineState {
+        let mut out = state.clone();
+        for (j, c) in self.column.iter().enumerate() {
+            if let Some(c) = c {
+                let v = Vector3::new(delta[*c], delta[c + 1], delta[c + 2]);
+                out.pose.global[j] = UnitQuaternion::from_scaled_axis(v) * out.pose.global[j];
+            }
+        }
+        out.pose.root.x += delta[self.root_column];
+        out.pose.root.y += delta[self.root_column + 1];
+        if let Some(h) = self.heading_column {
+            out.heading += delta[h];
+        }
+        out
+    }
+}

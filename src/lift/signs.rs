@@ -1,0 +1,186 @@
+//! Step 2 of lifting: choosing the depth sign of every bone.
+//!
+//! 2^bones sign vectors are too many to try, so the search starts from the
+//! signs of the nearest library poses and descends: flip one bone, or a whole
+//! limb (mirroring it in depth), or the whole figure (the Necker reversal),
+//! and keep the flip when the score drops. Bones whose two depth solutions
+//! lie within a few millimetres of each other are pruned from the search:
+//! their sign does not change the pose. The score is the prior's Mahalanobis
+//! distance, the anatomical rules and the distance to neighbouring key poses.
+
+use super::camera::LiftCamera;
+use super::prior::PosePrior;
+use super::rules::violations;
+use super::skeleton::{LiftSkeleton, Role};
+use super::taylor::{place, Placement};
+use nalgebra::{Rotation3, Vector2, Vector3};
+
+/// Bones whose depth solutions are closer than this (metres) are not searched.
+const PRUNE: f64 = 0.005;
+/// Most descent sweeps from one start.
+const MAX_SWEEPS: usize = 6;
+
+/// The weights of the sign score.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SignWeights {
+    /// Weight of the anatomical rules' squared violations.
+    pub rules: f64,
+    /// Weight of the prior's squared Mahalanobis distance.
+    pub prior: f64,
+    /// Weight of the squared distance of unit bone directions to the
+    /// neighbouring key poses'.
+    pub temporal: f64,
+}
+
+/// What the search scores a sign vector with.
+pub struct SignProblem<'a> {
+    /// The joint tree with the figure's bone lengths.
+    pub skeleton: &'a LiftSkeleton,
+    /// The camera.
+    pub camera: &'a LiftCamera,
+    /// The drawing.
+    pub points: &'a [Option<Vector2<f64>>],
+    /// Directions for undrawn joints (camera frame, unit).
+    pub fallback: &'a [Vector3<f64>],
+    /// The pose prior, if any.
+    pub prior: Option<&'a PosePrior>,
+    /// Unit bone directions (camera frame) of the neighbouring key poses,
+    /// per joint; empty when there are none.
+    pub temporal: &'a [Vector3<f64>],
+    /// Score weights.
+    pub weights: SignWeights,
+}
+
+/// The result of the search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SignChoice {
+    /// The sign of every joint's bone (0 at the root).
+    pub signs: Vec<i8>,
+    /// The placement they give.
+    pub placement: Placement,
+    /// Its score.
+    pub score: f64,
+}
+
+impl SignProblem<'_> {
+    /// The score of `signs` and their placement.
+    pub fn score(&self, signs: &[i8]) -> (f64, Placement) {
+        let placement = place(self.skeleton, self.camera, self.points, self.fallback, signs);
+        let pos = &placement.positions;
+        let up = self.camera.up();
+        let mut score = self.weights.rules * violations(self.skeleton, pos, &up);
+        if let Some(prior) = self.prior {
+            let to_world = Rotation3::from_matrix_unchecked(self.camera.rotation.transpose());
+            score += self.weights.prior * prior.energy(self.skeleton, pos, &to_world);
+        }
+        if !self.temporal.is_empty() {
+            for j in 1..self.skeleton.len() {
+                let p = self.skeleton.parents[j].expect("non-root");
+                let d = pos[j] - pos[p];
+                if d.norm() > 1e-9 {
+                    score += self.weights.temporal * (d.normalize() - self.temporal[j]).norm_squared();
+                }
+            }
+        }
+        (score, placement)
+    }
+
+    /// Descends from each of `starts` and returns the best sign vector found.
+    pub fn search(&self, starts: &[Vec<i8>]) -> SignChoice {
+        let base = place(self.skeleton, self.camera, self.points, self.fallback, &vec![1; self.skeleton.len()]);
+        let free: Vec<usize> = (1..self.skeleton.len())
+            .filter(|&j| self.points[j].is_some() && base.spread[j] > PRUNE)
+            .collect();
+        let groups = self.groups(&free);
+        let mut best: Option<SignChoice> = None;
+        let mut seen: Vec<Vec<i8>> = Vec::new();
+        for start in starts {
+            let mut signs = start.clone();
+            for j in 1..signs.len() {
+                if !free.contains(&j) {
+                    signs[j] = 1;
+                }
+            }
+            if seen.contains(&signs) {
+                continue;
+            }
+            seen.push(signs.clone());
+            let (mut score, mut placement) = self.score(&signs);
+            for _ in 0..MAX_SWEEPS {
+                let mut improved = false;
+                for group in &groups {
+                    for &j in group {
+                        signs[j] = -signs[j];
+                    }
+                    let (s, p) = self.score(&signs);
+                    if s < score - 1e-12 {
+                        score = s;
+                        placement = p;
+                        improved = true;
+                    } else {
+                        for &j in group {
+                            signs[j] = -signs[j];
+                        }
+                    }
+                }
+                if !improved {
+                    break;
+                }
+            }
+            if best.as_ref().is_none_or(|b| score < b.score) {
+                best = Some(SignChoice {
+                    signs: signs.clone(),
+                    placement,
+                    score,
+                });
+            }
+        }
+        best.unwrap_or_else(|| {
+            let signs = vec![1; self.skeleton.len()];
+            let (score, placement) = self.score(&signs);
+            SignChoice {
+                signs,
+                placement,
+                score,
+            }
+        })
+    }
+
+    /// The moves of the descent: every free bone alone, every limb (the free
+    /// bones below a shoulder, upper arm or thigh joint) and all free bones.
+    fn groups(&self, free: &[usize]) -> Vec<Vec<usize>> {
+        let mut groups: Vec<Vec<usize>> = free.iter().map(|&j| vec![j]).collect();
+        for j in 0..self.skeleton.len() {
+            if matches!(
+                self.skeleton.roles[j],
+                Some(Role::Shoulder(_) | Role::UpperArm(_) | Role::Thigh(_))
+            ) {
+                let below: Vec<usize> = free
+                    .iter()
+                    .copied()
+                    .filter(|&k| self.descends(k, j))
+                    .collect();
+                if below.len() > 1 && !groups.contains(&below) {
+                    groups.push(below);
+                }
+            }
+        }
+        if free.len() > 1 {
+            groups.push(free.to_vec());
+        }
+        groups
+    }
+
+    /// Whether joint `k` is `j` or below it.
+    fn descends(&self, mut k: usize, j: usize) -> bool {
+        loop {
+            if k == j {
+                return true;
+            }
+            match self.skeleton.parents[k] {
+                Some(p) => k = p,
+                None => return false,
+            }
+        }
+    }
+}

@@ -1,0 +1,235 @@
+//! Lifting one drawn figure: Taylor depths, sign search, Levenberg–Marquardt
+//! (brief, "Lifting"; paper section 2.2, the geometric-constraint method).
+
+use super::camera::LiftCamera;
+use super::knn::nearest;
+use super::lm::{minimise, LmOptions};
+use super::pose::PoseState;
+use super::prior::{heading, yaw, PosePrior};
+use super::refine::{RefineState, RefineWeights, Refinement};
+use super::signs::{SignProblem, SignWeights};
+use super::skeleton::LiftSkeleton;
+use super::taylor::signs_of;
+use nalgebra::{Rotation3, UnitQuaternion, Vector2, Vector3};
+
+/// What is known about one figure.
+#[derive(Debug, Clone, Copy)]
+pub struct LiftInput<'a> {
+    /// The joint tree with the character's bone lengths (metres).
+    pub skeleton: &'a LiftSkeleton,
+    /// The camera the figure was drawn through.
+    pub camera: &'a LiftCamera,
+    /// The drawn image point of every joint, `None` where not drawn; joint 0
+    /// (the pelvis) must be drawn for the root to be placed.
+    pub points: &'a [Option<Vector2<f64>>],
+    /// The library's pose prior, if any.
+    pub prior: Option<&'a PosePrior>,
+    /// Neighbouring key poses (world positions of every joint), for
+    /// temporal coherence; may be empty.
+    pub neighbours: &'a [Vec<Vector3<f64>>],
+}
+
+/// Settings of [`lift`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LiftOptions {
+    /// Library poses the sign search starts from.
+    pub candidates: usize,
+    /// Weights of the sign score.
+    pub signs: SignWeights,
+    /// Weights of the refinement; `reprojection_sigma` is a floor when
+    /// `estimate_noise` is set.
+    pub refine: RefineWeights,
+    /// Estimate the drawing's noise from bones drawn longer than they are
+    /// and weigh the reprojection error by it.
+    pub estimate_noise: bool,
+    /// The Levenberg–Marquardt settings.
+    pub lm: LmOptions,
+}
+
+impl Default for LiftOptions {
+    fn default() -> LiftOptions {
+        LiftOptions {
+            candidates: 4,
+            signs: SignWeights {
+                rules: 20.0,
+                prior: 1.0,
+                temporal: 5.0,
+            },
+            refine: RefineWeights {
+                reprojection_sigma: 0.005,
+                prior: 1.0,
+                temporal_sigma: 0.3,
+                limit_sigma: 0.05,
+            },
+            estimate_noise: true,
+            lm: LmOptions::default(),
+        }
+    }
+}
+
+/// A lifted figure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Lifted {
+    /// Every joint's position in camera coordinates (metres; x right, y
+    /// down, z forward; under orthography depth is relative to the pelvis).
+    pub positions: Vec<Vector3<f64>>,
+    /// Every joint's local rotation: the root's relative to the world, the
+    /// others relative to their parent.
+    pub local_rotations: Vec<UnitQuaternion<f64>>,
+    /// The root's position in camera coordinates.
+    pub root: Vector3<f64>,
+    /// How well the result explains the drawing and the prior, in (0, 1].
+    pub confidence: f64,
+    /// Joints whose bone was drawn longer than it is (clamped depth), for a
+    /// warning that points at the stroke.
+    pub clamped: Vec<usize>,
+    /// The depth sign chosen for every bone (+1: child deeper).
+    pub signs: Vec<i8>,
+}
+
+impl Lifted {
+    /// The positions in world axes (Y up), relative to the camera centre for
+    /// a pinhole.
+    pub fn world_positions(&self, camera: &LiftCamera) -> Vec<Vector3<f64>> {
+        let r = camera.rotation.transpose();
+        self.positions.iter().map(|p| r * p).collect()
+    }
+}
+
+/// Lifts one figure to 3D.
+pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
+    let skeleton = input.skeleton;
+    let camera = input.camera;
+    let n = skeleton.len();
+    let lengths = skeleton.lengths();
+    let size: f64 = lengths.iter().sum();
+    let to_camera = camera.rotation;
+
+    // Candidate poses from the library: their signs start the search, the
+    // best one stands in for undrawn joints.
+    let neighbours = input.prior.map_or_else(Vec::new, |prior| {
+        nearest(prior, size, camera, input.points, options.candidates)
+    });
+    let candidate_dirs: Vec<Vec<Vector3<f64>>> = neighbours
+        .iter()
+        .map(|nb| {
+            let pose = &input.prior.expect("neighbours come from a prior").library[nb.index];
+            let r = to_camera * yaw(nb.yaw).into_inner();
+            (0..n)
+                .map(|j| match skeleton.parents[j] {
+                    None => Vector3::zeros(),
+                    Some(p) => (r * (pose[j] - pose[p])).try_normalize(1e-12).unwrap_or_else(Vector3::zeros),
+                })
+                .collect()
+        })
+        .collect();
+    let fallback: Vec<Vector3<f64>> = candidate_dirs.first().cloned().unwrap_or_else(|| {
+        skeleton
+            .offsets
+            .iter()
+            .map(|o| (to_camera * o).try_normalize(1e-12).unwrap_or_else(Vector3::zeros))
+            .collect()
+    });
+    let mut starts: Vec<Vec<i8>> = candidate_dirs
+        .iter()
+        .map(|dirs| {
+            (0..n)
+                .map(|j| if j == 0 { 0 } else if dirs[j].z >= 0.0 { 1 } else { -1 })
+                .collect()
+        })
+        .collect();
+    starts.push(vec![1; n]);
+    starts.push(vec![-1; n]);
+
+    let temporal = temporal_directions(skeleton, camera, input.neighbours);
+    let search = SignProblem {
+        skeleton,
+        camera,
+        points: input.points,
+        fallback: &fallback,
+        prior: input.prior,
+        temporal: &temporal,
+        weights: options.signs,
+    };
+    let choice = search.search(&starts);
+
+    let mut weights = options.refine;
+    if options.estimate_noise {
+        weights.reprojection_sigma = weights.reprojection_sigma.max(noise_estimate(skeleton, camera, input.points));
+    }
+    let start = RefineState {
+        pose: PoseState::fit(skeleton, &choice.placement.positions),
+        heading: heading(skeleton, &world(camera, &choice.placement.positions)),
+    };
+    let problem = Refinement::new(skeleton, camera, input.points, input.prior, &temporal, weights);
+    let (state, report) = minimise(&problem, start, &options.lm);
+    let positions = state.pose.positions(skeleton);
+    let rows = 2 * input.points.iter().filter(|p| p.is_some()).count()
+        + input.prior.map_or(0, |p| p.mean.len());
+    Lifted {
+        signs: signs_of(skeleton, &positions),
+        local_rotations: state.pose.locals(skeleton, &camera.rotation),
+        root: state.pose.root,
+        confidence: (-report.cost / rows.max(1) as f64).exp(),
+        clamped: choice.placement.clamped,
+        positions,
+    }
+}
+
+/// Camera-frame positions turned to world axes.
+fn world(camera: &LiftCamera, positions: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
+    let r = Rotation3::from_matrix_unchecked(camera.rotation.transpose());
+    positions.iter().map(|p| r * p).collect()
+}
+
+/// The mean unit bone direction of the neighbouring key poses, per joint,
+/// in camera coordinates; empty without neighbours.
+fn temporal_directions(
+    skeleton: &LiftSkeleton,
+    camera: &LiftCamera,
+    neighbours: &[Vec<Vector3<f64>>],
+) -> Vec<Vector3<f64>> {
+    if neighbours.is_empty() {
+        return Vec::new();
+    }
+    (0..skeleton.len())
+        .map(|j| {
+            let Some(p) = skeleton.parents[j] else {
+                return Vector3::zeros();
+            };
+            let sum: Vector3<f64> = neighbours
+                .iter()
+                .filter_map(|pose| (pose[j] - pose[p]).try_normalize(1e-12))
+                .sum();
+            (camera.rotation * sum).try_normalize(1e-12).unwrap_or_else(Vector3::zeros)
+        })
+        .collect()
+}
+
+/// The drawing's noise (metres, per coordinate) suggested by bones drawn
+/// longer than they are: a bone drawn ℓ long with noise σ on both ends has
+/// E[ℓ²] = ℓ_true² + 4σ², and ℓ_true ≤ L.
+pub fn noise_estimate(
+    skeleton: &LiftSkeleton,
+    camera: &LiftCamera,
+    points: &[Option<Vector2<f64>>],
+) -> f64 {
+    let metric = camera.metres_per_unit();
+    let lengths = skeleton.lengths();
+    let mut excess = 0.0;
+    let mut count = 0usize;
+    for j in 1..skeleton.len() {
+        let p = skeleton.parents[j].expect("non-root");
+        if let (Some(a), Some(b)) = (points[j], points[p]) {
+            let l2 = ((a - b) * metric).norm_squared();
+            excess += (l2 - lengths[j].powi(2)).max(0.0);
+            count += 1;
+        }
+    }
+    if count == 0 {
+        return 0.0;
+    }
+    // Only the bones that come out too long show the noise, about half of
+    // those near the image plane: hence the factor over the plain 4σ².
+    (excess / count as f64 / 2.0).sqrt()
+}
