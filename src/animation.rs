@@ -42,7 +42,12 @@ impl Track {
 
     /// World positions of every joint at frame `k` for a skeleton scaled to
     /// `height`.
-    pub fn world_positions(&self, skeleton: &crate::skeleton::Skeleton, height: f64, k: usize) -> Vec<[f64; 3]> {
+    pub fn world_positions(
+        &self,
+        skeleton: &crate::skeleton::Skeleton,
+        height: f64,
+        k: usize,
+    ) -> Vec<[f64; 3]> {
         use nalgebra::{Quaternion, UnitQuaternion, Vector3};
         let mut rot: Vec<UnitQuaternion<f64>> = Vec::with_capacity(skeleton.joints.len());
         let mut pos: Vec<Vector3<f64>> = Vec::with_capacity(skeleton.joints.len());
@@ -56,7 +61,8 @@ impl Track {
                     rot.push(local);
                 }
                 Some(p) => {
-                    let o = Vector3::new(joint.offset[0], joint.offset[1], joint.offset[2]) * height;
+                    let o =
+                        Vector3::new(joint.offset[0], joint.offset[1], joint.offset[2]) * height;
                     pos.push(pos[p] + rot[p] * o);
                     rot.push(rot[p] * local);
                 }

@@ -47,6 +47,9 @@ pub struct LiftArgs {
     /// Run only the baselines (no library is read).
     #[arg(long)]
     pub baselines_only: bool,
+    /// Score only every n-th test pose (quick runs; 1 scores all).
+    #[arg(long, default_value_t = 1)]
+    pub every: usize,
     /// Also write the results as JSON to this file.
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -68,6 +71,7 @@ fn lift(args: LiftArgs) -> ExitCode {
         ekonte: !args.baselines_only,
         prior: PriorOptions::default(),
         options: LiftOptions::default(),
+        every: args.every,
     };
     let report = match run_lift(&config) {
         Ok(r) => r,

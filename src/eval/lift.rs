@@ -15,7 +15,9 @@ use super::lift_report::{Condition, LiftReport, MethodScore};
 use super::metrics::{depth_order, mpjpe, pa_mpjpe};
 use super::rng::Rng;
 use crate::diag::{Diagnostic, Diagnostics};
-use crate::lift::{lift, LiftCamera, LiftInput, LiftOptions, LiftSkeleton, PosePrior, PriorOptions, Projection};
+use crate::lift::{
+    lift, LiftCamera, LiftInput, LiftOptions, LiftSkeleton, PosePrior, PriorOptions, Projection,
+};
 use crate::source::SourceMap;
 use nalgebra::{Vector2, Vector3};
 use std::collections::BTreeMap;
@@ -50,6 +52,9 @@ pub struct LiftEvalConfig {
     pub prior: PriorOptions,
     /// Lifter settings.
     pub options: LiftOptions,
+    /// Score only every n-th test pose (1: all), for quick runs; the views
+    /// are drawn for all poses, so a pose keeps its views.
+    pub every: usize,
 }
 
 /// One test pose: its clip and true world positions.
@@ -71,8 +76,12 @@ struct View {
 fn draw_views(poses: usize, joints: usize, seed: u64) -> Vec<View> {
     let mut rng = Rng::new(seed);
     let count = poses * VIEWS;
-    let az: Vec<f64> = (0..count).map(|_| rng.uniform(0.0, 360.0).to_radians()).collect();
-    let el: Vec<f64> = (0..count).map(|_| rng.uniform(-10.0, 30.0).to_radians()).collect();
+    let az: Vec<f64> = (0..count)
+        .map(|_| rng.uniform(0.0, 360.0).to_radians())
+        .collect();
+    let el: Vec<f64> = (0..count)
+        .map(|_| rng.uniform(-10.0, 30.0).to_radians())
+        .collect();
     (0..count)
         .map(|i| View {
             azimuth: az[i],
@@ -99,7 +108,13 @@ struct Tally {
 }
 
 impl Tally {
-    fn add(&mut self, pred: &[Vector3<f64>], truth: &[Vector3<f64>], parents: &[Option<usize>], ms: f64) {
+    fn add(
+        &mut self,
+        pred: &[Vector3<f64>],
+        truth: &[Vector3<f64>],
+        parents: &[Option<usize>],
+        ms: f64,
+    ) {
         self.mpjpe += mpjpe(pred, truth);
         self.pa += pa_mpjpe(pred, truth);
         let (r, c) = depth_order(pred, truth, parents, DEPTH_GAP);
@@ -123,7 +138,10 @@ impl Tally {
 }
 
 /// Reads the test clips and their poses.
-fn test_poses(config: &LiftEvalConfig, sources: &mut SourceMap) -> Result<(Vec<ClipTree>, Vec<TestPose>), Diagnostics> {
+fn test_poses(
+    config: &LiftEvalConfig,
+    sources: &mut SourceMap,
+) -> Result<(Vec<ClipTree>, Vec<TestPose>), Diagnostics> {
     let files = clip_files(&config.test, config.split, true)?;
     if files.is_empty() {
         return Err(vec![Diagnostic::error(
@@ -148,7 +166,11 @@ fn test_poses(config: &LiftEvalConfig, sources: &mut SourceMap) -> Result<(Vec<C
 
 /// Builds the pose prior from every frame of the library clips, on the
 /// joint tree of `like` (joints matched by name).
-fn build_prior(config: &LiftEvalConfig, like: &LiftSkeleton, sources: &mut SourceMap) -> Result<PosePrior, Diagnostics> {
+fn build_prior(
+    config: &LiftEvalConfig,
+    like: &LiftSkeleton,
+    sources: &mut SourceMap,
+) -> Result<PosePrior, Diagnostics> {
     let files = clip_files(&config.library, config.split, false)?;
     let mut poses = Vec::new();
     for path in &files {
@@ -167,7 +189,10 @@ fn build_prior(config: &LiftEvalConfig, like: &LiftSkeleton, sources: &mut Sourc
     if poses.is_empty() {
         return Err(vec![Diagnostic::error(
             "E0530",
-            format!("no library clips with the test skeleton in `{}`", config.library.display()),
+            format!(
+                "no library clips with the test skeleton in `{}`",
+                config.library.display()
+            ),
         )]);
     }
     Ok(PosePrior::fit(like, &poses, &config.prior))
@@ -210,6 +235,9 @@ pub fn run(config: &LiftEvalConfig) -> Result<LiftReport, Diagnostics> {
             for noise in NOISE_LEVELS {
                 let mut tallies: BTreeMap<&'static str, Tally> = BTreeMap::new();
                 for (i, view) in views.iter().enumerate() {
+                    if (i / VIEWS) % config.every.max(1) != 0 {
+                        continue;
+                    }
                     let pose = &poses[i / VIEWS];
                     let tree = &trees[pose.clip];
                     let parents = &tree.skeleton.parents;
@@ -223,7 +251,9 @@ pub fn run(config: &LiftEvalConfig) -> Result<LiftReport, Diagnostics> {
                     let clean: Vec<Vector2<f64>> = truth.iter().map(|p| cam.project(p)).collect();
                     let (lo, hi) = clean
                         .iter()
-                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.y), hi.max(p.y)));
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                            (lo.min(p.y), hi.max(p.y))
+                        });
                     let sigma = noise * (hi - lo);
                     let points: Vec<Vector2<f64>> = clean
                         .iter()
@@ -238,18 +268,25 @@ pub fn run(config: &LiftEvalConfig) -> Result<LiftReport, Diagnostics> {
                         stdlib[pose.clip].clone()
                     };
                     let skeleton = tree.skeleton.with_lengths(&lengths);
-                    let mut timed = |name: &'static str, f: &mut dyn FnMut() -> Vec<Vector3<f64>>| {
-                        let t = Instant::now();
-                        let pred = f();
-                        let ms = t.elapsed().as_secs_f64() * 1000.0;
-                        tallies.entry(name).or_default().add(&pred, &truth, parents, ms);
-                    };
+                    let mut timed =
+                        |name: &'static str, f: &mut dyn FnMut() -> Vec<Vector3<f64>>| {
+                            let t = Instant::now();
+                            let pred = f();
+                            let ms = t.elapsed().as_secs_f64() * 1000.0;
+                            tallies
+                                .entry(name)
+                                .or_default()
+                                .add(&pred, &truth, parents, ms);
+                        };
                     timed("flat", &mut || flat(&cam, &points));
                     timed("greedy", &mut || greedy(&skeleton, &cam, &points));
-                    timed("oracle", &mut || oracle(&skeleton, &lengths, &cam, &points, &truth));
+                    timed("oracle", &mut || {
+                        oracle(&skeleton, &lengths, &cam, &points, &truth)
+                    });
                     timed("gt_depth", &mut || gt_depth(&cam, &points, &truth));
                     if let Some(prior) = &prior {
-                        let drawn: Vec<Option<Vector2<f64>>> = points.iter().map(|p| Some(*p)).collect();
+                        let drawn: Vec<Option<Vector2<f64>>> =
+                            points.iter().map(|p| Some(*p)).collect();
                         timed("ekonte", &mut || {
                             let input = LiftInput {
                                 skeleton: &skeleton,
@@ -266,7 +303,10 @@ pub fn run(config: &LiftEvalConfig) -> Result<LiftReport, Diagnostics> {
                     camera: if pinhole { "pinhole" } else { "ortho" },
                     noise,
                     proportions,
-                    methods: tallies.into_iter().map(|(k, t)| (k.to_string(), t.score())).collect(),
+                    methods: tallies
+                        .into_iter()
+                        .map(|(k, t)| (k.to_string(), t.score()))
+                        .collect(),
                 });
             }
         }
@@ -274,7 +314,7 @@ pub fn run(config: &LiftEvalConfig) -> Result<LiftReport, Diagnostics> {
     Ok(LiftReport {
         clips: trees.len(),
         poses: poses.len(),
-        figures: views.len(),
+        figures: views.len().div_ceil(VIEWS * config.every.max(1)) * VIEWS,
         conditions,
     })
 }

@@ -13,7 +13,11 @@ pub fn flat(camera: &LiftCamera, points: &[Vector2<f64>]) -> Vec<Vector3<f64>> {
 }
 
 /// GT-DEPTH: each (noisy) image point at its joint's true depth.
-pub fn gt_depth(camera: &LiftCamera, points: &[Vector2<f64>], truth: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
+pub fn gt_depth(
+    camera: &LiftCamera,
+    points: &[Vector2<f64>],
+    truth: &[Vector3<f64>],
+) -> Vec<Vector3<f64>> {
     points
         .iter()
         .zip(truth)
@@ -70,7 +74,11 @@ fn sign(x: f64) -> f64 {
 /// point forward; knees and elbows bend the natural way; any other bone
 /// puts its child nearer the vertical plane through the pelvis facing the
 /// figure's front.
-pub fn greedy(skeleton: &LiftSkeleton, camera: &LiftCamera, points: &[Vector2<f64>]) -> Vec<Vector3<f64>> {
+pub fn greedy(
+    skeleton: &LiftSkeleton,
+    camera: &LiftCamera,
+    points: &[Vector2<f64>],
+) -> Vec<Vector3<f64>> {
     let n = skeleton.len();
     let lengths = skeleton.lengths();
     let up = camera.up();
@@ -80,11 +88,14 @@ pub fn greedy(skeleton: &LiftSkeleton, camera: &LiftCamera, points: &[Vector2<f6
         let p = pos[skeleton.parents[j].expect("non-root")];
         let (mid, half) = solutions(camera, &p, &points[j], lengths[j]);
         let h = half.unwrap_or(0.0);
-        [camera.unproject(&points[j], mid + h), camera.unproject(&points[j], mid - h)]
+        [
+            camera.unproject(&points[j], mid + h),
+            camera.unproject(&points[j], mid - h),
+        ]
     };
-    let hips = skeleton.hips().filter(|&(l, r)| {
-        skeleton.parents[l] == Some(0) && skeleton.parents[r] == Some(0)
-    });
+    let hips = skeleton
+        .hips()
+        .filter(|&(l, r)| skeleton.parents[l] == Some(0) && skeleton.parents[r] == Some(0));
     if let Some((l, r)) = hips {
         let toes: Vector2<f64> = (0..n)
             .filter(|&j| matches!(skeleton.roles[j], Some(Role::Toe(_))))
@@ -136,7 +147,11 @@ pub fn greedy(skeleton: &LiftSkeleton, camera: &LiftCamera, points: &[Vector2<f6
                 _ => -(x - pos[0]).dot(&forward).abs(),
             }
         };
-        pos[j] = if score(&c[1]) > score(&c[0]) { c[1] } else { c[0] };
+        pos[j] = if score(&c[1]) > score(&c[0]) {
+            c[1]
+        } else {
+            c[0]
+        };
     }
     pos
 }

@@ -91,7 +91,11 @@ pub fn load_tree(path: &Path, sources: &mut SourceMap) -> Result<ClipTree, Diagn
     let skeleton = &clip.skeleton;
     let names: Vec<&str> = skeleton.joints.iter().map(|j| j.name.as_str()).collect();
     let map: Option<RetargetMap> = choose_stdlib_map(names.iter().copied());
-    let target = |name: &str| map.as_ref().and_then(|m| m.target_of(name)).map(str::to_string);
+    let target = |name: &str| {
+        map.as_ref()
+            .and_then(|m| m.target_of(name))
+            .map(str::to_string)
+    };
     let pelvis = skeleton
         .joints
         .iter()
@@ -107,9 +111,15 @@ pub fn load_tree(path: &Path, sources: &mut SourceMap) -> Result<ClipTree, Diagn
             joints.push(j);
         }
     }
-    let humanoid: Vec<Option<String>> = joints.iter().map(|&j| target(&skeleton.joints[j].name)).collect();
+    let humanoid: Vec<Option<String>> = joints
+        .iter()
+        .map(|&j| target(&skeleton.joints[j].name))
+        .collect();
     let tree = LiftSkeleton {
-        names: joints.iter().map(|&j| skeleton.joints[j].name.clone()).collect(),
+        names: joints
+            .iter()
+            .map(|&j| skeleton.joints[j].name.clone())
+            .collect(),
         parents: joints
             .iter()
             .map(|&j| {

@@ -53,7 +53,13 @@ pub struct LiftReport {
 
 impl LiftReport {
     /// The scores of `method` under the given condition.
-    pub fn score(&self, camera: &str, noise: f64, proportions: &str, method: &str) -> Option<&MethodScore> {
+    pub fn score(
+        &self,
+        camera: &str,
+        noise: f64,
+        proportions: &str,
+        method: &str,
+    ) -> Option<&MethodScore> {
         self.conditions
             .iter()
             .find(|c| c.camera == camera && c.noise == noise && c.proportions == proportions)?

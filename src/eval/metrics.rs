@@ -23,7 +23,9 @@ pub fn pa_mpjpe(pred: &[Vector3<f64>], truth: &[Vector3<f64>]) -> f64 {
         cov += (t - mt) * (p - mp).transpose();
         var += (p - mp).norm_squared();
     }
-    let svd = cov.svd(true, true);
+    let Some(svd) = cov.try_svd(true, true, 1e-12, 200) else {
+        return f64::NAN;
+    };
     let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
         return mean_distance(pred.iter().map(|p| p - mp + mt), truth);
     };
@@ -79,18 +81,30 @@ mod tests {
             .map(|i| Vector3::new(i as f64, (i * i) as f64 * 0.1, (i % 3) as f64))
             .collect();
         let r = Rotation3::from_euler_angles(0.3, -0.5, 1.1);
-        let pred: Vec<Vector3<f64>> = truth.iter().map(|t| r * t * 2.5 + Vector3::new(1.0, 2.0, 3.0)).collect();
+        let pred: Vec<Vector3<f64>> = truth
+            .iter()
+            .map(|t| r * t * 2.5 + Vector3::new(1.0, 2.0, 3.0))
+            .collect();
         assert!(pa_mpjpe(&pred, &truth) < 1e-9);
         assert!(mpjpe(&pred, &truth) > 0.1);
-        let mirrored: Vec<Vector3<f64>> = truth.iter().map(|t| Vector3::new(-t.x, t.y, t.z)).collect();
+        let mirrored: Vec<Vector3<f64>> =
+            truth.iter().map(|t| Vector3::new(-t.x, t.y, t.z)).collect();
         assert!(pa_mpjpe(&mirrored, &truth) > 1e-3);
     }
 
     #[test]
     fn ties_count_as_wrong() {
         let parents = [None, Some(0), Some(0)];
-        let truth = [Vector3::zeros(), Vector3::new(0.0, 0.0, 0.5), Vector3::new(0.0, 0.0, -0.5)];
-        let pred = [Vector3::zeros(), Vector3::new(0.0, 0.0, 0.2), Vector3::zeros()];
+        let truth = [
+            Vector3::zeros(),
+            Vector3::new(0.0, 0.0, 0.5),
+            Vector3::new(0.0, 0.0, -0.5),
+        ];
+        let pred = [
+            Vector3::zeros(),
+            Vector3::new(0.0, 0.0, 0.2),
+            Vector3::zeros(),
+        ];
         assert_eq!(depth_order(&pred, &truth, &parents, 0.01), (1, 2));
     }
 }

@@ -68,7 +68,9 @@ pub fn nearest(
                 s[5] += kk * kk;
             }
         }
-        let f = |c: f64, sn: f64| c * c * s[0] + sn * sn * s[1] + 2.0 * (c * sn * s[2] + c * s[3] + sn * s[4]);
+        let f = |c: f64, sn: f64| {
+            c * c * s[0] + sn * sn * s[1] + 2.0 * (c * sn * s[2] + c * s[3] + sn * s[4])
+        };
         let (i, _) = trig
             .iter()
             .enumerate()
@@ -96,6 +98,10 @@ fn refine(f: &impl Fn(f64, f64) -> f64, i: usize) -> f64 {
     };
     let (l, m, r) = (at(-1.0), at(0.0), at(1.0));
     let denom = l - 2.0 * m + r;
-    let shift = if denom > 1e-15 { 0.5 * (l - r) / denom } else { 0.0 };
+    let shift = if denom > 1e-15 {
+        0.5 * (l - r) / denom
+    } else {
+        0.0
+    };
     (i as f64 + shift.clamp(-0.5, 0.5)) * step
 }

@@ -48,7 +48,11 @@ pub struct LmReport {
 
 /// Minimises ½‖r‖² from `start` by Levenberg–Marquardt with Marquardt's
 /// diagonal scaling.
-pub fn minimise<P: Problem>(problem: &P, start: P::State, options: &LmOptions) -> (P::State, LmReport) {
+pub fn minimise<P: Problem>(
+    problem: &P,
+    start: P::State,
+    options: &LmOptions,
+) -> (P::State, LmReport) {
     let mut state = start;
     let (mut r, mut j) = problem.linearise(&state);
     let mut cost = 0.5 * r.norm_squared();
@@ -71,7 +75,7 @@ pub fn minimise<P: Problem>(problem: &P, start: P::State, options: &LmOptions) -
         let candidate = problem.apply(&state, &delta);
         let rc = problem.residuals(&candidate);
         let new_cost = 0.5 * rc.norm_squared();
-        if new_cost < cost {
+        if new_cost.is_finite() && new_cost < cost {
             let gain = (cost - new_cost) / cost.max(1e-300);
             state = candidate;
             cost = new_cost;
@@ -125,8 +129,15 @@ mod tests {
 
     #[test]
     fn fits_a_curve() {
-        let (s, report) = minimise(&Curve, DVector::from_vec(vec![0.0, 0.0]), &LmOptions::default());
-        assert!((s[0] - 0.7).abs() < 1e-5 && (s[1] + 0.3).abs() < 1e-5, "{s}");
+        let (s, report) = minimise(
+            &Curve,
+            DVector::from_vec(vec![0.0, 0.0]),
+            &LmOptions::default(),
+        );
+        assert!(
+            (s[0] - 0.7).abs() < 1e-5 && (s[1] + 0.3).abs() < 1e-5,
+            "{s}"
+        );
         assert!(report.cost < 1e-10);
     }
 }

@@ -36,7 +36,8 @@ impl PoseState {
         let n = skeleton.len();
         let mut global: Vec<UnitQuaternion<f64>> = Vec::with_capacity(n);
         for j in 0..n {
-            let reference = skeleton.parents[j].map_or_else(UnitQuaternion::identity, |p| global[p]);
+            let reference =
+                skeleton.parents[j].map_or_else(UnitQuaternion::identity, |p| global[p]);
             let kids: Vec<usize> = skeleton
                 .children(j)
                 .filter(|&c| skeleton.offsets[c].norm() > 1e-9)
@@ -71,8 +72,9 @@ impl PoseState {
         skeleton: &LiftSkeleton,
         camera: &Matrix3<f64>,
     ) -> Vec<UnitQuaternion<f64>> {
-        let to_world =
-            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(camera.transpose()));
+        let to_world = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+            camera.transpose(),
+        ));
         (0..skeleton.len())
             .map(|j| match skeleton.parents[j] {
                 None => to_world * self.global[j],
@@ -92,15 +94,21 @@ fn kabsch(
     for (o, v) in pairs {
         m += v * o.transpose();
     }
-    let svd = m.svd(true, true);
-    let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
+    // Bounded iterations: an unbounded SVD never returns on non-finite input.
+    let Some((Some(u), Some(vt))) = m
+        .iter()
+        .all(|x| x.is_finite())
+        .then(|| m.try_svd(true, true, 1e-12, 200))
+        .flatten()
+        .map(|svd| (svd.u, svd.v_t))
+    else {
         return *reference;
     };
     let mut d = Matrix3::identity();
     if (u * vt).determinant() < 0.0 {
         d[(2, 2)] = -1.0;
     }
-    UnitQuaternion::from_matrix(&(u * d * vt))
+    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(u * d * vt))
 }
 
 #[cfg(test)]

@@ -74,7 +74,11 @@ pub fn yaw(angle: f64) -> Rotation3<f64> {
 impl PosePrior {
     /// Fits the prior on `poses`, each the world positions (Y up, metres) of
     /// every joint of `skeleton`.
-    pub fn fit(skeleton: &LiftSkeleton, poses: &[Vec<Vector3<f64>>], options: &PriorOptions) -> PosePrior {
+    pub fn fit(
+        skeleton: &LiftSkeleton,
+        poses: &[Vec<Vector3<f64>>],
+        options: &PriorOptions,
+    ) -> PosePrior {
         let bones: Vec<usize> = (1..skeleton.len())
             .filter(|&j| skeleton.offsets[j].norm() > 1e-9)
             .collect();
@@ -114,7 +118,12 @@ impl PosePrior {
 
     /// Squared Mahalanobis distance of a pose given by its positions in a
     /// frame with rotation `to_world` to the world, heading removed.
-    pub fn energy(&self, skeleton: &LiftSkeleton, positions: &[Vector3<f64>], to_world: &Rotation3<f64>) -> f64 {
+    pub fn energy(
+        &self,
+        skeleton: &LiftSkeleton,
+        positions: &[Vector3<f64>],
+        to_world: &Rotation3<f64>,
+    ) -> f64 {
         let world: Vec<Vector3<f64>> = positions.iter().map(|p| to_world * p).collect();
         let u = normalised_directions(skeleton, &self.bones, &world);
         self.residual(&u).norm_squared()
@@ -122,7 +131,11 @@ impl PosePrior {
 }
 
 /// Stacked unit directions of `bones`, heading removed, of a world pose.
-pub fn normalised_directions(skeleton: &LiftSkeleton, bones: &[usize], world: &[Vector3<f64>]) -> DVector<f64> {
+pub fn normalised_directions(
+    skeleton: &LiftSkeleton,
+    bones: &[usize],
+    world: &[Vector3<f64>],
+) -> DVector<f64> {
     let r = yaw(-heading(skeleton, world));
     let mut u = DVector::zeros(3 * bones.len());
     for (i, &j) in bones.iter().enumerate() {

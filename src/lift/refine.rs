@@ -88,9 +88,7 @@ impl<'a> Refinement<'a> {
         });
         let limited = (0..skeleton.len())
             .filter(|&j| {
-                skeleton.limits[j].is_some()
-                    && column[j].is_some()
-                    && skeleton.parents[j].is_some()
+                skeleton.limits[j].is_some() && column[j].is_some() && skeleton.parents[j].is_some()
             })
             .collect();
         Refinement {
@@ -258,7 +256,8 @@ impl Problem for Refinement<'_> {
                         let mut s = state.clone();
                         let mut v = Vector3::zeros();
                         v[axis] = sign * h;
-                        s.pose.global[owner] = UnitQuaternion::from_scaled_axis(v) * s.pose.global[owner];
+                        s.pose.global[owner] =
+                            UnitQuaternion::from_scaled_axis(v) * s.pose.global[owner];
                         self.limit_rows(&s, j)
                     };
                     let (plus, minus) = (turn(1.0), turn(-1.0));

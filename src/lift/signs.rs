@@ -65,7 +65,13 @@ pub struct SignChoice {
 impl SignProblem<'_> {
     /// The score of `signs` and their placement.
     pub fn score(&self, signs: &[i8]) -> (f64, Placement) {
-        let placement = place(self.skeleton, self.camera, self.points, self.fallback, signs);
+        let placement = place(
+            self.skeleton,
+            self.camera,
+            self.points,
+            self.fallback,
+            signs,
+        );
         let pos = &placement.positions;
         let up = self.camera.up();
         let mut score = self.weights.rules * violations(self.skeleton, pos, &up);
@@ -78,7 +84,8 @@ impl SignProblem<'_> {
                 let p = self.skeleton.parents[j].expect("non-root");
                 let d = pos[j] - pos[p];
                 if d.norm() > 1e-9 {
-                    score += self.weights.temporal * (d.normalize() - self.temporal[j]).norm_squared();
+                    score +=
+                        self.weights.temporal * (d.normalize() - self.temporal[j]).norm_squared();
                 }
             }
         }
@@ -87,7 +94,13 @@ impl SignProblem<'_> {
 
     /// Descends from each of `starts` and returns the best sign vector found.
     pub fn search(&self, starts: &[Vec<i8>]) -> SignChoice {
-        let base = place(self.skeleton, self.camera, self.points, self.fallback, &vec![1; self.skeleton.len()]);
+        let base = place(
+            self.skeleton,
+            self.camera,
+            self.points,
+            self.fallback,
+            &vec![1; self.skeleton.len()],
+        );
         let free: Vec<usize> = (1..self.skeleton.len())
             .filter(|&j| self.points[j].is_some() && base.spread[j] > PRUNE)
             .collect();

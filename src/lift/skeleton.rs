@@ -103,11 +103,11 @@ impl LiftSkeleton {
                     }
                 })
                 .collect(),
-            roles: joints.iter().map(|j| Role::from_humanoid(&j.name)).collect(),
-            limits: joints
+            roles: joints
                 .iter()
-                .map(|j| j.parent.map(|_| j.limits))
+                .map(|j| Role::from_humanoid(&j.name))
                 .collect(),
+            limits: joints.iter().map(|j| j.parent.map(|_| j.limits)).collect(),
         }
     }
 

@@ -118,7 +118,9 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
             (0..n)
                 .map(|j| match skeleton.parents[j] {
                     None => Vector3::zeros(),
-                    Some(p) => (r * (pose[j] - pose[p])).try_normalize(1e-12).unwrap_or_else(Vector3::zeros),
+                    Some(p) => (r * (pose[j] - pose[p]))
+                        .try_normalize(1e-12)
+                        .unwrap_or_else(Vector3::zeros),
                 })
                 .collect()
         })
@@ -127,14 +129,26 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
         skeleton
             .offsets
             .iter()
-            .map(|o| (to_camera * o).try_normalize(1e-12).unwrap_or_else(Vector3::zeros))
+            .map(|o| {
+                (to_camera * o)
+                    .try_normalize(1e-12)
+                    .unwrap_or_else(Vector3::zeros)
+            })
             .collect()
     });
     let mut starts: Vec<Vec<i8>> = candidate_dirs
         .iter()
         .map(|dirs| {
             (0..n)
-                .map(|j| if j == 0 { 0 } else if dirs[j].z >= 0.0 { 1 } else { -1 })
+                .map(|j| {
+                    if j == 0 {
+                        0
+                    } else if dirs[j].z >= 0.0 {
+                        1
+                    } else {
+                        -1
+                    }
+                })
                 .collect()
         })
         .collect();
@@ -155,14 +169,31 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
 
     let mut weights = options.refine;
     if options.estimate_noise {
-        weights.reprojection_sigma = weights.reprojection_sigma.max(noise_estimate(skeleton, camera, input.points));
+        weights.reprojection_sigma =
+            weights
+                .reprojection_sigma
+                .max(noise_estimate(skeleton, camera, input.points));
     }
     let start = RefineState {
         pose: PoseState::fit(skeleton, &choice.placement.positions),
         heading: heading(skeleton, &world(camera, &choice.placement.positions)),
     };
-    let problem = Refinement::new(skeleton, camera, input.points, input.prior, &temporal, weights);
-    let (state, report) = minimise(&problem, start, &options.lm);
+    let problem = Refinement::new(
+        skeleton,
+        camera,
+        input.points,
+        input.prior,
+        &temporal,
+        weights,
+    );
+    let (refined, report) = minimise(&problem, start.clone(), &options.lm);
+    let finite = |s: &RefineState| {
+        s.pose
+            .positions(skeleton)
+            .iter()
+            .all(|p| p.iter().all(|x| x.is_finite()))
+    };
+    let state = if finite(&refined) { refined } else { start };
     let positions = state.pose.positions(skeleton);
     let rows = 2 * input.points.iter().filter(|p| p.is_some()).count()
         + input.prior.map_or(0, |p| p.mean.len());
@@ -201,7 +232,9 @@ fn temporal_directions(
                 .iter()
                 .filter_map(|pose| (pose[j] - pose[p]).try_normalize(1e-12))
                 .sum();
-            (camera.rotation * sum).try_normalize(1e-12).unwrap_or_else(Vector3::zeros)
+            (camera.rotation * sum)
+                .try_normalize(1e-12)
+                .unwrap_or_else(Vector3::zeros)
         })
         .collect()
 }

@@ -76,13 +76,13 @@ pub fn solutions(
 ) -> (f64, Option<f64>) {
     // Ray x(t) = o + t·r; solve |x(t) − p|² = l².
     let (o, r) = match camera.projection {
-        super::camera::Projection::Orthographic { scale } => (
-            Vector3::new(uv.x / scale, uv.y / scale, 0.0),
-            Vector3::z(),
-        ),
-        super::camera::Projection::Pinhole { focal, .. } => {
-            (Vector3::zeros(), Vector3::new(uv.x / focal, uv.y / focal, 1.0))
+        super::camera::Projection::Orthographic { scale } => {
+            (Vector3::new(uv.x / scale, uv.y / scale, 0.0), Vector3::z())
         }
+        super::camera::Projection::Pinhole { focal, .. } => (
+            Vector3::zeros(),
+            Vector3::new(uv.x / focal, uv.y / focal, 1.0),
+        ),
     };
     let rr = r.norm_squared();
     let w = p - o;
