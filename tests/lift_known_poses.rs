@@ -114,7 +114,12 @@ fn known_poses_come_back_within_a_few_centimetres() {
         let out = lift(&input, &LiftOptions::default());
         let err = mpjpe(&out.positions, &truth);
         assert!(err < 0.03, "{:?}: MPJPE {err} m", camera.projection);
-        assert!(out.clamped.is_empty());
+        assert!(
+            out.clamped.is_empty(),
+            "clamped {:?} under {:?}",
+            out.clamped,
+            camera.projection
+        );
         assert!(out.confidence > 0.0 && out.confidence <= 1.0);
         // Bone lengths are fixed by construction.
         for (l, j) in skeleton.lengths().iter().zip(0..) {

@@ -235,7 +235,7 @@ pub fn run(config: &LiftEvalConfig) -> Result<LiftReport, Diagnostics> {
             for noise in NOISE_LEVELS {
                 let mut tallies: BTreeMap<&'static str, Tally> = BTreeMap::new();
                 for (i, view) in views.iter().enumerate() {
-                    if (i / VIEWS) % config.every.max(1) != 0 {
+                    if !(i / VIEWS).is_multiple_of(config.every.max(1)) {
                         continue;
                     }
                     let pose = &poses[i / VIEWS];

@@ -109,9 +109,11 @@ impl SignProblem<'_> {
         let mut seen: Vec<Vec<i8>> = Vec::new();
         for start in starts {
             let mut signs = start.clone();
-            for j in 1..signs.len() {
+            for (j, s) in signs.iter_mut().enumerate().skip(1) {
                 if !free.contains(&j) {
-                    signs[j] = 1;
+                    // Pruned: the middle of the two solutions is off by at
+                    // most half the spread either way.
+                    *s = 0;
                 }
             }
             if seen.contains(&signs) {

@@ -9,7 +9,7 @@ use super::prior::{heading, yaw, PosePrior};
 use super::refine::{RefineState, RefineWeights, Refinement};
 use super::signs::{SignProblem, SignWeights};
 use super::skeleton::LiftSkeleton;
-use super::taylor::signs_of;
+use super::taylor::{signs_of, solutions};
 use nalgebra::{Rotation3, UnitQuaternion, Vector2, Vector3};
 
 /// What is known about one figure.
@@ -202,9 +202,31 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
         local_rotations: state.pose.locals(skeleton, &camera.rotation),
         root: state.pose.root,
         confidence: (-report.cost / rows.max(1) as f64).exp(),
-        clamped: choice.placement.clamped,
+        clamped: clamped(skeleton, camera, input.points, &positions),
         positions,
     }
+}
+
+/// The drawn bones whose child's image ray misses the sphere of the bone's
+/// length around the lifted parent: drawn longer than the bone allows.
+fn clamped(
+    skeleton: &LiftSkeleton,
+    camera: &LiftCamera,
+    points: &[Option<Vector2<f64>>],
+    positions: &[Vector3<f64>],
+) -> Vec<usize> {
+    let lengths = skeleton.lengths();
+    (1..skeleton.len())
+        .filter(|&j| {
+            let p = skeleton.parents[j].expect("non-root");
+            match (points[j], points[p]) {
+                (Some(uv), Some(_)) => solutions(camera, &positions[p], &uv, lengths[j])
+                    .1
+                    .is_none(),
+                _ => false,
+            }
+        })
+        .collect()
 }
 
 /// Camera-frame positions turned to world axes.

@@ -67,7 +67,8 @@ pub fn place(
 /// The two depths `mid ± half` of the points on `uv`'s ray at distance `l`
 /// from `p` (depth = the ray parameter: camera z); `half` is `None` when the
 /// ray misses the sphere (the drawn bone is too long), `mid` is then the
-/// depth of the ray's point closest to `p`.
+/// depth of the ray's point closest to `p`. A ray missing by about 1 % of
+/// `l` or less counts as touching (`half` = 0).
 pub fn solutions(
     camera: &LiftCamera,
     p: &Vector3<f64>,
@@ -89,7 +90,13 @@ pub fn solutions(
     let mid = r.dot(&w) / rr;
     let closest = (o + r * mid - p).norm_squared();
     let disc = l * l - closest;
-    (mid, (disc >= 0.0).then(|| (disc / rr).sqrt()))
+    // A bone drawn up to about 1 % too long (rounding, or a parent placed
+    // a few millimetres off) is clamped without being reported.
+    let tolerance = 0.02 * l * l;
+    (
+        mid,
+        (disc >= -tolerance).then(|| (disc.max(0.0) / rr).sqrt()),
+    )
 }
 
 /// The depth sign of each joint's bone in `positions` (camera frame): +1
