@@ -21,7 +21,7 @@ pub struct Neighbour {
 }
 
 /// Yaw samples of the scan.
-const YAW_STEPS: usize = 36;
+const YAW_STEPS: usize = 24;
 
 /// The `k` library poses of `prior` closest to the drawn `points` of a
 /// figure whose bones sum to `size` metres, best first.

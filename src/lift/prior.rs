@@ -24,7 +24,7 @@ impl Default for PriorOptions {
     fn default() -> PriorOptions {
         PriorOptions {
             variance_floor: 2e-3,
-            library_stride: 4,
+            library_stride: 8,
         }
     }
 }

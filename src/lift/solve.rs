@@ -49,7 +49,7 @@ pub struct LiftOptions {
 impl Default for LiftOptions {
     fn default() -> LiftOptions {
         LiftOptions {
-            candidates: 4,
+            candidates: 6,
             signs: SignWeights {
                 rules: 20.0,
                 prior: 1.0,
