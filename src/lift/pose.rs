@@ -90,10 +90,13 @@ fn kabsch(
     pairs: impl Iterator<Item = (Vector3<f64>, Vector3<f64>)>,
     reference: &UnitQuaternion<f64>,
 ) -> UnitQuaternion<f64> {
-    let mut m: Matrix3<f64> = reference.to_rotation_matrix().into_inner() * 1e-6;
+    let mut m: Matrix3<f64> = Matrix3::zeros();
+    let mut scale = 0.0;
     for (o, v) in pairs {
         m += v * o.transpose();
+        scale += v.norm() * o.norm();
     }
+    m += reference.to_rotation_matrix().into_inner() * (1e-9 * scale);
     // Bounded iterations: an unbounded SVD never returns on non-finite input.
     let Some((Some(u), Some(vt))) = m
         .iter()
