@@ -284,7 +284,8 @@ pub fn noise_estimate(
     if count == 0 {
         return 0.0;
     }
-    // Only the bones that come out too long show the noise, about half of
-    // those near the image plane: hence the factor over the plain 4σ².
+    // A heuristic: only bones drawn too long show the noise, so the mean
+    // excess over all drawn bones understates 4σ²; half of it (not a
+    // quarter) was a fair guess on training-style poses.
     (excess / count as f64 / 2.0).sqrt()
 }
