@@ -284,8 +284,8 @@ pub fn noise_estimate(
     if count == 0 {
         return 0.0;
     }
-    // A heuristic: only bones drawn too long show the noise, so the mean
-    // excess over all drawn bones understates 4σ²; half of it (not a
-    // quarter) was a fair guess on training-style poses.
+    // A heuristic, not tuned: only bones drawn too long show the noise, so
+    // the mean excess over all drawn bones understates 4σ²; half of it (not
+    // a quarter) makes up for that roughly.
     (excess / count as f64 / 2.0).sqrt()
 }
