@@ -20,6 +20,7 @@ pub mod emit;
 pub mod eval;
 pub mod fmt;
 pub mod ica;
+pub mod lift;
 pub mod limits;
 pub mod mocap;
 pub mod motions;

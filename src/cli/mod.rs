@@ -3,6 +3,7 @@
 //! 0 clean (warnings allowed), 1 errors in the sources, 2 usage or I/O problems.
 
 mod compile;
+pub mod eval;
 pub mod eval_inbetween;
 pub mod ica;
 pub mod learn_style;
@@ -76,9 +77,8 @@ pub enum Command {
     Library(library::LibraryArgs),
     /// Compile a storyboard, then recompile it on every save until Ctrl-C.
     Watch(watch::WatchArgs),
-    /// Run a benchmark of the evaluation protocols.
-    #[command(subcommand)]
-    Eval(eval_inbetween::Eval),
+    /// Run a benchmark of the brief's evaluation protocols.
+    Eval(eval::EvalArgs),
 }
 
 /// How diagnostics are printed.
@@ -178,6 +178,6 @@ pub fn main() -> ExitCode {
         Command::Ica(args) => ica::run(args),
         Command::Library(args) => library::run(args),
         Command::Watch(args) => watch::run(args),
-        Command::Eval(eval) => eval_inbetween::run(eval),
+        Command::Eval(args) => eval::run(args),
     }
 }

@@ -2,3 +2,9 @@
 //! so that numbers from different implementations can be compared.
 
 pub mod inbetween;
+pub mod lift;
+pub mod lift_baselines;
+pub mod lift_data;
+pub mod lift_report;
+pub mod metrics;
+pub mod rng;
