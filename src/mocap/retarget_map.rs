@@ -194,7 +194,9 @@ mod tests {
         for (name, text) in STDLIB_MAPS {
             let map = parse_map(name, text, FileId(0)).unwrap_or_else(|d| panic!("{name}: {d:?}"));
             assert!(map.entries.len() >= 20, "{name}");
-            assert_eq!(map.target_of("Hips"), Some("pelvis"));
+            // ekonte's own map names the pelvis `pelvis`; the others `Hips`.
+            let pelvis = if *name == "ekonte" { "pelvis" } else { "Hips" };
+            assert_eq!(map.target_of(pelvis), Some("pelvis"), "{name}");
         }
         assert_eq!(
             stdlib_map("mixamo")

@@ -3,7 +3,7 @@
 //! The loop compiles the storyboard, writes its outputs atomically, watches
 //! the directories of every file the compilation read (and the motion library
 //! folder), and recompiles when one of those files is created, written,
-//! renamed over or removed. Events are debounced (about 100 ms) and batched;
+//! renamed over or removed. Events are debounced (about 50 ms) and batched;
 //! writes to the outputs themselves are ignored. A failed compilation leaves
 //! the last good outputs untouched. Nothing here prints: every step is
 //! reported as a [`Status`].
