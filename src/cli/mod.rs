@@ -6,6 +6,7 @@ mod compile;
 pub mod ica;
 pub mod library;
 mod library_svg;
+pub mod sheet;
 pub mod watch;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -74,6 +75,8 @@ pub enum Command {
     Library(library::LibraryArgs),
     /// Compile a storyboard, then recompile it on every save until Ctrl-C.
     Watch(watch::WatchArgs),
+    /// Draw the storyboard sheet as SVG: every panel's drawing and pose.
+    Sheet(sheet::SheetArgs),
 }
 
 /// How diagnostics are printed.
@@ -173,5 +176,6 @@ pub fn main() -> ExitCode {
         Command::Ica(args) => ica::run(args),
         Command::Library(args) => library::run(args),
         Command::Watch(args) => watch::run(args),
+        Command::Sheet(args) => sheet::run(args),
     }
 }
