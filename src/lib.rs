@@ -22,6 +22,7 @@ pub mod ica;
 pub mod limits;
 pub mod mocap;
 pub mod motions;
+pub mod preview;
 pub mod sheet;
 pub mod skeleton;
 pub mod sketch;

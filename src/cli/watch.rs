@@ -21,6 +21,11 @@ pub struct WatchArgs {
     /// Also write the dialogue as WebVTT subtitles.
     #[arg(long)]
     pub vtt: Option<PathBuf>,
+    /// Serve a live preview (the sheet and a 3D player) over HTTP, by
+    /// default on 127.0.0.1:8137; port 0 picks a free port.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1,
+          default_missing_value = crate::preview::DEFAULT_ADDR)]
+    pub serve: Option<std::net::SocketAddr>,
 }
 
 /// Runs `ekonte watch`: exit code 0 when stopped by Ctrl-C, 2 when watching
@@ -61,6 +66,20 @@ pub fn run(args: WatchArgs) -> ExitCode {
             color,
             width,
         })
+    };
+    let compiler: Box<dyn Compiler> = match args.serve {
+        Some(addr) => {
+            let shared = crate::preview::Shared::new();
+            match crate::preview::serve(addr, shared.clone()) {
+                Ok(local) => eprintln!("preview at http://{local}/"),
+                Err(e) => return fail(format!("cannot serve the preview on {addr}: {e}")),
+            }
+            Box::new(crate::preview::PreviewCompiler {
+                inner: compiler,
+                shared,
+            })
+        }
+        None => compiler,
     };
     let watch = match Watch::new(&args.file, compiler) {
         Ok(w) => w,

@@ -1,0 +1,114 @@
+//! `/animation.json`: what the page's script draws, per frame the world
+//! position of every joint of every character, the bones, the panels and
+//! the dialogue with its times.
+
+use crate::animation::Animation;
+use crate::board::Board;
+use serde::Serialize;
+
+/// The whole document.
+#[derive(Debug, Serialize)]
+struct Document<'a> {
+    title: Option<&'a str>,
+    fps: u32,
+    frames: usize,
+    duration: f64,
+    panels: Vec<PanelTimes<'a>>,
+    dialogue: Vec<Cue<'a>>,
+    characters: Vec<CharacterMotion<'a>>,
+}
+
+/// A panel on the timeline.
+#[derive(Debug, Serialize)]
+struct PanelTimes<'a> {
+    name: Option<&'a str>,
+    start: f64,
+    end: f64,
+    start_frame: u64,
+    end_frame: u64,
+}
+
+/// A line of dialogue with the time it is shown (the panel's time shared
+/// among its lines in order, as in the WebVTT output).
+#[derive(Debug, Serialize)]
+struct Cue<'a> {
+    speaker: &'a str,
+    text: &'a str,
+    start: f64,
+    end: f64,
+}
+
+/// One character: joint names, bones as (parent, child) pairs, and per frame
+/// the joints' world positions flattened (`x, y, z` of joint 0, joint 1, …),
+/// in metres rounded to 0.1 mm.
+#[derive(Debug, Serialize)]
+struct CharacterMotion<'a> {
+    name: &'a str,
+    joints: Vec<&'a str>,
+    bones: Vec<[usize; 2]>,
+    positions: Vec<Vec<f64>>,
+}
+
+/// The JSON text of `/animation.json` for `board` animated by `anim`.
+pub fn animation_json(board: &Board, anim: &Animation) -> String {
+    let doc = Document {
+        title: board.title.as_deref(),
+        fps: anim.fps,
+        frames: anim.frames,
+        duration: board.duration,
+        panels: board
+            .panels
+            .iter()
+            .map(|p| PanelTimes {
+                name: p.name.as_deref(),
+                start: p.start,
+                end: p.end,
+                start_frame: p.start_frame,
+                end_frame: p.end_frame,
+            })
+            .collect(),
+        dialogue: cues(board),
+        characters: anim
+            .tracks
+            .iter()
+            .filter_map(|t| {
+                let c = board.cast.get(t.character)?;
+                Some(CharacterMotion {
+                    name: &c.name,
+                    joints: c.skeleton.joints.iter().map(|j| j.name.as_str()).collect(),
+                    bones: crate::sheet::project::bones(&c.skeleton)
+                        .into_iter()
+                        .map(|(p, j)| [p, j])
+                        .collect(),
+                    positions: (0..anim.frames.min(t.root.len()))
+                        .map(|k| {
+                            t.world_positions(&c.skeleton, c.height, k)
+                                .into_iter()
+                                .flatten()
+                                .map(|x| (x * 1e4).round() / 1e4)
+                                .collect()
+                        })
+                        .collect(),
+                })
+            })
+            .collect(),
+    };
+    serde_json::to_string(&doc).unwrap_or_else(|_| "{}".into())
+}
+
+/// Every line of dialogue with its time.
+fn cues(board: &Board) -> Vec<Cue<'_>> {
+    let mut out = Vec::new();
+    for panel in &board.panels {
+        let share = (panel.end - panel.start) / panel.dialogue.len().max(1) as f64;
+        for (i, line) in panel.dialogue.iter().enumerate() {
+            out.push(Cue {
+                speaker: board.cast.get(line.speaker).map_or("", |c| c.name.as_str()),
+                text: &line.text,
+                start: panel.start + share * i as f64,
+                end: panel.start + share * (i + 1) as f64,
+            });
+        }
+    }
+    out
+}
