@@ -1,5 +1,6 @@
 //! Shared by the preview tests: a project in a temporary folder and a running
 //! `ekonte watch --serve` on a free loopback port.
+#![allow(dead_code)] // each test uses a part
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::{SocketAddr, TcpStream};

@@ -1,0 +1,111 @@
+// Driven by tests/preview_browser.rs: opens the preview of a running
+// `ekonte watch --serve` in headless Chromium and checks that the first
+// frame is drawn, that the player plays and scrubs, that an edit of the
+// storyboard reloads the page, and that a broken edit shows the banner.
+//
+// Arguments: URL STORYBOARD GOOD_EDIT BROKEN_EDIT USER_DATA_DIR [SCREENSHOT]
+// Environment: EKONTE_NODE_PREFIX (where playwright-core is installed),
+// EKONTE_CHROMIUM (the browser).
+import { createRequire } from "node:module";
+import { writeFileSync, readFileSync } from "node:fs";
+import path from "node:path";
+
+const [url, storyboard, goodEdit, brokenEdit, userDataDir, screenshot] = process.argv.slice(2);
+const require = createRequire(path.join(process.env.EKONTE_NODE_PREFIX, "/"));
+const { chromium } = require("playwright-core");
+
+const PATIENCE = 20000;
+
+function fail(message) {
+  console.error("FAIL: " + message);
+  process.exit(1);
+}
+
+// Polls `probe` in the page until it returns a truthy value; survives reloads.
+async function poll(page, probe, arg, what) {
+  const deadline = Date.now() + PATIENCE;
+  let last;
+  while (Date.now() < deadline) {
+    try {
+      last = await page.evaluate(probe, arg);
+      if (last) return last;
+    } catch (e) {
+      last = String(e); // the page is navigating
+    }
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  fail(what + " (last: " + JSON.stringify(last) + ")");
+}
+
+const context = await chromium.launchPersistentContext(userDataDir, {
+  executablePath: process.env.EKONTE_CHROMIUM,
+  headless: true,
+  args: [
+    "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+    "--disable-background-networking", "--disable-component-update", "--disable-sync",
+  ],
+  viewport: { width: 1250, height: 1000 },
+});
+try {
+  const page = context.pages()[0] || (await context.newPage());
+  const errors = [];
+  page.on("pageerror", (e) => errors.push(String(e)));
+  const response = await page.goto(url);
+  if (!response || response.status() !== 200) fail("the page did not load: " + (response && response.status()));
+
+  // The first frame is drawn: the script marks it, and the canvas has
+  // pixels other than its background.
+  await poll(page, () => document.getElementById("view")?.dataset.frame !== undefined, null, "no frame drawn");
+  const drawn = await page.evaluate(() => {
+    const c = document.getElementById("view");
+    const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+    let figure = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      // The figures are bright; the background and the floor grid are dark.
+      if (d[i] + d[i + 1] + d[i + 2] > 300) figure++;
+    }
+    return figure;
+  });
+  if (drawn < 50) fail("the canvas shows no figure (" + drawn + " bright pixels)");
+
+  // Scrubbing shows the frame asked for and pauses; the subtitle follows.
+  await page.evaluate(() => {
+    const s = document.getElementById("scrub");
+    s.value = "40";
+    s.dispatchEvent(new Event("input"));
+  });
+  const scrubbed = await page.evaluate(() => [
+    document.getElementById("view").dataset.frame,
+    document.getElementById("play").textContent,
+  ]);
+  if (scrubbed[0] !== "40" || scrubbed[1] !== "Play") fail("scrubbing: " + scrubbed);
+  await page.evaluate(() => { const s = document.getElementById("scrub"); s.value = "5"; s.dispatchEvent(new Event("input")); });
+  const subtitle = await page.textContent("#subtitle");
+  if (!subtitle.includes("Hello <there> & welcome")) fail("subtitle: " + subtitle);
+  const markers = await page.locator(".marker").count();
+  if (markers !== 2) fail("panel markers: " + markers);
+  // Playing advances the frame.
+  await page.click("#play");
+  await poll(page, () => document.getElementById("view").dataset.frame !== "5", null, "play does not advance");
+
+  // An edit reloads the page with the new title and generation.
+  const generation = await page.evaluate(() => Number(document.body.dataset.generation));
+  writeFileSync(storyboard, readFileSync(goodEdit));
+  await poll(
+    page,
+    (g) => Number(document.body.dataset.generation) > g && document.title.startsWith("Edited") && document.getElementById("view")?.dataset.frame !== undefined,
+    generation,
+    "the edit did not reload the page"
+  );
+  if (await page.locator("#banner").count()) fail("a banner after a good edit");
+
+  // A broken edit shows the banner with the diagnostics.
+  writeFileSync(storyboard, readFileSync(brokenEdit));
+  const banner = await poll(page, () => document.getElementById("banner")?.textContent, null, "no banner after a broken edit");
+  if (!banner.includes("nobody")) fail("the banner does not show the diagnostic: " + banner);
+  if (screenshot) await page.screenshot({ path: screenshot, fullPage: true });
+  if (errors.length) fail("script errors: " + errors.join("; "));
+  console.log("ok: drawn " + drawn + " pixels; reloaded; banner shown");
+} finally {
+  await context.close();
+}
