@@ -74,7 +74,7 @@ mod tests {
             broken: Some("error: `<script>` & more".into()),
         };
         let html = page(&snap);
-        assert!(html.contains("&lt;script&gt; &amp; more"));
+        assert!(html.contains("`&lt;script&gt;` &amp; more"));
         assert!(!html.contains("<script>`"));
         assert!(html.contains("&lt;i&gt;x&lt;/i&gt; — ekonte preview #3"));
         assert!(html.contains("id=\"banner\""));
