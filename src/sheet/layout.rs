@@ -64,7 +64,7 @@ impl Rect {
 
     /// Local coordinates of a point given in unit coordinates of the box
     /// (0..1 across, 0..1 down).
-    pub fn from_unit(&self, [u, v]: [f64; 2]) -> [f64; 2] {
+    pub fn local(&self, [u, v]: [f64; 2]) -> [f64; 2] {
         [u * self.w, v * self.h]
     }
 }

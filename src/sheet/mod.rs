@@ -154,8 +154,8 @@ fn figures(out: &mut String, view: &project::View, rect: Rect, class: &str) {
             let (Some(pa), Some(pb)) = (figure.points[a], figure.points[b]) else {
                 continue;
             };
-            let [x1, y1] = rect.from_unit(pa);
-            let [x2, y2] = rect.from_unit(pb);
+            let [x1, y1] = rect.local(pa);
+            let [x2, y2] = rect.local(pb);
             let _ = writeln!(
                 out,
                 r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="2" stroke-linecap="round"/>"#,
@@ -168,7 +168,7 @@ fn figures(out: &mut String, view: &project::View, rect: Rect, class: &str) {
         }
     }
     if let Some(y) = view.floor {
-        let [_, fy] = rect.from_unit([0.0, y]);
+        let [_, fy] = rect.local([0.0, y]);
         let _ = writeln!(
             out,
             r##"<line x1="0" y1="{y}" x2="{}" y2="{y}" stroke="#bbbbbb" stroke-dasharray="4 3"/>"##,
