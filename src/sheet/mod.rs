@@ -36,11 +36,25 @@ pub fn sheet(board: &Board, anim: &Animation) -> String {
     let title = board.title.as_deref().unwrap_or("Untitled storyboard");
     let _ = writeln!(
         out,
-        r#"<text x="8" y="22" font-size="16" font-weight="bold">{} ({} fps, {} s)</text>"#,
+        r#"<text x="8" y="18" font-size="16" font-weight="bold">{} ({} fps, {} s)</text>"#,
         escape(title),
         board.fps,
         num(board.duration)
     );
+    let columns = [
+        "drawing",
+        "pose through the panel camera",
+        "pose from the side",
+        "dialogue and directions",
+    ];
+    for (rect, label) in layout::boxes(0.0).iter().zip(columns) {
+        let _ = writeln!(
+            out,
+            r##"<text x="{}" y="{}" font-size="11" fill="#777777">{label}</text>"##,
+            num(rect.x),
+            num(layout::HEADER_H - 4.0)
+        );
+    }
     if board.panels.is_empty() {
         let _ = writeln!(
             out,
