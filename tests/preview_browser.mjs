@@ -16,9 +16,9 @@ const { chromium } = require("playwright-core");
 
 const PATIENCE = 20000;
 
+// Throws, so that the browser is closed (below) before node exits with 1.
 function fail(message) {
-  console.error("FAIL: " + message);
-  process.exit(1);
+  throw new Error("FAIL: " + message);
 }
 
 // Polls `probe` in the page until it returns a truthy value; survives reloads.
