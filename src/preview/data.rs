@@ -112,3 +112,26 @@ fn cues(board: &Board) -> Vec<Cue<'_>> {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lines_share_their_panel_time_and_positions_are_per_frame() {
+        let text = "fps 10\ncast {\n  a: humanoid(height: 1.7m)\n}\n\
+                    panel 2s {\n  a at (0m, 0m)\n  say a \"one\"\n  say a \"two\"\n}\n";
+        let checked = crate::check::check_text(std::path::Path::new("t.ekonte"), text);
+        let board = checked.result.expect("checks").value;
+        let anim = crate::synth::synthesize(&board).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&animation_json(&board, &anim)).unwrap();
+        assert_eq!(v["dialogue"][0]["end"], 1.0);
+        assert_eq!(v["dialogue"][1]["start"], 1.0);
+        assert_eq!(v["dialogue"][1]["text"], "two");
+        let a = &v["characters"][0];
+        assert_eq!(a["positions"].as_array().unwrap().len(), 20);
+        // The pelvis stands at its height above the floor.
+        let y = a["positions"][0][1].as_f64().unwrap();
+        assert!(y > 0.5 && y < 1.5, "{y}");
+    }
+}
