@@ -24,6 +24,8 @@ pub mod lift;
 pub mod limits;
 pub mod mocap;
 pub mod motions;
+pub mod preview;
+pub mod sheet;
 pub mod skeleton;
 pub mod sketch;
 pub mod source;

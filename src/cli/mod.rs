@@ -9,6 +9,7 @@ pub mod ica;
 pub mod learn_style;
 pub mod library;
 mod library_svg;
+pub mod sheet;
 pub mod watch;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -79,6 +80,8 @@ pub enum Command {
     Watch(watch::WatchArgs),
     /// Run a benchmark of the brief's evaluation protocols.
     Eval(eval::EvalArgs),
+    /// Draw the storyboard sheet as SVG: every panel's drawing and pose.
+    Sheet(sheet::SheetArgs),
 }
 
 /// How diagnostics are printed.
@@ -179,5 +182,6 @@ pub fn main() -> ExitCode {
         Command::Library(args) => library::run(args),
         Command::Watch(args) => watch::run(args),
         Command::Eval(args) => eval::run(args),
+        Command::Sheet(args) => sheet::run(args),
     }
 }
