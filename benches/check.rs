@@ -2,7 +2,7 @@
 //!
 //! Run with `cargo bench --bench check`; the goal is under 200 ms in release.
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, Criterion};
 use std::fmt::Write;
 use std::path::Path;
 

@@ -180,7 +180,7 @@ impl Checker<'_> {
             .map(|(s, _)| s.joints.iter().map(|j| j.name.clone()).collect())
             .unwrap_or_default();
         for e in d.entries.iter() {
-            if !humanoid.iter().any(|j| *j == e.target.name) {
+            if !humanoid.contains(&e.target.name) {
                 let mut diag =
                     Diagnostic::error("E0208", format!("unknown joint `{}`", e.target.name))
                         .at(e.target.span, "not a joint of `humanoid`");

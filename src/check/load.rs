@@ -175,7 +175,7 @@ impl Loader<'_> {
             return;
         }
         self.count += 1;
-        if !target.extension().is_some_and(|e| e == "ekonte") {
+        if target.extension().is_none_or(|e| e != "ekonte") {
             self.diags.push(
                 Diagnostic::error("E0107", "an include must name an `.ekonte` file")
                     .at(s.span, "not a storyboard file")

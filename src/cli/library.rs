@@ -104,12 +104,13 @@ pub fn run(args: LibraryArgs) -> ExitCode {
 }
 
 fn settings(variance: f64, components: Option<usize>) -> IcaSettings {
-    let mut s = IcaSettings::default();
-    s.components = match components {
-        Some(m) => crate::ica::ComponentRule::Fixed(m),
-        None => crate::ica::ComponentRule::Variance(variance),
-    };
-    s
+    IcaSettings {
+        components: match components {
+            Some(m) => crate::ica::ComponentRule::Fixed(m),
+            None => crate::ica::ComponentRule::Variance(variance),
+        },
+        ..IcaSettings::default()
+    }
 }
 
 /// Imports a folder and fits its feature space, printing diagnostics.

@@ -176,8 +176,12 @@ pub fn conduct(
             rest_hand.lerp(&target, start),
             Vector3::new(-1.0, -0.8, 0.0),
         );
-        let down =
-            (1.0 - (beat.fract() * PI).sin()) * if beat as usize % beats == 0 { 1.0 } else { 0.3 };
+        let down = (1.0 - (beat.fract() * PI).sin())
+            * if (beat as usize).is_multiple_of(beats) {
+                1.0
+            } else {
+                0.3
+            };
         let left = chest + Vector3::new(0.22, 0.05 + 0.05 * down, 0.3);
         let rest_left = b.position("hand.l");
         b.reach(

@@ -106,25 +106,23 @@ pub fn scan(file: FileId, text: &str) -> Diagnostics {
                 }
                 continue;
             }
-            b'{' | b'(' => {
-                if !too_deep {
-                    stack.push((b as char, i));
-                    if stack.len() > MAX_NESTING {
-                        too_deep = true;
-                        report(
-                            &mut diags,
-                            &mut reported_line,
-                            line_start,
-                            Diagnostic::error(
-                                "E0005",
-                                format!("nesting is deeper than {MAX_NESTING} levels"),
-                            )
-                            .at(Span::new(file, i, i + 1), "this bracket is too deep")
-                            .with_help(
-                                "storyboards need only a few levels of braces; is a `}` missing?",
-                            ),
-                        );
-                    }
+            b'{' | b'(' if !too_deep => {
+                stack.push((b as char, i));
+                if stack.len() > MAX_NESTING {
+                    too_deep = true;
+                    report(
+                        &mut diags,
+                        &mut reported_line,
+                        line_start,
+                        Diagnostic::error(
+                            "E0005",
+                            format!("nesting is deeper than {MAX_NESTING} levels"),
+                        )
+                        .at(Span::new(file, i, i + 1), "this bracket is too deep")
+                        .with_help(
+                            "storyboards need only a few levels of braces; is a `}` missing?",
+                        ),
+                    );
                 }
             }
             b'}' | b')' if !too_deep => {
