@@ -28,8 +28,3 @@ pub fn humanoid() -> &'static Skeleton {
             .expect("the stdlib humanoid checks clean (tested)")
     })
 }
-
-/// The folder of the default motion library, next to the sources.
-pub fn motions_dir() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/stdlib/motions"))
-}
