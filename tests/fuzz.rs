@@ -79,33 +79,9 @@ panel at 2s for 48 frames {
 "#,
 ];
 
-/// Tokens random storyboards are made of.
-const TOKENS: &[&str] = &[
-    "title",
-    "fps",
-    "library",
-    "include",
-    "cast",
-    "panel",
-    "pose",
-    "style",
-    "camera",
-    "shot",
-    "angle",
-    "skeleton",
-    "retarget",
-    "direction",
-    "say",
-    "at",
-    "facing",
-    "toward",
-    "draws",
-    "sketch",
-    "on",
-    "for",
-    "to",
-    "use",
-    "ic",
+/// Tokens random storyboards are made of, besides the keywords
+/// ([`ekonte::check::KEYWORDS`]).
+const OTHER_TOKENS: &[&str] = &[
     "gain",
     "offset",
     "speed",
@@ -184,10 +160,19 @@ const TOKENS: &[&str] = &[
     "\u{7}",
 ];
 
-/// A random storyboard made of [`TOKENS`] and separators.
+/// The keywords and the other tokens.
+fn tokens() -> Vec<&'static str> {
+    ekonte::check::KEYWORDS
+        .iter()
+        .chain(OTHER_TOKENS)
+        .copied()
+        .collect()
+}
+
+/// A random storyboard made of [`tokens`] and separators.
 fn token_soup() -> impl Strategy<Value = String> {
     let piece = (
-        prop::sample::select(TOKENS),
+        prop::sample::select(tokens()),
         prop::sample::select(&[" ", " ", "\n", "", "\n  ", "\r\n"][..]),
     );
     prop::collection::vec(piece, 0..80).prop_map(|pieces| {

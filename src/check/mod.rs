@@ -119,7 +119,7 @@ pub fn stdlib_skeleton(name: &str) -> Option<Skeleton> {
 }
 
 /// The words that cannot name a character, style or pose.
-pub(crate) const KEYWORDS: &[&str] = &[
+pub const KEYWORDS: &[&str] = &[
     "title",
     "fps",
     "library",
