@@ -3,22 +3,20 @@
 //! The walk is imported as a library clip (retargeted onto the humanoid, θ
 //! relative to the whole library's mean rotations).
 
+mod common;
+
 use ekonte::ica::{FeatureSpace, IcaSettings};
 use ekonte::mocap::library::{load_library, LibraryOptions};
 use ekonte::mocap::posture::RootStart;
 use ekonte::source::SourceMap;
-use std::path::Path;
 
 #[test]
 fn a_walk_survives_projection_onto_the_components() {
-    let dir = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/mocap/bandai-1"
-    ));
-    if !dir.is_dir() {
-        eprintln!("skipping: mocap data not found at {}", dir.display());
+    let Some(data) = common::data_dir() else {
         return;
-    }
+    };
+    let dir = data.join("bandai-1");
+    let dir = dir.as_path();
     let mut sources = SourceMap::new();
     let lib = load_library(
         dir,

@@ -112,12 +112,7 @@ fn bandai_actors_have_their_own_skeletons() {
 fn retargeted_motion_survives_bvh() {
     let Some(dir) = data_dir() else { return };
     let source = common::load(&dir.join("cmu/131_01.bvh"), 30.0);
-    let names: Vec<&str> = source
-        .skeleton
-        .joints
-        .iter()
-        .map(|j| j.name.as_str())
-        .collect();
+    let names = source.skeleton.names();
     let map = choose_stdlib_map(names.iter().copied()).unwrap();
     let out = retarget(&source, &map, humanoid(), &RetargetOptions::default()).unwrap();
     let back = parse_bvh(&write_bvh(&out), FileId(0)).unwrap();
@@ -161,12 +156,7 @@ fn mixamo_humanoid_clip() -> (Clip, Clip) {
 #[test]
 fn a_mixamo_rig_is_recognised_and_retargeted() {
     let (original, renamed) = mixamo_humanoid_clip();
-    let names: Vec<&str> = renamed
-        .skeleton
-        .joints
-        .iter()
-        .map(|j| j.name.as_str())
-        .collect();
+    let names = renamed.skeleton.names();
     let map = choose_stdlib_map(names.iter().copied()).expect("mixamo map fits");
     assert_eq!(map.name, "mixamo");
     let out = retarget(&renamed, &map, humanoid(), &RetargetOptions { height: 1.8 }).unwrap();
@@ -202,12 +192,7 @@ fn subjects_stand_upright_with_feet_forward() {
         "bandai-1/dataset-1_bow_old_001.bvh",
     ] {
         let clip = common::load(&dir.join(path), 30.0);
-        let names: Vec<&str> = clip
-            .skeleton
-            .joints
-            .iter()
-            .map(|j| j.name.as_str())
-            .collect();
+        let names = clip.skeleton.names();
         let map = choose_stdlib_map(names.iter().copied()).unwrap();
         let joint = |h: &str| {
             let source = &map.entries.iter().find(|e| e.target == h).unwrap().source;

@@ -13,24 +13,14 @@ const CMU_WALK: &str = "cmu/131_01.bvh";
 const CMU_SLOW_WALK: &str = "cmu/131_02.bvh";
 
 fn retargeted(source: &Clip, humanoid: &Skeleton) -> Clip {
-    let names: Vec<&str> = source
-        .skeleton
-        .joints
-        .iter()
-        .map(|j| j.name.as_str())
-        .collect();
+    let names = source.skeleton.names();
     let map = choose_stdlib_map(names.iter().copied()).expect("a stdlib map fits");
     retarget(source, &map, humanoid, &RetargetOptions::default()).expect("retargets")
 }
 
 /// Pairs (humanoid joint, source joint) of mapped joints, by the stdlib map.
 fn pairs(source: &Clip) -> Vec<(String, String)> {
-    let names: Vec<&str> = source
-        .skeleton
-        .joints
-        .iter()
-        .map(|j| j.name.as_str())
-        .collect();
+    let names = source.skeleton.names();
     let map = choose_stdlib_map(names.iter().copied()).unwrap();
     names
         .iter()

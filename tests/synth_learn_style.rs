@@ -2,19 +2,17 @@
 //! is storyboard text, and applied to the normal walk it comes closer to the
 //! tired walk than the unedited normal walk.
 
-use std::path::Path;
+mod common;
+
 use std::process::Command;
 
 #[test]
 fn learned_tired_style_brings_the_normal_walk_closer() {
-    let dir = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/mocap/bandai-1"
-    ));
-    if !dir.is_dir() {
-        eprintln!("skipping: mocap data not found at {}", dir.display());
+    let Some(data) = common::data_dir() else {
         return;
-    }
+    };
+    let dir = data.join("bandai-1");
+    let dir = dir.as_path();
     let out = Command::new(env!("CARGO_BIN_EXE_ekonte"))
         .args(["library", "learn-style"])
         .arg(dir)

@@ -89,7 +89,7 @@ impl ClipTree {
 pub fn load_tree(path: &Path, sources: &mut SourceMap) -> Result<ClipTree, Diagnostics> {
     let (_, clip) = read_bvh(path, sources)?;
     let skeleton = &clip.skeleton;
-    let names: Vec<&str> = skeleton.joints.iter().map(|j| j.name.as_str()).collect();
+    let names = skeleton.names();
     let map: Option<RetargetMap> = choose_stdlib_map(names.iter().copied());
     let target = |name: &str| {
         map.as_ref()

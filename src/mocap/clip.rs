@@ -95,6 +95,11 @@ pub struct ClipSkeleton {
 }
 
 impl ClipSkeleton {
+    /// The joints' names, in order.
+    pub fn names(&self) -> Vec<&str> {
+        self.joints.iter().map(|j| j.name.as_str()).collect()
+    }
+
     /// Index of the joint with this name.
     pub fn joint(&self, name: &str) -> Option<usize> {
         self.joints.iter().position(|j| j.name == name)

@@ -154,12 +154,7 @@ fn import(
             ..d
         }]
     })?;
-    let names: Vec<&str> = clip
-        .skeleton
-        .joints
-        .iter()
-        .map(|j| j.name.as_str())
-        .collect();
+    let names = clip.skeleton.names();
     let fits = |m: &RetargetMap| names.iter().any(|n| m.target_of(n) == Some("pelvis"));
     let map = options
         .maps
