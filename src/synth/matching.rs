@@ -13,7 +13,7 @@ use crate::diag::{Diagnostics, Warned};
 use crate::ica::{FeatureSpace, IcaSettings};
 use crate::mocap::posture::ROOT_PARAMS;
 use crate::mocap::{Clip, PostureSpace};
-use ndarray::{s, Array1, Array2, ArrayView1, Axis};
+use ndarray::{s, Array1, Array2, ArrayView1, ArrayView2, Axis};
 
 /// Indices of θ that are rates of the root (velocity x, z and yaw rate):
 /// a single key pose does not know them, so they are not pose features.
@@ -138,6 +138,16 @@ impl MotionDatabase {
         samples: &[SampleClip<'_>],
         settings: &IcaSettings,
     ) -> Result<Warned<MotionDatabase>, Diagnostics> {
+        Self::build_with(posture, samples, |data| FeatureSpace::fit(data, settings))
+    }
+
+    /// [`MotionDatabase::build`] with the feature space fitted by `fit` on
+    /// the pose features of every frame (e.g. through [`crate::ica::Cache`]).
+    pub fn build_with(
+        posture: PostureSpace,
+        samples: &[SampleClip<'_>],
+        fit: impl FnOnce(ArrayView2<f64>) -> Result<Warned<FeatureSpace>, Diagnostics>,
+    ) -> Result<Warned<MotionDatabase>, Diagnostics> {
         let thetas: Vec<Array2<f64>> = samples.iter().map(|c| posture.encode(c.clip)).collect();
         let rows: usize = thetas.iter().map(|t| t.nrows()).sum();
         let width = posture.dim() - ROOT_RATES.len();
@@ -152,7 +162,7 @@ impl MotionDatabase {
         let Warned {
             value: features,
             warnings,
-        } = FeatureSpace::fit(data.view(), settings)?;
+        } = fit(data.view())?;
         let stacked = features.project_all(data.view());
         let mut owners = Vec::with_capacity(rows);
         let mut clips = Vec::with_capacity(samples.len());
