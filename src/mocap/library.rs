@@ -8,7 +8,7 @@
 //! The ICA stage fits on [`Library::theta`], the frames of all clips stacked
 //! in file-name order; [`LibraryClip::frames`] says which rows are whose.
 
-use super::bvh_parse::{read_bvh_with, BvhLimits};
+use super::bvh_parse::{parse_bvh_with, read_bvh_with, BvhLimits};
 use super::clip::Clip;
 use super::labels::{labels_from_name, parse_labels, Labels};
 use super::normalise::{normalise, LengthUnit, NormaliseOptions};
@@ -129,10 +129,18 @@ fn bvh_files(dir: &Path, max: usize) -> Result<Vec<PathBuf>, Diagnostic> {
 /// Imports one file: parse, fold quirks, normalise, choose its map.
 fn import(
     path: &Path,
+    text: Option<&str>,
     options: &LibraryOptions,
     sources: &mut SourceMap,
 ) -> Result<(Clip, RetargetMap), Diagnostics> {
-    let (file, mut clip) = read_bvh_with(path, sources, &options.limits)?;
+    let (file, mut clip) = match text {
+        None => read_bvh_with(path, sources, &options.limits)?,
+        Some(text) => {
+            let file = sources.add(path, text.to_string());
+            let clip = parse_bvh_with(&sources.get(file).text, file, &options.limits)?;
+            (file, clip)
+        }
+    };
     if clip.frames() == 0 {
         let text = &sources.get(file).text;
         let span = crate::source::Span::new(file, 0, text.find('\n').unwrap_or(text.len()));
@@ -234,6 +242,7 @@ pub fn load_library(
     sources: &mut SourceMap,
 ) -> Result<Library, Diagnostics> {
     let files = bvh_files(dir, options.max_clips).map_err(|d| vec![d])?;
+    let files: Vec<(PathBuf, Option<&str>)> = files.into_iter().map(|f| (f, None)).collect();
     let sidecar = dir.join("labels.txt");
     let mut labelled = Default::default();
     let mut errors: Diagnostics = Vec::new();
@@ -252,10 +261,50 @@ pub fn load_library(
             )),
         }
     }
+    if files.is_empty() {
+        return Err(vec![Diagnostic::error(
+            "E0534",
+            format!("no .bvh clips in `{}`", dir.display()),
+        )]);
+    }
+    assemble(&files, labelled, errors, humanoid, options, sources)
+}
+
+/// Loads a library whose clips are given as texts (e.g. compiled into the
+/// binary): each `(path, text)`, the path naming the clip in diagnostics
+/// and giving its labels by its file name.
+pub fn load_library_texts(
+    files: &[(PathBuf, &str)],
+    humanoid: &Skeleton,
+    options: &LibraryOptions,
+    sources: &mut SourceMap,
+) -> Result<Library, Diagnostics> {
+    let files: Vec<(PathBuf, Option<&str>)> =
+        files.iter().map(|(p, t)| (p.clone(), Some(*t))).collect();
+    assemble(
+        &files,
+        Default::default(),
+        Vec::new(),
+        humanoid,
+        options,
+        sources,
+    )
+}
+
+/// Imports, retargets and encodes `files` (a text, or `None` to read the
+/// path), labelled by `labelled` or else by their names.
+fn assemble(
+    files: &[(PathBuf, Option<&str>)],
+    labelled: std::collections::BTreeMap<String, Labels>,
+    mut errors: Diagnostics,
+    humanoid: &Skeleton,
+    options: &LibraryOptions,
+    sources: &mut SourceMap,
+) -> Result<Library, Diagnostics> {
     let mut imported = Vec::new();
     let mut paths = Vec::new();
-    for path in &files {
-        match import(path, options, sources) {
+    for (path, text) in files {
+        match import(path, *text, options, sources) {
             Ok(clip) => {
                 imported.push(clip);
                 paths.push(path);
@@ -289,7 +338,7 @@ pub fn load_library(
     if clips.is_empty() {
         return Err(vec![Diagnostic::error(
             "E0534",
-            format!("no .bvh clips in `{}`", dir.display()),
+            "the motion library has no .bvh clips",
         )]);
     }
     let refs: Vec<&Clip> = clips.iter().map(|c| &c.clip).collect();
