@@ -24,6 +24,7 @@ pub mod lift;
 pub mod limits;
 pub mod mocap;
 pub mod motions;
+pub mod pipeline;
 pub mod preview;
 pub mod sheet;
 pub mod skeleton;

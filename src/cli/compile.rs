@@ -4,7 +4,9 @@ use super::{BuildArgs, CheckArgs, Emit, FmtArgs, Format};
 use crate::check::{check_file, Checked};
 use crate::diag::{self, Diagnostic};
 use crate::source::SourceMap;
-use crate::{emit, synth};
+use crate::emit;
+use crate::pipeline::Pipeline;
+use crate::synth::library::default_cache;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::process::ExitCode;
@@ -123,12 +125,20 @@ pub fn build(args: BuildArgs) -> ExitCode {
             main_out.display()
         ));
     }
-    let checked = check_file(&args.file);
-    report(&checked.sources, checked.diagnostics(), args.format);
-    let Ok(board) = &checked.result else {
-        return ExitCode::from(1);
+    let Checked {
+        mut sources,
+        result,
+    } = check_file(&args.file);
+    let board = match &result {
+        Ok(board) => {
+            report(&sources, &board.warnings, args.format);
+            &board.value
+        }
+        Err(errors) => {
+            report(&sources, errors, args.format);
+            return ExitCode::from(1);
+        }
     };
-    let board = &board.value;
     let mut request = emit::Request {
         gltf: None,
         bvh: args.bvh.clone(),
@@ -154,10 +164,14 @@ pub fn build(args: BuildArgs) -> ExitCode {
     }
     let wants_motion = kind == Emit::Gltf || request != emit::Request::default();
     if wants_motion {
-        let anim = match synth::synthesize(board) {
-            Ok(a) => a,
+        let mut pipeline = Pipeline::new(if args.no_cache { None } else { default_cache() });
+        let anim = match pipeline.animate(board, &mut sources) {
+            Ok(a) => {
+                report(&sources, &a.warnings, args.format);
+                a.value
+            }
             Err(diags) => {
-                report(&checked.sources, &diags, args.format);
+                report(&sources, &diags, args.format);
                 return ExitCode::from(1);
             }
         };

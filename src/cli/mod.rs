@@ -137,6 +137,11 @@ pub struct BuildArgs {
     /// How to print diagnostics.
     #[arg(long, value_enum, default_value_t)]
     pub format: Format,
+    /// Fit the library's feature space afresh instead of reading it from the
+    /// cache (`$EKONTE_CACHE_DIR`, else `$XDG_CACHE_HOME/ekonte`, else
+    /// `~/.cache/ekonte`).
+    #[arg(long)]
+    pub no_cache: bool,
 }
 
 impl BuildArgs {

@@ -25,19 +25,32 @@ pub fn run(args: SheetArgs) -> ExitCode {
     if !args.file.is_file() {
         return fail(format!("cannot read `{}`", args.file.display()));
     }
-    let checked = check_file(&args.file);
-    report(&checked.sources, checked.diagnostics(), args.format);
-    let Ok(board) = &checked.result else {
-        return ExitCode::from(1);
-    };
-    let anim = match crate::synth::synthesize(&board.value) {
-        Ok(a) => a,
-        Err(diags) => {
-            report(&checked.sources, &diags, args.format);
+    let crate::check::Checked {
+        mut sources,
+        result,
+    } = check_file(&args.file);
+    let board = match &result {
+        Ok(board) => {
+            report(&sources, &board.warnings, args.format);
+            &board.value
+        }
+        Err(errors) => {
+            report(&sources, errors, args.format);
             return ExitCode::from(1);
         }
     };
-    let svg = crate::sheet::sheet(&board.value, &anim);
+    let mut pipeline = crate::pipeline::Pipeline::new(crate::synth::library::default_cache());
+    let anim = match pipeline.animate(board, &mut sources) {
+        Ok(a) => {
+            report(&sources, &a.warnings, args.format);
+            a.value
+        }
+        Err(diags) => {
+            report(&sources, &diags, args.format);
+            return ExitCode::from(1);
+        }
+    };
+    let svg = crate::sheet::sheet(board, &anim);
     let output = args
         .output
         .unwrap_or_else(|| args.file.with_extension("svg"));

@@ -58,6 +58,7 @@ pub fn run(args: WatchArgs) -> ExitCode {
         })
     } else {
         Box::new(AnimationCompiler {
+            pipeline: crate::pipeline::Pipeline::new(crate::synth::library::default_cache()),
             request: crate::emit::Request {
                 gltf: Some(output),
                 bvh: args.bvh.clone(),
@@ -77,6 +78,7 @@ pub fn run(args: WatchArgs) -> ExitCode {
             Box::new(crate::preview::PreviewCompiler {
                 inner: compiler,
                 shared,
+                pipeline: crate::pipeline::Pipeline::new(crate::synth::library::default_cache()),
             })
         }
         None => compiler,

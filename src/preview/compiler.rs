@@ -12,13 +12,15 @@ pub struct PreviewCompiler<C> {
     pub inner: C,
     /// Where the preview's resources go.
     pub shared: Arc<Shared>,
+    /// The stages after the checker, with what they keep between rebuilds.
+    pub pipeline: crate::pipeline::Pipeline,
 }
 
 impl<C: Compiler> Compiler for PreviewCompiler<C> {
     fn compile(&mut self, main: &Path) -> Result<Compiled, Failed> {
         match self.inner.compile(main) {
             Ok(compiled) => {
-                match build(main) {
+                match build(main, &mut self.pipeline) {
                     Ok(b) => self.shared.publish_build(b),
                     Err(text) => self.shared.publish_failure(text),
                 }
@@ -33,15 +35,19 @@ impl<C: Compiler> Compiler for PreviewCompiler<C> {
 }
 
 /// The sheet and the animation data of the storyboard at `main`.
-fn build(main: &Path) -> Result<Build, String> {
-    let checked = crate::check::check_file(main);
-    let render =
-        |d: &[crate::diag::Diagnostic]| crate::diag::render(&checked.sources, d, false, 100);
-    let board = match &checked.result {
+fn build(main: &Path, pipeline: &mut crate::pipeline::Pipeline) -> Result<Build, String> {
+    let crate::check::Checked {
+        mut sources,
+        result,
+    } = crate::check::check_file(main);
+    let board = match &result {
         Ok(b) => &b.value,
-        Err(_) => return Err(render(checked.diagnostics())),
+        Err(d) => return Err(crate::diag::render(&sources, d, false, 100)),
     };
-    let anim = crate::synth::synthesize(board).map_err(|d| render(&d))?;
+    let anim = pipeline
+        .animate(board, &mut sources)
+        .map_err(|d| crate::diag::render(&sources, &d, false, 100))?
+        .value;
     Ok(Build {
         title: board.title.clone().unwrap_or_else(|| {
             main.file_name()

@@ -123,7 +123,7 @@ mod tests {
                     panel 2s {\n  a at (0m, 0m)\n  say a \"one\"\n  say a \"two\"\n}\n";
         let checked = crate::check::check_text(std::path::Path::new("t.ekonte"), text);
         let board = checked.result.expect("checks").value;
-        let anim = crate::synth::synthesize(&board).unwrap();
+        let anim = crate::synth::interpolate(&board).unwrap();
         let v: serde_json::Value = serde_json::from_str(&animation_json(&board, &anim)).unwrap();
         assert_eq!(v["dialogue"][0]["end"], 1.0);
         assert_eq!(v["dialogue"][1]["start"], 1.0);

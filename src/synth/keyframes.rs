@@ -72,7 +72,7 @@ pub fn euler_xyz(angles: [f64; 3]) -> UnitQuaternion<f64> {
 /// A body pose: one local rotation per joint.
 type Pose = Vec<UnitQuaternion<f64>>;
 
-fn track(board: &Board, c: usize, frames: usize) -> Track {
+pub(crate) fn track(board: &Board, c: usize, frames: usize) -> Track {
     let character = &board.cast[c];
     let skeleton = &character.skeleton;
     let n = skeleton.joints.len();
@@ -112,7 +112,7 @@ fn track(board: &Board, c: usize, frames: usize) -> Track {
 }
 
 /// The relaxed standing pose for `skeleton` (joints it lacks stay at rest).
-fn relaxed_pose(skeleton: &Skeleton) -> Pose {
+pub(crate) fn relaxed_pose(skeleton: &Skeleton) -> Pose {
     let mut pose = vec![UnitQuaternion::identity(); skeleton.joints.len()];
     for (name, degrees) in RELAXED {
         if let Some(j) = skeleton.joint(name) {
@@ -201,13 +201,13 @@ fn stage_at(board: &Board, c: usize, k: usize) -> ([f64; 2], f64) {
     (position, facing)
 }
 
-fn stage_of(panel: &Panel, c: usize) -> Option<&StagePose> {
+pub(crate) fn stage_of(panel: &Panel, c: usize) -> Option<&StagePose> {
     panel.stage.iter().find(|s| s.character == c)
 }
 
 /// Where the panel's actions leave a character that starts at `start`, and
 /// whether one of them is a `turns`.
-fn end_of(panel: &Panel, start: &StagePose) -> (StagePose, bool) {
+pub(crate) fn end_of(panel: &Panel, start: &StagePose) -> (StagePose, bool) {
     let c = start.character;
     let mut end = start.clone();
     let mut turns = false;
@@ -248,7 +248,7 @@ fn heading_to(from: [f64; 2], to: [f64; 2], fallback: f64) -> f64 {
 }
 
 /// An angle in (-π, π].
-fn wrap_angle(a: f64) -> f64 {
+pub(crate) fn wrap_angle(a: f64) -> f64 {
     let x = a.rem_euclid(2.0 * PI);
     if x > PI {
         x - 2.0 * PI

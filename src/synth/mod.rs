@@ -1,11 +1,11 @@
 //! Synthesis (paper section 3.3–3.4): the motion between key poses from the
 //! sample clips, joined smoothly, and component edits that change its style.
 //!
-//! The example-based in-betweening ([`inbetween`], [`matching`], …) works on
-//! any clip skeleton and is what `ekonte eval inbetween` measures. Storyboards
-//! are not yet routed through it: [`synthesize`] turns a Board into an
-//! Animation with [`keyframes`], a plain key-pose interpolation that needs no
-//! motion library, until the drawn figures are lifted to key poses.
+//! [`synthesize`] animates a Board from a [`library::MotionLibrary`] and the
+//! lifted drawings ([`storyboard`]); the example-based in-betweening under it
+//! ([`inbetween`], [`matching`], …) works on any clip skeleton and is what
+//! `ekonte eval inbetween` measures. [`keyframes`] is the plain key-pose
+//! interpolation for characters the library cannot animate.
 
 pub mod baseline;
 pub mod clip_adapter;
@@ -14,24 +14,43 @@ pub mod displacement;
 pub mod hermite;
 pub mod inbetween;
 pub mod keyframes;
+pub mod library;
 pub mod matching;
 pub mod root;
+pub mod storyboard;
 pub mod style;
 pub mod timewarp;
 
 use crate::animation::Animation;
 use crate::board::Board;
-use crate::diag::{Diagnostic, Diagnostics};
+use crate::diag::{Diagnostic, Diagnostics, Warned};
 
 /// Most joint samples (frames × joints, summed over the cast) one animation
 /// may hold; past this the motion would need gigabytes.
 pub const MAX_JOINT_SAMPLES: u64 = 20_000_000;
 
-/// The animation of `board`, by the best method available (for now the
-/// key-pose interpolation of [`keyframes`]).
+/// The animation of `board` from the clips of `motions`, through the key
+/// poses of `drawn` (lifted figures) and the Board's named poses and stage.
 ///
 /// Fails only when the animation would be too large to hold in memory.
-pub fn synthesize(board: &Board) -> Result<Animation, Diagnostics> {
+pub fn synthesize(
+    board: &Board,
+    motions: &library::MotionLibrary,
+    drawn: &[storyboard::DrawnPose],
+) -> Result<Warned<Animation>, Diagnostics> {
+    check_size(board)?;
+    Ok(storyboard::animate(board, motions, drawn))
+}
+
+/// The key-pose interpolation of `board` ([`keyframes`]), which needs no
+/// motion library.
+pub fn interpolate(board: &Board) -> Result<Animation, Diagnostics> {
+    check_size(board)?;
+    Ok(keyframes::interpolate(board))
+}
+
+/// Refuses an animation too large to hold in memory.
+pub fn check_size(board: &Board) -> Result<(), Diagnostics> {
     let joints: u64 = board
         .cast
         .iter()
@@ -57,7 +76,7 @@ pub fn synthesize(board: &Board) -> Result<Animation, Diagnostics> {
         }
         return Err(vec![d]);
     }
-    Ok(keyframes::interpolate(board))
+    Ok(())
 }
 
 #[cfg(test)]
@@ -70,7 +89,7 @@ mod tests {
         let checked = crate::check::check_text(std::path::Path::new("t.ekonte"), text);
         let board = checked.result.expect("checks").value;
         assert!(board.frames * board.cast[0].skeleton.joints.len() as u64 > MAX_JOINT_SAMPLES);
-        let err = synthesize(&board).unwrap_err();
+        let err = check_size(&board).unwrap_err();
         assert_eq!(err[0].code, "E0801");
         assert!(err[0].span().is_some());
     }

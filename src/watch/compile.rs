@@ -108,10 +108,12 @@ impl Compiler for BoardCompiler {
 /// Compiles a storyboard to its animation outputs, like `ekonte build`:
 /// glTF (`.glb` or `.gltf` + `.bin`), and optionally BVH and WebVTT.
 ///
-/// This is where the fitted feature space of the motion library is to be
-/// kept between rebuilds once the example-based synthesis uses it.
+/// The pipeline keeps the motion library and its fitted feature space in
+/// memory between rebuilds.
 #[derive(Debug, Clone)]
 pub struct AnimationCompiler {
+    /// The stages after the checker, with what they keep.
+    pub pipeline: crate::pipeline::Pipeline,
     /// Which files to produce.
     pub request: crate::emit::Request,
     /// Whether diagnostics are rendered with colours.
@@ -122,11 +124,17 @@ pub struct AnimationCompiler {
 
 impl Compiler for AnimationCompiler {
     fn compile(&mut self, main: &Path) -> Result<Compiled, Failed> {
-        let c = check(main, self.color, self.width)?;
-        let anim = crate::synth::synthesize(&c.board).map_err(|d| Failed {
-            inputs: c.inputs.clone(),
-            diagnostics: diag::render(&c.sources, &d, self.color, self.width),
-        })?;
+        let mut c = check(main, self.color, self.width)?;
+        let anim = self
+            .pipeline
+            .animate(&c.board, &mut c.sources)
+            .map_err(|d| Failed {
+                inputs: c.inputs.clone(),
+                diagnostics: diag::render(&c.sources, &d, self.color, self.width),
+            })?;
+        c.warnings
+            .push_str(&diag::render(&c.sources, &anim.warnings, self.color, self.width));
+        let anim = anim.value;
         let files =
             crate::emit::outputs(&c.board, &anim, &self.request).map_err(|message| Failed {
                 inputs: c.inputs.clone(),

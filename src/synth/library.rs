@@ -1,0 +1,232 @@
+//! The motion library a storyboard animates with: its clips on the stdlib
+//! humanoid, and the motion database (posture space, ICA feature space,
+//! contacts) the in-betweener searches; verbs pick clips in it by their
+//! content label (`walk`, `wave`, …).
+//!
+//! The feature spaces are fitted through the on-disk [`Cache`] when one is
+//! given, so a second build of the same library fits nothing; `watch` keeps
+//! the whole [`MotionLibrary`] in memory between rebuilds.
+
+use super::contact::{detect, find_legs, Leg};
+use super::matching::{MotionDatabase, SampleClip};
+use crate::board::{Board, LibraryRef};
+use crate::diag::{Diagnostic, Diagnostics, Warned};
+use crate::ica::{Cache, FeatureSpace, IcaSettings};
+use crate::mocap::library::load_library_texts;
+use crate::mocap::{load_library, Library, LibraryOptions};
+use crate::source::SourceMap;
+use ndarray::ArrayView2;
+use std::path::{Path, PathBuf};
+
+/// The loaded library with its databases.
+#[derive(Debug, Clone)]
+pub struct MotionLibrary {
+    /// Which library this is (for reuse between rebuilds).
+    pub origin: LibraryOrigin,
+    /// The clips on the humanoid.
+    pub library: Library,
+    /// The database of every clip.
+    pub all: MotionDatabase,
+    /// The humanoid's legs, for planting feet.
+    pub legs: Option<[Leg; 2]>,
+    /// Height (metres) of the humanoid the clips are retargeted to.
+    pub height: f64,
+    /// The frame rate the clips were resampled to.
+    pub fps: u32,
+}
+
+/// Where a library came from, with what identifies its version.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum LibraryOrigin {
+    /// The motions compiled into the binary.
+    Stdlib,
+    /// A folder: its path and each clip file's path, length and modification
+    /// time when it was read.
+    Folder {
+        path: PathBuf,
+        files: Vec<(PathBuf, u64, Option<std::time::SystemTime>)>,
+    },
+}
+
+impl LibraryOrigin {
+    /// The origin `board` asks for, as it is on disk now.
+    pub fn of(board: &Board) -> LibraryOrigin {
+        match &board.library {
+            LibraryRef::Stdlib => LibraryOrigin::Stdlib,
+            LibraryRef::Folder { path, .. } => LibraryOrigin::Folder {
+                path: path.clone(),
+                files: folder_files(path),
+            },
+        }
+    }
+
+    /// The files to watch for changes of the library.
+    pub fn inputs(&self) -> Vec<PathBuf> {
+        match self {
+            LibraryOrigin::Stdlib => Vec::new(),
+            LibraryOrigin::Folder { path, files } => {
+                let mut out = vec![path.clone()];
+                out.extend(files.iter().map(|f| f.0.clone()));
+                out
+            }
+        }
+    }
+}
+
+/// The `.bvh` and `labels.txt` files of `dir` with length and mtime, sorted.
+fn folder_files(dir: &Path) -> Vec<(PathBuf, u64, Option<std::time::SystemTime>)> {
+    let Ok(read) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut out: Vec<_> = read
+        .flatten()
+        .filter(|e| {
+            let p = e.path();
+            p.extension().is_some_and(|x| x.eq_ignore_ascii_case("bvh"))
+                || p.file_name().is_some_and(|n| n == "labels.txt")
+        })
+        .filter_map(|e| {
+            let m = e.metadata().ok()?;
+            Some((e.path(), m.len(), m.modified().ok()))
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+/// The on-disk cache of fitted feature spaces: `$EKONTE_CACHE_DIR`, else
+/// `$XDG_CACHE_HOME/ekonte`, else `~/.cache/ekonte`; `None` when none of
+/// them is set.
+pub fn default_cache() -> Option<Cache> {
+    let var = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty());
+    let dir = var("EKONTE_CACHE_DIR")
+        .map(PathBuf::from)
+        .or_else(|| var("XDG_CACHE_HOME").map(|d| PathBuf::from(d).join("ekonte")))
+        .or_else(|| var("HOME").map(|h| PathBuf::from(h).join(".cache/ekonte")))?;
+    Some(Cache::new(dir))
+}
+
+impl MotionLibrary {
+    /// Loads the library `board` asks for and builds its databases; BVH
+    /// texts go into `sources` so that their diagnostics can be shown.
+    pub fn load(
+        board: &Board,
+        cache: Option<&Cache>,
+        sources: &mut SourceMap,
+    ) -> Result<Warned<MotionLibrary>, Diagnostics> {
+        let origin = LibraryOrigin::of(board);
+        let humanoid = crate::stdlib::humanoid();
+        let options = LibraryOptions {
+            fps: board.fps as f64,
+            ..LibraryOptions::default()
+        };
+        let library = match &board.library {
+            LibraryRef::Stdlib => {
+                let files: Vec<(PathBuf, &str)> = crate::stdlib::MOTIONS
+                    .iter()
+                    .map(|(name, text)| (crate::stdlib::display_path(&format!("motions/{name}")), *text))
+                    .collect();
+                load_library_texts(&files, humanoid, &options, sources)?
+            }
+            LibraryRef::Folder { path, span } => {
+                load_library(path, humanoid, &options, sources).map_err(|mut d| {
+                    for e in d.iter_mut().filter(|e| e.span().is_none()) {
+                        *e = e.clone().at(*span, "the library named here");
+                    }
+                    d
+                })?
+            }
+        };
+        Self::from_library(origin, library, options.height, board.fps, cache)
+    }
+
+    /// Builds the databases of a loaded library.
+    pub fn from_library(
+        origin: LibraryOrigin,
+        library: Library,
+        height: f64,
+        fps: u32,
+        cache: Option<&Cache>,
+    ) -> Result<Warned<MotionLibrary>, Diagnostics> {
+        let legs = library.clips.first().and_then(|c| find_legs(&c.clip.skeleton));
+        let contacts: Vec<Vec<[bool; 2]>> = library
+            .clips
+            .iter()
+            .map(|c| legs.map(|l| detect(&c.clip, &l)).unwrap_or_default())
+            .collect();
+        let samples: Vec<SampleClip<'_>> = library
+            .clips
+            .iter()
+            .zip(&contacts)
+            .map(|(c, contacts)| SampleClip {
+                name: &c.name,
+                content: c.labels.content.as_deref(),
+                clip: &c.clip,
+                contacts,
+            })
+            .collect();
+        let settings = IcaSettings::default();
+        let fit = |data: ArrayView2<f64>| fit_space(data, &settings, cache);
+        let Warned {
+            value: all,
+            warnings,
+        } = MotionDatabase::build_with(library.posture.clone(), &samples, fit)?;
+        Ok(Warned {
+            value: MotionLibrary {
+                origin,
+                library,
+                all,
+                legs,
+                height,
+                fps,
+            },
+            warnings,
+        })
+    }
+}
+
+/// A feature space fitted on `data`, through `cache` when there is one.
+fn fit_space(
+    data: ArrayView2<f64>,
+    settings: &IcaSettings,
+    cache: Option<&Cache>,
+) -> Result<Warned<FeatureSpace>, Diagnostics> {
+    match cache {
+        None => FeatureSpace::fit(data, settings),
+        Some(cache) => {
+            let Warned { value, warnings } = cache.fit(data, settings)?;
+            Ok(Warned {
+                value: value.0,
+                warnings,
+            })
+        }
+    }
+}
+
+/// A warning that a verb found no clip of its kind.
+pub fn missing_content(label: &str, span: crate::source::Span) -> Diagnostic {
+    Diagnostic::warning(
+        "W0502",
+        format!("the motion library has no `{label}` clip; this motion is made from the other clips"),
+    )
+    .at(span, format!("asks for a `{label}` motion"))
+    .with_help(format!(
+        "add a clip whose file name says `{label}` (e.g. `me_{label}_normal_001.bvh`) to the library, or label one in its labels.txt"
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn debug_names() {
+        let text = "cast {\n  a: humanoid(height: 1.7m)\n}\npanel 1s {\n  a idles\n}\n";
+        let checked = crate::check::check_text(std::path::Path::new("t.ekonte"), text);
+        let board = checked.result.expect("checks").value;
+        let mut sources = crate::source::SourceMap::new();
+        let t = std::time::Instant::now();
+        let lib = super::MotionLibrary::load(&board, None, &mut sources).unwrap().value;
+        eprintln!("load {:?}", t.elapsed());
+        eprintln!("{:?}", lib.library.clips[0].clip.skeleton.names());
+        eprintln!("{:?}", board.cast[0].skeleton.joints.iter().map(|j| j.name.clone()).collect::<Vec<_>>());
+    }
+}

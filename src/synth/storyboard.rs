@@ -1,0 +1,614 @@
+//! A storyboard's motion from the library (brief, "Synthesis"): per
+//! character, key poses at the panels' starts — lifted from the drawings or
+//! named poses — and the stage positions, joined by the example-based
+//! in-betweener ([`super::inbetween`]); verbs pick clips by content label,
+//! styles edit the component curves, and the feet are planted.
+//!
+//! Keys the storyboard leaves open are taken from the clips themselves: a
+//! panel where a character `walks` follows a walk clip, played at the pace
+//! that covers the stage distance, with a key every stretch of the clip (and
+//! a loop back to a similar frame where the clip ends), so that the
+//! in-betweener finds the walk and bends it through the drawn poses.
+
+use super::contact::{detect_above, plant};
+use super::inbetween::{synthesize as inbetween, InbetweenOptions, Key, Synthesis};
+use super::keyframes::{end_of, euler_xyz, relaxed_pose, stage_of};
+use super::library::{missing_content, MotionLibrary};
+use super::matching::{pose_features, MotionDatabase};
+use super::root::{nearest_turn, RootState};
+use super::style::apply_style;
+use super::timewarp::sample_row;
+use crate::animation::{Animation, Track};
+use crate::board::{Board, FigureSource, StyleEdit, Verb};
+use crate::diag::{Diagnostic, Warned};
+use crate::mocap::posture::{heading, yaw, ROOT_PARAMS};
+use crate::mocap::Clip;
+use nalgebra::{UnitQuaternion, Vector2, Vector3};
+use ndarray::{s, Array1, Array2};
+
+/// A pose drawn for a character in a panel and lifted to 3D.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DrawnPose {
+    /// Index into `Board::panels`.
+    pub panel: usize,
+    /// Index into `Board::cast`.
+    pub character: usize,
+    /// Local rotations relative to the rest pose; the root's in stage axes,
+    /// facing included.
+    pub rotations: Vec<UnitQuaternion<f64>>,
+}
+
+/// Shortest stretch of a clip (output frames) between two keys taken from
+/// it; a clip nearer its end than this loops back first.
+const MIN_STRETCH: usize = 8;
+
+/// Longest stretch between two keys taken from a clip, output frames.
+const MAX_STRETCH: usize = 45;
+
+/// The in-betweener's settings for storyboards: a piece is refused for the
+/// spline only when it is far off, since the keys taken from a verb's clip
+/// already chose the motion and a bent clip beats a spline.
+const STORYBOARD_OPTIONS: InbetweenOptions = InbetweenOptions {
+    matching: super::matching::MatchOptions {
+        k: 128,
+        lambda: 4.0,
+        mu: 20.0,
+        stretch: (0.5, 2.0),
+    },
+    fallback_cost: 400.0,
+    blend: 16,
+    temperature: 4.0,
+};
+
+/// The animation of `board` with `motions`; characters whose skeleton is not
+/// the library's humanoid are animated by key-pose interpolation (with a
+/// warning).
+pub fn animate(board: &Board, motions: &MotionLibrary, drawn: &[DrawnPose]) -> Warned<Animation> {
+    let frames = board.frames as usize;
+    let mut warnings = Vec::new();
+    let mut tracks = Vec::with_capacity(board.cast.len());
+    for (c, character) in board.cast.iter().enumerate() {
+        let joints = joint_map(&character.skeleton, motions);
+        if joints.is_none() || frames == 0 {
+            if frames > 0 {
+                warnings.push(
+                    Diagnostic::warning(
+                        "W0503",
+                        format!(
+                            "`{}` has a skeleton the motion library was not retargeted to; its motion is interpolated between its poses",
+                            character.name
+                        ),
+                    )
+                    .at(character.span, "this character")
+                    .with_help("give the character the stdlib `humanoid` skeleton to animate it from the clips"),
+                );
+            }
+            tracks.push(super::keyframes::track(board, c, frames));
+            continue;
+        }
+        let joints = joints.expect("checked above");
+        let Warned { value, warnings: w } =
+            CharacterMotion::new(board, motions, c, joints).track(drawn);
+        warnings.extend(w);
+        tracks.push(value);
+    }
+    Warned {
+        value: Animation {
+            fps: board.fps,
+            frames,
+            tracks,
+        },
+        warnings,
+    }
+}
+
+/// What is known of one character at one panel boundary.
+struct Boundary {
+    frame: usize,
+    root: RootState,
+    /// The full pose, when drawn or named.
+    pose: Option<Vec<UnitQuaternion<f64>>>,
+    label: String,
+}
+
+/// The synthesis of one character.
+struct CharacterMotion<'a> {
+    board: &'a Board,
+    motions: &'a MotionLibrary,
+    character: usize,
+    db: &'a MotionDatabase,
+    /// For each joint of the character, its joint in the library's clips.
+    joints: Vec<Option<usize>>,
+    /// Scale from library metres to the character's.
+    scale: f64,
+    floor: f64,
+}
+
+impl<'a> CharacterMotion<'a> {
+    fn new(
+        board: &'a Board,
+        motions: &'a MotionLibrary,
+        character: usize,
+        joints: Vec<Option<usize>>,
+    ) -> CharacterMotion<'a> {
+        CharacterMotion {
+            board,
+            motions,
+            character,
+            joints,
+            db: &motions.all,
+            scale: board.cast[character].height / motions.height,
+            floor: library_floor(motions),
+        }
+    }
+
+    fn track(&self, drawn: &[DrawnPose]) -> Warned<Track> {
+        let mut warnings = Vec::new();
+        let boundaries = self.boundaries(drawn);
+        let keys = self.keys(&boundaries, &mut warnings);
+        let Warned {
+            value: mut synthesis,
+            warnings: w,
+        } = inbetween(self.db, &keys, &STORYBOARD_OPTIONS);
+        warnings.extend(w);
+        self.style(&mut synthesis, keys[0].frame);
+        let key_frames: Vec<usize> = keys.iter().map(|k| k.frame).collect();
+        let clip = self.decode(&synthesis, &key_frames);
+        Warned {
+            value: self.to_track(&clip, keys[0].frame),
+            warnings,
+        }
+    }
+
+    /// Root and known pose at every panel start and at the last frame.
+    fn boundaries(&self, drawn: &[DrawnPose]) -> Vec<Boundary> {
+        let c = self.character;
+        let board = self.board;
+        let mut out: Vec<Boundary> = Vec::new();
+        let mut last_stage = None;
+        for (p, panel) in board.panels.iter().enumerate() {
+            let Some(stage) = stage_of(panel, c) else {
+                continue;
+            };
+            last_stage = Some((p, stage.clone()));
+            let named = panel.figures.iter().rev().find_map(|f| match &f.source {
+                FigureSource::Pose { joints, .. } if f.character == c => {
+                    let n = board.cast[c].skeleton.joints.len();
+                    let mut pose = vec![UnitQuaternion::identity(); n];
+                    for r in joints.iter().filter(|r| r.joint < n) {
+                        pose[r.joint] = euler_xyz(r.angles);
+                    }
+                    pose[0] = yaw(stage.facing) * pose[0];
+                    Some(pose)
+                }
+                _ => None,
+            });
+            let lifted = drawn
+                .iter()
+                .rev()
+                .find(|d| d.panel == p && d.character == c)
+                .map(|d| d.rotations.clone());
+            let pose = lifted.or(named);
+            let root = RootState {
+                position: Vector2::new(stage.position[0], stage.position[1]),
+                heading: pose
+                    .as_ref()
+                    .map_or(stage.facing, |q| heading(&q[0], &Vector3::z())),
+            };
+            let frame = panel.start_frame as usize;
+            let label = panel_label(board, p);
+            match out.last_mut() {
+                Some(b) if b.frame == frame => *b = Boundary { frame, root, pose, label },
+                _ => out.push(Boundary {
+                    frame,
+                    root,
+                    pose,
+                    label,
+                }),
+            }
+        }
+        let end = (board.frames as usize).saturating_sub(1);
+        if let Some((p, stage)) = last_stage {
+            if out.last().is_none_or(|b| b.frame < end) {
+                let (stop, _) = end_of(&board.panels[p], &stage);
+                out.push(Boundary {
+                    frame: end,
+                    root: RootState {
+                        position: Vector2::new(stop.position[0], stop.position[1]),
+                        heading: stop.facing,
+                    },
+                    pose: None,
+                    label: format!("the end of {}", panel_label(board, p)),
+                });
+            }
+        }
+        if out.is_empty() {
+            out.push(Boundary {
+                frame: 0,
+                root: RootState::default(),
+                pose: None,
+                label: "the start".into(),
+            });
+        }
+        // Headings unwrapped along the timeline, and the end's facing: after
+        // a move the character faces where it went.
+        for i in 1..out.len() {
+            let prev = out[i - 1].root.heading;
+            out[i].root.heading = nearest_turn(out[i].root.heading, prev);
+        }
+        out
+    }
+
+    /// The in-betweener's keys: the boundaries, with open poses taken from
+    /// the clips of each panel's verb.
+    fn keys(&self, boundaries: &[Boundary], warnings: &mut Vec<Diagnostic>) -> Vec<Key> {
+        let c = self.character;
+        let mut keys: Vec<Key> = Vec::new();
+        for (i, b) in boundaries.iter().enumerate() {
+            let panel = self.panel_at(b.frame);
+            let verb = panel.and_then(|p| main_action(&self.board.panels[p], c));
+            let theta = match &b.pose {
+                Some(pose) => self.theta_of(pose),
+                None => match keys.last() {
+                    Some(k) => k.theta.clone(),
+                    None => self.opening_theta(verb.map(|v| v.0)),
+                },
+            };
+            keys.push(Key {
+                theta,
+                root: b.root,
+                frame: b.frame,
+                label: b.label.clone(),
+            });
+            let Some(next) = boundaries.get(i + 1) else {
+                break;
+            };
+            let Some((verb, span)) = verb else { continue };
+            if verb == Verb::Idles && self.clips_of(verb.label()).is_empty() {
+                continue;
+            }
+            let clips = self.clips_of(verb.label());
+            if clips.is_empty() {
+                warnings.push(missing_content(verb.label(), span));
+                continue;
+            }
+            let from = keys.last().expect("pushed above").clone();
+            let label = panel.map_or_else(|| b.label.clone(), |p| panel_label(self.board, p));
+            keys.extend(self.follow_clip(&clips, cyclic(verb), &from, next, &label));
+        }
+        // A drawn pose at the end replaces the clip's pose there.
+        keys.dedup_by(|b, a| {
+            if a.frame == b.frame {
+                *a = b.clone();
+                true
+            } else {
+                false
+            }
+        });
+        keys
+    }
+
+    /// Indices (in the database) of the clips labelled `content`.
+    fn clips_of(&self, content: &str) -> Vec<usize> {
+        (0..self.db.clips.len())
+            .filter(|&i| self.db.clips[i].content.as_deref() == Some(content))
+            .collect()
+    }
+
+    /// The panel whose time range holds `frame`.
+    fn panel_at(&self, frame: usize) -> Option<usize> {
+        let f = frame as u64;
+        self.board
+            .panels
+            .iter()
+            .position(|p| p.start_frame <= f && f < p.end_frame.max(p.start_frame + 1))
+    }
+
+    /// θ of the first frame of the first clip of the verb, or of the relaxed
+    /// standing pose.
+    fn opening_theta(&self, verb: Option<Verb>) -> Array1<f64> {
+        let content = verb.map_or("idle", |v| v.label());
+        let clip = self
+            .clips_of(content)
+            .first()
+            .copied()
+            .or_else(|| self.clips_of("idle").first().copied());
+        match clip {
+            Some(i) => self.db.clips[i].theta.row(0).to_owned(),
+            None => {
+                let pose = relaxed_pose(&self.board.cast[self.character].skeleton);
+                self.theta_of(&pose)
+            }
+        }
+    }
+
+    /// Keys following the best of `clips` from key `from` to boundary `to`
+    /// (exclusive of both): the clip is played at the pace that covers the
+    /// stage distance, looping where it ends.
+    fn follow_clip(
+        &self,
+        clips: &[usize],
+        cyclic: bool,
+        from: &Key,
+        to: &Boundary,
+        label: &str,
+    ) -> Vec<Key> {
+        let gap = to.frame.saturating_sub(from.frame);
+        if gap < 2 {
+            return Vec::new();
+        }
+        let y = self.db.project(from.theta.view());
+        // A one-shot motion (a bow, a wave) is played from its beginning.
+        let opening = if cyclic { 1.0 } else { 0.25 };
+        let (clip, mut t) = nearest_frame(self.db, clips, &y, opening);
+        let rows = &self.db.clips[clip].theta;
+        let len = rows.nrows();
+        let distance = (to.root.position - from.root.position).norm();
+        let rate = match clip_speed(&self.db.clips[clip].root) {
+            s if s > 0.05 && distance > 0.05 => {
+                (distance / gap as f64 / (s * self.scale)).clamp(0.5, 2.0)
+            }
+            _ => 1.0,
+        };
+        let mut keys = Vec::new();
+        let mut f = from.frame;
+        let mut loops = 0;
+        while f < to.frame {
+            let room = ((len - 1) as f64 - t) / rate;
+            if room < MIN_STRETCH as f64 {
+                if !cyclic || loops > 64 {
+                    break;
+                }
+                loops += 1;
+                t = loop_point(rows, t, MIN_STRETCH as f64 * rate + 1.0);
+                continue;
+            }
+            let step = (room.floor() as usize).min(MAX_STRETCH).min(to.frame - f);
+            f += step;
+            t += step as f64 * rate;
+            if f >= to.frame || to.frame - f < MIN_STRETCH / 2 {
+                break;
+            }
+            let u = (f - from.frame) as f64 / gap as f64;
+            let mut theta = Array1::from(sample_row(rows.view(), t));
+            theta.slice_mut(s![1..ROOT_PARAMS]).fill(0.0);
+            keys.push(Key {
+                theta,
+                root: RootState {
+                    position: from.root.position.lerp(&to.root.position, u),
+                    heading: to.root.heading,
+                },
+                frame: f,
+                label: format!("{label} at {:.2} s", f as f64 / self.board.fps as f64),
+            });
+        }
+        keys
+    }
+
+    /// θ of a pose (one rotation per humanoid joint, the root's in stage axes)
+    /// standing on the floor.
+    fn theta_of(&self, pose: &[UnitQuaternion<f64>]) -> Array1<f64> {
+        let skeleton = &self.motions.library.clips[0].clip.skeleton;
+        let mut clip = Clip::rest(skeleton.clone(), 1.0 / self.board.fps as f64, 1);
+        for (q, k) in pose.iter().zip(&self.joints) {
+            if let Some(k) = *k {
+                clip.rotations[k] = *q;
+            }
+        }
+        clip.root_translation[0] = Vector3::zeros();
+        let lowest = clip
+            .global_pose(0)
+            .positions
+            .iter()
+            .map(|p| p.y)
+            .fold(f64::INFINITY, f64::min);
+        clip.root_translation[0].y = self.floor - lowest;
+        self.motions.library.posture.encode(&clip).row(0).to_owned()
+    }
+
+    /// Applies the character's styles to the synthesised θ, each from its
+    /// panel to the next style of the character.
+    fn style(&self, synthesis: &mut Synthesis, first: usize) {
+        let c = self.character;
+        let uses: Vec<(usize, &[StyleEdit])> = self
+            .board
+            .panels
+            .iter()
+            .flat_map(|p| {
+                p.styles
+                    .iter()
+                    .filter(move |s| s.character == c)
+                    .map(move |s| (p.start_frame as usize, s.edits.as_slice()))
+            })
+            .collect();
+        let total = synthesis.theta.nrows();
+        for (i, (start, edits)) in uses.iter().enumerate() {
+            let end = uses.get(i + 1).map_or(first + total, |u| u.0);
+            let (a, b) = (start.saturating_sub(first).min(total), end.saturating_sub(first).min(total));
+            if b <= a + 1 || edits.is_empty() {
+                continue;
+            }
+            let rows = synthesis.theta.slice(s![a..b, ..]);
+            let features: Vec<Array1<f64>> = rows.rows().into_iter().map(pose_features).collect();
+            let mut stacked = Array2::zeros((features.len(), features[0].len()));
+            for (mut row, f) in stacked.rows_mut().into_iter().zip(&features) {
+                row.assign(f);
+            }
+            let edited = apply_style(&self.db.features, stacked.view(), edits);
+            for (k, row) in edited.rows().into_iter().enumerate() {
+                let mut out = synthesis.theta.row_mut(a + k);
+                out[0] = row[0];
+                out.slice_mut(s![ROOT_PARAMS..]).assign(&row.slice(s![1..]));
+            }
+        }
+    }
+
+    /// The synthesis as a clip on the humanoid, feet planted.
+    fn decode(&self, synthesis: &Synthesis, keys: &[usize]) -> Clip {
+        let skeleton = &self.motions.library.clips[0].clip.skeleton;
+        let frames = synthesis.theta.nrows();
+        let mut clip = Clip::rest(skeleton.clone(), 1.0 / self.board.fps as f64, frames);
+        let n = clip.joint_count();
+        let posture = &self.motions.library.posture;
+        for f in 0..frames {
+            let (rotations, height) = posture.decode_pose(synthesis.theta.row(f));
+            let r = synthesis.root[f];
+            for (j, q) in rotations.iter().enumerate().take(n) {
+                clip.rotations[f * n + j] = if j == 0 { yaw(r.heading) * q } else { *q };
+            }
+            clip.root_translation[f] = Vector3::new(r.position.x, height, r.position.y);
+        }
+        if let Some(legs) = &self.motions.legs {
+            let first = keys[0];
+            let local: Vec<usize> = keys.iter().map(|k| k - first).collect();
+            let mut contacts = synthesis.contacts.clone();
+            contacts.resize(frames, [false; 2]);
+            let own = detect_above(&clip, legs, self.floor, super::clip_adapter::OUTPUT_CONTACT_SPEED);
+            for (c, o) in contacts.iter_mut().zip(own) {
+                c[0] |= o[0];
+                c[1] |= o[1];
+            }
+            plant(&mut clip, legs, &contacts, &local);
+        }
+        clip
+    }
+
+    /// The clip as the character's track over the whole timeline (held
+    /// before the first key), heights scaled to the character.
+    fn to_track(&self, clip: &Clip, first: usize) -> Track {
+        let frames = self.board.frames as usize;
+        let n = self.joints.len();
+        let mut root = Vec::with_capacity(frames);
+        let mut rotations = Vec::with_capacity(frames * n);
+        let last = clip.frames().saturating_sub(1);
+        for k in 0..frames {
+            let f = k.saturating_sub(first).min(last);
+            let p = clip.root_translation[f];
+            root.push([p.x, p.y * self.scale, p.z]);
+            for j in &self.joints {
+                let q = j.map_or(UnitQuaternion::identity(), |j| clip.rotation(f, j));
+                let q = q.into_inner();
+                rotations.push([q.i, q.j, q.k, q.w]);
+            }
+        }
+        Track {
+            character: self.character,
+            joints: n,
+            root,
+            rotations,
+        }
+    }
+}
+
+/// For each joint of `skeleton`, the library clips' joint of that name; `None`
+/// when some joint of the clips is missing from the skeleton or has another
+/// parent (the library cannot animate it).
+fn joint_map(skeleton: &crate::skeleton::Skeleton, motions: &MotionLibrary) -> Option<Vec<Option<usize>>> {
+    let clip = &motions.library.clips.first()?.clip.skeleton;
+    let map: Vec<Option<usize>> = skeleton.joints.iter().map(|j| clip.joint(&j.name)).collect();
+    let found = map.iter().flatten().count();
+    let parents_agree = skeleton.joints.iter().zip(&map).all(|(j, k)| match k {
+        None => true,
+        Some(k) => clip.joints[*k].parent.map(|p| clip.joints[p].name.as_str())
+            == j.parent.map(|p| skeleton.joints[p].name.as_str()),
+    });
+    (found == clip.joints.len() && parents_agree).then_some(map)
+}
+
+/// How warnings name panel `p`.
+fn panel_label(board: &Board, p: usize) -> String {
+    match &board.panels[p].name {
+        Some(name) => format!("panel \"{name}\""),
+        None => format!("panel {}", p + 1),
+    }
+}
+
+/// The action that sets a character's motion in a panel: a move to a point
+/// if there is one (a turn on the way is part of it), else the first.
+fn main_action(panel: &crate::board::Panel, c: usize) -> Option<(Verb, crate::source::Span)> {
+    let mine = || panel.actions.iter().filter(|a| a.character == c);
+    mine()
+        .find(|a| matches!(a.verb, Verb::Walks | Verb::Runs | Verb::Jumps) && a.target.is_some())
+        .or_else(|| mine().next())
+        .map(|a| (a.verb, a.span))
+}
+
+/// Whether a verb's clips repeat (and may loop) rather than play once.
+fn cyclic(verb: Verb) -> bool {
+    matches!(
+        verb,
+        Verb::Walks | Verb::Runs | Verb::Idles | Verb::Conducts | Verb::Dances
+    )
+}
+
+/// The frame of `clips`, within the first `share` of each, nearest sources
+/// `y`: (clip, frame).
+fn nearest_frame(
+    db: &MotionDatabase,
+    clips: &[usize],
+    y: &Array1<f64>,
+    share: f64,
+) -> (usize, f64) {
+    let mut best = (f64::INFINITY, clips[0], 0usize);
+    for &c in clips {
+        let rows = db.clips[c].y.nrows();
+        let take = ((rows as f64 * share).ceil() as usize).clamp(1, rows.max(1));
+        for (f, row) in db.clips[c].y.rows().into_iter().enumerate().take(take) {
+            let d: f64 = row.iter().zip(y.iter()).map(|(a, b)| (a - b) * (a - b)).sum();
+            if d < best.0 {
+                best = (d, c, f);
+            }
+        }
+    }
+    (best.1, best.2 as f64)
+}
+
+/// Where a clip at time `t` near its end continues: the frame at least
+/// `room` frames before the end whose θ is nearest θ(t).
+fn loop_point(rows: &Array2<f64>, t: f64, room: f64) -> f64 {
+    let here = Array1::from(sample_row(rows.view(), t));
+    let last = (rows.nrows() as f64 - 1.0 - room).max(0.0) as usize;
+    let mut best = (f64::INFINITY, 0usize);
+    for f in 0..=last {
+        let d: f64 = rows
+            .row(f)
+            .iter()
+            .zip(here.iter())
+            .skip(ROOT_PARAMS)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum();
+        if d < best.0 {
+            best = (d, f);
+        }
+    }
+    best.1 as f64
+}
+
+/// Mean horizontal speed of a clip's root path, metres per frame (the
+/// library is resampled to the storyboard's frame rate).
+fn clip_speed(root: &[RootState]) -> f64 {
+    if root.len() < 2 {
+        return 0.0;
+    }
+    let path: f64 = root
+        .windows(2)
+        .map(|w| (w[1].position - w[0].position).norm())
+        .sum();
+    path / (root.len() - 1) as f64
+}
+
+/// The floor height of the library: the mean over clips of their lowest
+/// joint.
+fn library_floor(motions: &MotionLibrary) -> f64 {
+    let clips = &motions.library.clips;
+    if clips.is_empty() {
+        return 0.0;
+    }
+    let lowest = |c: &Clip| {
+        (0..c.frames())
+            .step_by(5)
+            .flat_map(|f| c.global_pose(f).positions.into_iter().map(|p| p.y))
+            .fold(f64::INFINITY, f64::min)
+    };
+    clips.iter().map(|c| lowest(&c.clip)).sum::<f64>() / clips.len() as f64
+}
