@@ -218,15 +218,21 @@ pub fn missing_content(label: &str, span: crate::source::Span) -> Diagnostic {
 #[cfg(test)]
 mod tests {
     #[test]
-    fn debug_names() {
+    fn the_default_library_loads_every_stdlib_clip_onto_the_humanoid() {
         let text = "cast {\n  a: humanoid(height: 1.7m)\n}\npanel 1s {\n  a idles\n}\n";
         let checked = crate::check::check_text(std::path::Path::new("t.ekonte"), text);
         let board = checked.result.expect("checks").value;
         let mut sources = crate::source::SourceMap::new();
-        let t = std::time::Instant::now();
-        let lib = super::MotionLibrary::load(&board, None, &mut sources).unwrap().value;
-        eprintln!("load {:?}", t.elapsed());
-        eprintln!("{:?}", lib.library.clips[0].clip.skeleton.names());
-        eprintln!("{:?}", board.cast[0].skeleton.joints.iter().map(|j| j.name.clone()).collect::<Vec<_>>());
+        let lib = super::MotionLibrary::load(&board, None, &mut sources)
+            .expect("loads")
+            .value;
+        assert_eq!(lib.library.clips.len(), crate::stdlib::MOTIONS.len());
+        assert_eq!(lib.all.clips.len(), crate::stdlib::MOTIONS.len());
+        assert!(lib.legs.is_some());
+        let humanoid = crate::stdlib::humanoid();
+        for name in lib.library.clips[0].clip.skeleton.names() {
+            assert!(humanoid.joint(name).is_some(), "{name}");
+        }
+        assert!(lib.all.clips.iter().any(|c| c.content.as_deref() == Some("walk")));
     }
 }

@@ -469,6 +469,7 @@ impl<'a> CharacterMotion<'a> {
                 c[1] |= o[1];
             }
             plant(&mut clip, legs, &contacts, &local);
+            keep_above_floor(&mut clip, legs, self.floor);
         }
         clip
     }
@@ -514,6 +515,35 @@ fn joint_map(skeleton: &crate::skeleton::Skeleton, motions: &MotionLibrary) -> O
     });
     (found == clip.joints.len() && parents_agree).then_some(map)
 }
+
+/// Raises the root wherever a toe would sink below `floor`, smoothly: the
+/// lift of a frame is the mean over ±[`FLOOR_WINDOW`] frames of the largest
+/// need within ±[`FLOOR_WINDOW`], which is never less than its own need.
+fn keep_above_floor(clip: &mut Clip, legs: &[super::contact::Leg; 2], floor: f64) {
+    let frames = clip.frames();
+    let need: Vec<f64> = (0..frames)
+        .map(|f| {
+            let p = clip.global_pose(f).positions;
+            let lowest = legs.iter().map(|l| p[l.toe].y).fold(f64::INFINITY, f64::min);
+            (floor - lowest).max(0.0)
+        })
+        .collect();
+    if need.iter().all(|&n| n == 0.0) {
+        return;
+    }
+    let window = |f: usize| f.saturating_sub(FLOOR_WINDOW)..(f + FLOOR_WINDOW + 1).min(frames);
+    let peak: Vec<f64> = (0..frames)
+        .map(|f| need[window(f)].iter().copied().fold(0.0, f64::max))
+        .collect();
+    for f in 0..frames {
+        let w = window(f);
+        let lift = peak[w.clone()].iter().sum::<f64>() / w.len() as f64;
+        clip.root_translation[f].y += lift;
+    }
+}
+
+/// Half-width (frames) of the smoothing of [`keep_above_floor`].
+const FLOOR_WINDOW: usize = 4;
 
 /// How warnings name panel `p`.
 fn panel_label(board: &Board, p: usize) -> String {
