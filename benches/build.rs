@@ -1,4 +1,4 @@
-//! How long `build` takes on the examples: checking, key-pose synthesis and
+//! How long `build` takes on the examples: checking, synthesis from the library and
 //! glTF packing, each example alone and the whole pipeline together.
 //!
 //! Also a generated ten-minute storyboard with two characters (18,000
@@ -28,12 +28,12 @@ fn bench_build(c: &mut Criterion) {
             .result
             .expect("the example checks clean")
             .value;
-        let anim = ekonte::synth::synthesize(&board).expect("synthesises");
+        let anim = ekonte::pipeline::animate(&board).expect("synthesises");
         group.bench_function(format!("{name}/check"), |b| {
             b.iter(|| ekonte::check::check_file(&path))
         });
         group.bench_function(format!("{name}/synth"), |b| {
-            b.iter(|| ekonte::synth::synthesize(&board))
+            b.iter(|| ekonte::pipeline::animate(&board))
         });
         group.bench_function(format!("{name}/glb"), |b| {
             b.iter(|| ekonte::emit::gltf::document(&board, &anim).to_glb())
@@ -47,9 +47,9 @@ fn bench_build(c: &mut Criterion) {
         .expect("the generated storyboard checks clean")
         .value;
     assert_eq!(board.frames, 18_000);
-    let anim = ekonte::synth::synthesize(&board).expect("synthesises");
+    let anim = ekonte::pipeline::animate(&board).expect("synthesises");
     group.bench_function("10min/synth", |b| {
-        b.iter(|| ekonte::synth::synthesize(&board))
+        b.iter(|| ekonte::pipeline::animate(&board))
     });
     group.bench_function("10min/glb", |b| {
         b.iter(|| ekonte::emit::gltf::document(&board, &anim).to_glb())
@@ -78,7 +78,7 @@ fn long_storyboard(panels: usize) -> String {
 /// Everything `ekonte build FILE --bvh … --vtt …` computes before writing.
 fn full(path: &Path) -> usize {
     let board = ekonte::check::check_file(path).result.unwrap().value;
-    let anim = ekonte::synth::synthesize(&board).unwrap();
+    let anim = ekonte::pipeline::animate(&board).unwrap();
     let request = ekonte::emit::Request {
         gltf: Some(PathBuf::from("out.glb")),
         bvh: Some(PathBuf::from("out.bvh")),

@@ -81,3 +81,12 @@ impl Pipeline {
             .unwrap_or_default()
     }
 }
+
+/// The animation of `board` by a fresh pipeline without a cache, warnings
+/// dropped: for tests and tools that need the motion of one Board.
+pub fn animate(board: &Board) -> Result<Animation, Diagnostics> {
+    let mut sources = SourceMap::new();
+    Pipeline::new(None)
+        .animate(board, &mut sources)
+        .map(|w| w.value)
+}

@@ -13,7 +13,7 @@ fn bvh_round_trips_through_the_mocap_reader() {
     let dir = scratch("emit_bvh");
     for file in examples() {
         let board = board(&file);
-        let anim = ekonte::synth::synthesize(&board).unwrap();
+        let anim = ekonte::pipeline::animate(&board).unwrap();
         let out = dir.join(format!("{}.bvh", stem(&file)));
         build(
             &file,

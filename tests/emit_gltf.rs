@@ -126,7 +126,7 @@ fn world(l: &Loaded, nodes: &[Sampled], skin: &gltf::Skin, k: Option<usize>) -> 
 
 fn check_readback(file: &Path, out: &Path) {
     let board = board(file);
-    let anim = ekonte::synth::synthesize(&board).unwrap();
+    let anim = ekonte::pipeline::animate(&board).unwrap();
     let l = load(out);
     let (nodes, times) = sampled(&l);
     assert_eq!(times.len() as u64, board.frames, "{}", out.display());
@@ -290,7 +290,7 @@ fn a_storyboard_without_panels_has_bodies_but_no_animation() {
 fn the_camera_cuts_at_every_panel_start() {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/dialogue.ekonte");
     let board = board(&file);
-    let anim = ekonte::synth::synthesize(&board).unwrap();
+    let anim = ekonte::pipeline::animate(&board).unwrap();
     let doc = ekonte::emit::gltf::document(&board, &anim);
     let dir = scratch("emit_gltf_camera");
     let out = dir.join("d.glb");

@@ -13,14 +13,14 @@ fn root() -> PathBuf {
 fn sheet_of(path: &Path) -> String {
     let checked = ekonte::check::check_file(path);
     let board = checked.result.expect("the storyboard checks").value;
-    let anim = ekonte::synth::synthesize(&board).expect("synthesises");
+    let anim = ekonte::pipeline::animate(&board).expect("synthesises");
     ekonte::sheet::sheet(&board, &anim)
 }
 
 fn sheet_of_text(text: &str) -> String {
     let checked = ekonte::check::check_text(Path::new("t.ekonte"), text);
     let board = checked.result.expect("the storyboard checks").value;
-    let anim = ekonte::synth::synthesize(&board).expect("synthesises");
+    let anim = ekonte::pipeline::animate(&board).expect("synthesises");
     ekonte::sheet::sheet(&board, &anim)
 }
 
