@@ -1,12 +1,17 @@
-//! How long `build` takes on the examples: checking, synthesis from the library and
-//! glTF packing, each example alone and the whole pipeline together.
+//! How long `build` takes on the examples: checking and glTF packing alone,
+//! then the whole build (check, library, lifting, synthesis, every output)
+//! as a fresh `ekonte build` with a warm feature-space cache and as a
+//! `watch` rebuild with the library kept in memory.
 //!
 //! Also a generated ten-minute storyboard with two characters (18,000
-//! frames at 30 fps), to see how the back end scales.
+//! frames at 30 fps), to see how the back end scales, and a cold build with
+//! `../shared/mocap/bandai-1` as the library (skipped when it is absent).
 //!
 //! Run with `cargo bench --bench build`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use ekonte::ica::Cache;
+use ekonte::pipeline::Pipeline;
 use std::path::{Path, PathBuf};
 
 fn examples() -> Vec<PathBuf> {
@@ -22,6 +27,7 @@ fn examples() -> Vec<PathBuf> {
 fn bench_build(c: &mut Criterion) {
     let mut group = c.benchmark_group("build");
     group.sample_size(20);
+    let cache_dir = std::env::temp_dir().join(format!("ekonte-bench-cache-{}", std::process::id()));
     for path in examples() {
         let name = path.file_stem().unwrap().to_string_lossy().into_owned();
         let board = ekonte::check::check_file(&path)
@@ -29,16 +35,24 @@ fn bench_build(c: &mut Criterion) {
             .expect("the example checks clean")
             .value;
         let anim = ekonte::pipeline::animate(&board).expect("synthesises");
+        // Fill the cache once: what every later `ekonte build` finds.
+        full(&path, &mut Pipeline::new(Some(Cache::new(&cache_dir))));
         group.bench_function(format!("{name}/check"), |b| {
             b.iter(|| ekonte::check::check_file(&path))
-        });
-        group.bench_function(format!("{name}/synth"), |b| {
-            b.iter(|| ekonte::pipeline::animate(&board))
         });
         group.bench_function(format!("{name}/glb"), |b| {
             b.iter(|| ekonte::emit::gltf::document(&board, &anim).to_glb())
         });
-        group.bench_function(format!("{name}/all"), |b| b.iter(|| full(&path)));
+        // A fresh `ekonte build`: library loaded, feature space from the cache.
+        group.bench_function(format!("{name}/warm-cache"), |b| {
+            b.iter(|| full(&path, &mut Pipeline::new(Some(Cache::new(&cache_dir)))))
+        });
+        // A `watch` rebuild: the library kept in memory.
+        let mut kept = Pipeline::new(None);
+        full(&path, &mut kept);
+        group.bench_function(format!("{name}/rebuild"), |b| {
+            b.iter(|| full(&path, &mut kept))
+        });
     }
     let text = long_storyboard(300);
     let path = Path::new("generated.ekonte");
@@ -47,14 +61,50 @@ fn bench_build(c: &mut Criterion) {
         .expect("the generated storyboard checks clean")
         .value;
     assert_eq!(board.frames, 18_000);
-    let anim = ekonte::pipeline::animate(&board).expect("synthesises");
+    let mut kept = Pipeline::new(None);
+    let mut sources = ekonte::source::SourceMap::new();
+    let anim = kept.animate(&board, &mut sources).expect("synthesises").value;
+    group.sample_size(10);
     group.bench_function("10min/synth", |b| {
-        b.iter(|| ekonte::pipeline::animate(&board))
+        b.iter(|| kept.animate(&board, &mut sources).expect("synthesises"))
     });
     group.bench_function("10min/glb", |b| {
         b.iter(|| ekonte::emit::gltf::document(&board, &anim).to_glb())
     });
+    bench_cold_library(&mut group);
     group.finish();
+    let _ = std::fs::remove_dir_all(&cache_dir);
+}
+
+/// A build whose library is `../shared/mocap/bandai-1` (177 clips) with an
+/// empty cache: every clip read, retargeted, and the feature space fitted.
+fn bench_cold_library(group: &mut criterion::BenchmarkGroup<criterion::measurement::WallTime>) {
+    let library = Path::new("../shared/mocap/bandai-1");
+    if !library.is_dir() {
+        eprintln!("skipping build/bandai-1/cold: ../shared/mocap/bandai-1 is absent");
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("ekonte-bench-cold-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let story = dir.join("bandai.ekonte");
+    std::fs::write(
+        &story,
+        format!(
+            "library \"{}\"\nfps 30\ncast {{\n  a: humanoid(height: 1.7m)\n}}\n\
+             panel 1s {{\n  a at (0m, 0m)\n}}\npanel 3s {{\n  a walks to (3m, 0m)\n}}\n\
+             panel 2s {{\n  a waves\n}}\n",
+            std::fs::canonicalize(library).unwrap().display()
+        ),
+    )
+    .unwrap();
+    group.bench_function("bandai-1/cold", |b| {
+        b.iter(|| {
+            let cache = dir.join("cache");
+            let _ = std::fs::remove_dir_all(&cache);
+            full(&story, &mut Pipeline::new(Some(Cache::new(&cache))))
+        })
+    });
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// `panels` two-second panels in which two characters walk, turn and take
@@ -76,9 +126,11 @@ fn long_storyboard(panels: usize) -> String {
 }
 
 /// Everything `ekonte build FILE --bvh … --vtt …` computes before writing.
-fn full(path: &Path) -> usize {
-    let board = ekonte::check::check_file(path).result.unwrap().value;
-    let anim = ekonte::pipeline::animate(&board).unwrap();
+fn full(path: &Path, pipeline: &mut Pipeline) -> usize {
+    let checked = ekonte::check::check_file(path);
+    let mut sources = checked.sources;
+    let board = checked.result.unwrap().value;
+    let anim = pipeline.animate(&board, &mut sources).unwrap().value;
     let request = ekonte::emit::Request {
         gltf: Some(PathBuf::from("out.glb")),
         bvh: Some(PathBuf::from("out.bvh")),

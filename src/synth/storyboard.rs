@@ -264,10 +264,10 @@ impl<'a> CharacterMotion<'a> {
                 break;
             };
             let Some((verb, span)) = verb else { continue };
-            if verb == Verb::Idles && self.clips_of(verb.label()).is_empty() {
+            let clips = self.clips_of(verb);
+            if verb == Verb::Idles && clips.is_empty() {
                 continue;
             }
-            let clips = self.clips_of(verb.label());
             if clips.is_empty() {
                 warnings.push(missing_content(verb.label(), span));
                 continue;
@@ -288,10 +288,16 @@ impl<'a> CharacterMotion<'a> {
         keys
     }
 
-    /// Indices (in the database) of the clips labelled `content`.
-    fn clips_of(&self, content: &str) -> Vec<usize> {
+    /// Indices (in the database) of the clips of `verb`.
+    fn clips_of(&self, verb: Verb) -> Vec<usize> {
+        let labels = content_labels(verb);
         (0..self.db.clips.len())
-            .filter(|&i| self.db.clips[i].content.as_deref() == Some(content))
+            .filter(|&i| {
+                self.db.clips[i]
+                    .content
+                    .as_deref()
+                    .is_some_and(|c| labels.contains(&c))
+            })
             .collect()
     }
 
@@ -307,12 +313,9 @@ impl<'a> CharacterMotion<'a> {
     /// θ of the first frame of the first clip of the verb, or of the relaxed
     /// standing pose.
     fn opening_theta(&self, verb: Option<Verb>) -> Array1<f64> {
-        let content = verb.map_or("idle", |v| v.label());
-        let clip = self
-            .clips_of(content)
-            .first()
-            .copied()
-            .or_else(|| self.clips_of("idle").first().copied());
+        let clip = verb
+            .and_then(|v| self.clips_of(v).first().copied())
+            .or_else(|| self.clips_of(Verb::Idles).first().copied());
         match clip {
             Some(i) => self.db.clips[i].theta.row(0).to_owned(),
             None => {
@@ -561,6 +564,25 @@ fn main_action(panel: &crate::board::Panel, c: usize) -> Option<(Verb, crate::so
         .find(|a| matches!(a.verb, Verb::Walks | Verb::Runs | Verb::Jumps) && a.target.is_some())
         .or_else(|| mine().next())
         .map(|a| (a.verb, a.span))
+}
+
+/// The content labels whose clips a verb plays: its own (`wave`) and the
+/// names public mocap sets use for the same motion (Bandai Namco's `bye`).
+fn content_labels(verb: Verb) -> &'static [&'static str] {
+    match verb {
+        Verb::Waves => &["wave", "bye", "byebye"],
+        Verb::Dances => &["dance", "dance-short", "dance-long"],
+        Verb::Idles => &["idle"],
+        Verb::Walks => &["walk"],
+        Verb::Runs => &["run"],
+        Verb::Turns => &["turn"],
+        Verb::Bows => &["bow"],
+        Verb::Jumps => &["jump"],
+        Verb::Sits => &["sit"],
+        Verb::Stands => &["stand"],
+        Verb::Reaches => &["reach"],
+        Verb::Conducts => &["conduct"],
+    }
 }
 
 /// Whether a verb's clips repeat (and may loop) rather than play once.
