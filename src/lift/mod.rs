@@ -14,6 +14,7 @@
 //!    and joint-limit penalties, with bone lengths fixed by construction.
 
 pub mod camera;
+pub mod figure;
 pub mod knn;
 pub mod lm;
 pub mod pose;

@@ -1,0 +1,545 @@
+//! A drawn figure's strokes to one 2D point per joint, in panel pixels
+//! (y down), ready to be mapped into a lift camera's image.
+//!
+//! Each stroke traces a limb chain of the character's skeleton (its
+//! `joints`, from the stroke's first point to its last):
+//!
+//! - a stroke with as many points as joints maps one to one;
+//! - one with more points is resampled along its polyline, the joints at
+//!   arc lengths in proportion to the bone lengths between them;
+//! - one with fewer points puts its ends on the chain's ends and every
+//!   point between on the joint whose share of the chain's length is
+//!   nearest to the point's share of the stroke's length (in order); the
+//!   other joints stay undrawn.
+//!
+//! Strokes that place the same joint (the spine's end and the head's start
+//! at the neck) are joined: the joint takes the mean of their points, with
+//! a warning (W0403) when they are further apart than [`JOIN_TOLERANCE`].
+//! A stroke that starts on a stroke of its trunk (an arm drawn from the
+//! spine, a leg from the pelvis, as stick figures are drawn) leaves its
+//! first joint undrawn: the short bone that attaches the limb (collar, hip)
+//! was not drawn, and putting its end on the trunk would twist the body.
+//! A figure whose pelvis is not drawn but whose two hips are gets the
+//! pelvis between them.
+
+use crate::board::Stroke;
+use crate::diag::{Diagnostic, Warned};
+use crate::skeleton::Skeleton;
+use nalgebra::Vector2;
+
+/// Farthest apart (as a fraction of the figure's size, the diagonal of its
+/// bounding box) two strokes' points for one joint may be before a warning.
+pub const JOIN_TOLERANCE: f64 = 0.05;
+/// Nearest (as a fraction of the figure's size) a stroke's start must come
+/// to a stroke of its trunk to count as drawn from it.
+pub const ATTACH_TOLERANCE: f64 = 0.02;
+
+/// The 2D joints of one drawn figure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FigurePoints {
+    /// Every joint's point in panel pixels (y down); `None` where nothing
+    /// places it.
+    pub points: Vec<Option<Vector2<f64>>>,
+    /// Which joints a stroke placed (a pelvis put between the hips is not
+    /// drawn, though it has a point).
+    pub drawn: Vec<bool>,
+    /// The stroke (index into the figure's strokes) that placed each joint,
+    /// the first one where several did.
+    pub strokes: Vec<Option<usize>>,
+}
+
+impl FigurePoints {
+    /// The size of the figure: the diagonal of the bounding box of its
+    /// points (0 without points).
+    pub fn size(&self) -> f64 {
+        size(self.points.iter().flatten().copied())
+    }
+
+    /// The stroke that drew the bone from joint `from` to joint `to`: one
+    /// that placed both, else the one that placed `to`.
+    pub fn stroke_of_bone(&self, strokes: &[Stroke], from: usize, to: usize) -> Option<usize> {
+        strokes
+            .iter()
+            .position(|s| s.joints.contains(&from) && s.joints.contains(&to))
+            .or(self.strokes.get(to).copied().flatten())
+    }
+}
+
+/// The diagonal of the bounding box of `points` (0 when empty).
+fn size(points: impl Iterator<Item = Vector2<f64>>) -> f64 {
+    let mut lo = Vector2::repeat(f64::INFINITY);
+    let mut hi = Vector2::repeat(f64::NEG_INFINITY);
+    let mut any = false;
+    for p in points {
+        lo = lo.inf(&p);
+        hi = hi.sup(&p);
+        any = true;
+    }
+    if any {
+        (hi - lo).norm()
+    } else {
+        0.0
+    }
+}
+
+/// Length (in units of the character's height) of the path through the
+/// joint tree from joint `a` to joint `b`.
+pub fn path_length(skeleton: &Skeleton, a: usize, b: usize) -> f64 {
+    let bone = |j: usize| {
+        let o = skeleton.joints[j].offset;
+        (o[0] * o[0] + o[1] * o[1] + o[2] * o[2]).sqrt()
+    };
+    let ancestors = |mut j: usize| {
+        let mut out = vec![j];
+        while let Some(p) = skeleton.joints[j].parent {
+            // Joints are stored parents first; anything else is a broken
+            // tree, walked no further.
+            if p >= j {
+                break;
+            }
+            out.push(p);
+            j = p;
+        }
+        out
+    };
+    let (up_a, up_b) = (ancestors(a), ancestors(b));
+    let Some((ia, ib)) = up_a
+        .iter()
+        .enumerate()
+        .find_map(|(i, j)| up_b.iter().position(|k| k == j).map(|k| (i, k)))
+    else {
+        return 0.0;
+    };
+    let sum = |chain: &[usize]| chain.iter().map(|&j| bone(j)).sum::<f64>();
+    sum(&up_a[..ia]) + sum(&up_b[..ib])
+}
+
+/// Where one stroke puts the joints of its chain: (joint, point) pairs.
+fn place_stroke(
+    stroke: &[Vector2<f64>],
+    chain: &[usize],
+    skeleton: &Skeleton,
+) -> Vec<(usize, Vector2<f64>)> {
+    let (n, m) = (stroke.len(), chain.len());
+    if n == 0 || m == 0 {
+        return Vec::new();
+    }
+    if m == 1 {
+        return vec![(chain[0], stroke[0])];
+    }
+    if n == m {
+        return chain.iter().copied().zip(stroke.iter().copied()).collect();
+    }
+    let arc = cumulative(stroke.windows(2).map(|w| (w[1] - w[0]).norm()));
+    let bones = cumulative(chain.windows(2).map(|w| path_length(skeleton, w[0], w[1])));
+    let (arc_total, bone_total) = (arc[n - 1], bones[m - 1]);
+    let share = |values: &[f64], total: f64, i: usize, count: usize| {
+        if total > 0.0 {
+            values[i] / total
+        } else {
+            i as f64 / (count - 1) as f64
+        }
+    };
+    if n > m {
+        return (0..m)
+            .map(|i| {
+                let at = share(&bones, bone_total, i, m) * arc_total;
+                (chain[i], point_at(stroke, &arc, at))
+            })
+            .collect();
+    }
+    // Fewer points than joints: ends to ends, inner points matched in order.
+    let points: Vec<f64> = (1..n - 1).map(|k| share(&arc, arc_total, k, n)).collect();
+    let joints: Vec<f64> = (1..m - 1)
+        .map(|i| share(&bones, bone_total, i, m))
+        .collect();
+    let mut out = vec![(chain[0], stroke[0]), (chain[m - 1], stroke[n - 1])];
+    for (k, i) in match_in_order(&points, &joints).into_iter().enumerate() {
+        out.push((chain[i + 1], stroke[k + 1]));
+    }
+    out
+}
+
+/// Running sums starting at 0.
+fn cumulative(steps: impl Iterator<Item = f64>) -> Vec<f64> {
+    let mut out = vec![0.0];
+    for s in steps {
+        let last = *out.last().expect("starts with 0");
+        out.push(last + s);
+    }
+    out
+}
+
+/// The point at arc length `at` along the polyline `stroke` whose
+/// cumulative lengths are `arc`.
+fn point_at(stroke: &[Vector2<f64>], arc: &[f64], at: f64) -> Vector2<f64> {
+    let last = stroke.len() - 1;
+    if at >= arc[last] {
+        return stroke[last];
+    }
+    let k = arc.partition_point(|&a| a <= at).clamp(1, last);
+    let piece = arc[k] - arc[k - 1];
+    let t = if piece > 0.0 {
+        (at - arc[k - 1]) / piece
+    } else {
+        0.0
+    };
+    stroke[k - 1] + (stroke[k] - stroke[k - 1]) * t
+}
+
+/// For each of `points` (increasing shares), a distinct index into `joints`
+/// (increasing shares), in increasing order, minimising the summed
+/// distance between matched shares. Needs `points.len() <= joints.len()`.
+fn match_in_order(points: &[f64], joints: &[f64]) -> Vec<usize> {
+    let (n, m) = (points.len(), joints.len());
+    if n == 0 || n > m {
+        return Vec::new();
+    }
+    // cost[k][i]: best cost of matching points[..=k] with points[k] on joints[i].
+    let mut cost = vec![vec![f64::INFINITY; m]; n];
+    let mut from = vec![vec![0usize; m]; n];
+    for i in 0..m {
+        cost[0][i] = (points[0] - joints[i]).abs();
+    }
+    for k in 1..n {
+        let mut best = (f64::INFINITY, 0);
+        for i in k..m {
+            if cost[k - 1][i - 1] < best.0 {
+                best = (cost[k - 1][i - 1], i - 1);
+            }
+            cost[k][i] = best.0 + (points[k] - joints[i]).abs();
+            from[k][i] = best.1;
+        }
+    }
+    let mut i = (n - 1..m)
+        .min_by(|&a, &b| cost[n - 1][a].total_cmp(&cost[n - 1][b]))
+        .unwrap_or(n - 1);
+    let mut out = vec![0; n];
+    for k in (0..n).rev() {
+        out[k] = i;
+        i = from[k][i];
+    }
+    out
+}
+
+/// Distance from `p` to the polyline `line`.
+fn distance_to_polyline(p: Vector2<f64>, line: &[Vector2<f64>]) -> f64 {
+    match line {
+        [] => f64::INFINITY,
+        [one] => (p - one).norm(),
+        _ => line
+            .windows(2)
+            .map(|w| {
+                let d = w[1] - w[0];
+                let len2 = d.norm_squared();
+                let t = if len2 > 0.0 {
+                    ((p - w[0]).dot(&d) / len2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                (p - (w[0] + d * t)).norm()
+            })
+            .fold(f64::INFINITY, f64::min),
+    }
+}
+
+/// Whether joint `a` is a proper ancestor of joint `j`.
+fn is_ancestor(skeleton: &Skeleton, a: usize, mut j: usize) -> bool {
+    while let Some(p) = skeleton.joints[j].parent {
+        if p >= j {
+            return false;
+        }
+        if p == a {
+            return true;
+        }
+        j = p;
+    }
+    false
+}
+
+/// The 2D joints of a figure drawn with `strokes` on `skeleton` (see the
+/// module documentation). Joint indices outside the skeleton and points
+/// that are not finite are ignored.
+pub fn joint_points(strokes: &[Stroke], skeleton: &Skeleton) -> Warned<FigurePoints> {
+    let n = skeleton.joints.len();
+    let polylines: Vec<Vec<Vector2<f64>>> = strokes
+        .iter()
+        .map(|s| {
+            s.points
+                .iter()
+                .filter(|p| p.iter().all(|x| x.is_finite()))
+                .map(|p| Vector2::new(p[0], p[1]))
+                .collect()
+        })
+        .collect();
+    let chains: Vec<Vec<usize>> = strokes
+        .iter()
+        .map(|s| s.joints.iter().copied().filter(|&j| j < n).collect())
+        .collect();
+    let figure_size = size(polylines.iter().flatten().copied());
+
+    // Every placement of every joint, stroke by stroke.
+    let mut placed: Vec<Vec<(Vector2<f64>, usize)>> = vec![Vec::new(); n];
+    for (k, (line, chain)) in polylines.iter().zip(&chains).enumerate() {
+        let mut pairs = place_stroke(line, chain, skeleton);
+        if let (Some(&first), Some(&start)) = (chain.first(), line.first()) {
+            let shared = chains
+                .iter()
+                .enumerate()
+                .any(|(o, c)| o != k && c.contains(&first));
+            let on_trunk = !shared
+                && chains
+                    .iter()
+                    .zip(&polylines)
+                    .enumerate()
+                    .any(|(o, (c, l))| {
+                        o != k
+                            && c.iter().any(|&a| is_ancestor(skeleton, a, first))
+                            && distance_to_polyline(start, l) <= ATTACH_TOLERANCE * figure_size
+                    });
+            if on_trunk && chain.len() > 1 {
+                pairs.retain(|(j, _)| *j != first);
+            }
+        }
+        for (j, p) in pairs {
+            placed[j].push((p, k));
+        }
+    }
+
+    let mut warnings = Vec::new();
+    let mut points: Vec<Option<Vector2<f64>>> = vec![None; n];
+    let mut drawn = vec![false; n];
+    let mut sources: Vec<Option<usize>> = vec![None; n];
+    for j in 0..n {
+        let list = &placed[j];
+        let Some(&(_, first)) = list.first() else {
+            continue;
+        };
+        let mean = list.iter().map(|(p, _)| p).sum::<Vector2<f64>>() / list.len() as f64;
+        let spread = list
+            .iter()
+            .map(|(p, _)| (p - mean).norm() * 2.0)
+            .fold(0.0, f64::max);
+        if spread > JOIN_TOLERANCE * figure_size {
+            warnings.push(not_joined(strokes, skeleton, j, list, spread));
+        }
+        points[j] = Some(mean);
+        drawn[j] = true;
+        sources[j] = Some(first);
+    }
+    place_pelvis_between_hips(skeleton, &mut points, &drawn, figure_size);
+    Warned {
+        value: FigurePoints {
+            points,
+            drawn,
+            strokes: sources,
+        },
+        warnings,
+    }
+}
+
+/// A pelvis not drawn goes between the drawn hips (`thigh.l`, `thigh.r`).
+fn place_pelvis_between_hips(
+    skeleton: &Skeleton,
+    points: &mut [Option<Vector2<f64>>],
+    drawn: &[bool],
+    figure_size: f64,
+) {
+    let Some(root) = skeleton.joints.iter().position(|j| j.parent.is_none()) else {
+        return;
+    };
+    if points[root].is_some() {
+        return;
+    }
+    let (Some(l), Some(r)) = (skeleton.joint("thigh.l"), skeleton.joint("thigh.r")) else {
+        return;
+    };
+    if let (true, true, Some(a), Some(b)) = (drawn[l], drawn[r], points[l], points[r]) {
+        points[root] = Some((a + b) / 2.0);
+        // Both legs drawn from one point: that point is the pelvis, and the
+        // hips were not drawn.
+        if (a - b).norm() <= ATTACH_TOLERANCE * figure_size {
+            points[l] = None;
+            points[r] = None;
+        }
+    }
+}
+
+/// W0403: strokes that place one joint do not meet there.
+fn not_joined(
+    strokes: &[Stroke],
+    skeleton: &Skeleton,
+    joint: usize,
+    list: &[(Vector2<f64>, usize)],
+    spread: f64,
+) -> Diagnostic {
+    let name = &skeleton.joints[joint].name;
+    let mut d = Diagnostic::warning(
+        "W0403",
+        format!(
+            "the strokes that meet at `{name}` are {:.0} px apart",
+            spread
+        ),
+    );
+    let mut seen: Vec<usize> = Vec::new();
+    for &(_, k) in list {
+        if !seen.contains(&k) {
+            seen.push(k);
+            d = d.at(
+                strokes[k].span,
+                format!("`{}` puts `{name}` here", strokes[k].limb),
+            );
+        }
+    }
+    d.with_help(format!(
+        "start and end these strokes at the same point; `{name}` is placed between them"
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::source::{FileId, Span};
+
+    fn stroke(skeleton: &Skeleton, limb: &str, points: &[[f64; 2]]) -> Stroke {
+        Stroke {
+            limb: limb.to_string(),
+            joints: skeleton.limb(limb).expect("a humanoid limb").joints.clone(),
+            points: points.to_vec(),
+            span: Span::new(FileId(0), 0, 1),
+        }
+    }
+
+    fn at(f: &FigurePoints, s: &Skeleton, name: &str) -> Option<[f64; 2]> {
+        f.points[s.joint(name).expect("a joint")].map(|p| [p.x, p.y])
+    }
+
+    #[test]
+    fn one_point_per_joint_maps_one_to_one() {
+        let s = crate::stdlib::humanoid();
+        let f = joint_points(
+            &[stroke(s, "arm.l", &[[0.0, 0.0], [10.0, 0.0], [20.0, 5.0]])],
+            s,
+        );
+        assert!(f.warnings.is_empty());
+        assert_eq!(at(&f.value, s, "upper_arm.l"), Some([0.0, 0.0]));
+        assert_eq!(at(&f.value, s, "forearm.l"), Some([10.0, 0.0]));
+        assert_eq!(at(&f.value, s, "hand.l"), Some([20.0, 5.0]));
+        assert_eq!(at(&f.value, s, "pelvis"), None);
+    }
+
+    #[test]
+    fn many_points_are_resampled_by_bone_length() {
+        let s = crate::stdlib::humanoid();
+        // A straight leg drawn with 101 points from y = 0 to y = 491 px:
+        // thigh 0.245 and shin 0.246 of the height, so the knee is at 245.
+        let pts: Vec<[f64; 2]> = (0..=100).map(|i| [0.0, 4.91 * i as f64]).collect();
+        let f = joint_points(&[stroke(s, "leg.l", &pts)], s).value;
+        let knee = at(&f, s, "shin.l").unwrap();
+        assert!((knee[1] - 245.0).abs() < 1e-9, "{knee:?}");
+        assert_eq!(at(&f, s, "foot.l"), Some([0.0, 491.0]));
+        // Along a bent polyline the knee is at its share of the arc length.
+        let bent = [[0.0, 0.0], [0.0, 100.0], [100.0, 100.0], [100.0, 191.0]];
+        let f = joint_points(&[stroke(s, "leg.l", &bent)], s).value;
+        let knee = at(&f, s, "shin.l").unwrap();
+        let share = 0.245 / 0.491 * 291.0;
+        assert!(
+            (knee[0] - (share - 100.0)).abs() < 1e-9 && knee[1] == 100.0,
+            "{knee:?}"
+        );
+    }
+
+    #[test]
+    fn fewer_points_put_ends_on_ends_and_the_middle_on_the_nearest_joint() {
+        let s = crate::stdlib::humanoid();
+        let spine = stroke(
+            s,
+            "spine",
+            &[[210.0, 300.0], [210.0, 180.0], [212.0, 150.0]],
+        );
+        let f = joint_points(&[spine], s).value;
+        assert_eq!(at(&f, s, "pelvis"), Some([210.0, 300.0]));
+        assert_eq!(at(&f, s, "chest"), Some([210.0, 180.0]));
+        assert_eq!(at(&f, s, "neck"), Some([212.0, 150.0]));
+        assert_eq!(at(&f, s, "spine"), None);
+    }
+
+    #[test]
+    fn shared_ends_are_joined_and_limbs_drawn_from_the_trunk_leave_their_first_joint() {
+        let s = crate::stdlib::humanoid();
+        let strokes = [
+            stroke(
+                s,
+                "spine",
+                &[[210.0, 300.0], [210.0, 180.0], [212.0, 150.0]],
+            ),
+            stroke(s, "head", &[[214.0, 152.0], [214.0, 120.0]]),
+            stroke(
+                s,
+                "arm.l",
+                &[[210.0, 185.0], [185.0, 230.0], [170.0, 270.0]],
+            ),
+            stroke(
+                s,
+                "leg.l",
+                &[[210.0, 300.0], [200.0, 380.0], [195.0, 460.0]],
+            ),
+        ];
+        let f = joint_points(&strokes, s);
+        assert!(f.warnings.is_empty(), "{:?}", f.warnings);
+        assert_eq!(at(&f.value, s, "neck"), Some([213.0, 151.0]));
+        assert_eq!(at(&f.value, s, "upper_arm.l"), None);
+        assert_eq!(at(&f.value, s, "forearm.l"), Some([185.0, 230.0]));
+        assert_eq!(at(&f.value, s, "thigh.l"), None);
+        assert_eq!(at(&f.value, s, "shin.l"), Some([200.0, 380.0]));
+    }
+
+    #[test]
+    fn strokes_that_miss_each_other_are_joined_with_a_warning() {
+        let s = crate::stdlib::humanoid();
+        let strokes = [
+            stroke(s, "spine", &[[0.0, 300.0], [0.0, 180.0], [0.0, 150.0]]),
+            stroke(s, "head", &[[60.0, 150.0], [60.0, 120.0]]),
+        ];
+        let f = joint_points(&strokes, s);
+        assert_eq!(f.warnings.len(), 1);
+        assert_eq!(f.warnings[0].code, "W0403");
+        assert_eq!(f.warnings[0].labels.len(), 2);
+        assert_eq!(at(&f.value, s, "neck"), Some([30.0, 150.0]));
+    }
+
+    #[test]
+    fn a_pelvis_goes_between_the_hips() {
+        let s = crate::stdlib::humanoid();
+        let strokes = [
+            stroke(s, "leg.l", &[[10.0, 0.0], [10.0, 100.0], [10.0, 200.0]]),
+            stroke(s, "leg.r", &[[-10.0, 0.0], [-10.0, 100.0], [-10.0, 200.0]]),
+        ];
+        let f = joint_points(&strokes, s).value;
+        assert_eq!(at(&f, s, "pelvis"), Some([0.0, 0.0]));
+        assert!(!f.drawn[0]);
+        assert_eq!(at(&f, s, "thigh.l"), Some([10.0, 0.0]));
+    }
+
+    #[test]
+    fn broken_input_does_not_panic() {
+        let s = crate::stdlib::humanoid();
+        let mut bad = stroke(s, "arm.l", &[[f64::NAN, 0.0], [1.0, 1.0]]);
+        bad.joints.push(10_000);
+        let empty = Stroke {
+            points: Vec::new(),
+            ..stroke(s, "leg.r", &[])
+        };
+        let f = joint_points(&[bad, empty], s);
+        assert_eq!(f.value.points.len(), s.joints.len());
+    }
+
+    #[test]
+    fn path_lengths_go_through_the_common_ancestor() {
+        let s = crate::stdlib::humanoid();
+        let (l, r) = (s.joint("thigh.l").unwrap(), s.joint("thigh.r").unwrap());
+        let hip = (0.055f64.powi(2) + 0.02f64.powi(2)).sqrt();
+        assert!((path_length(s, l, r) - 2.0 * hip).abs() < 1e-12);
+        assert_eq!(path_length(s, l, l), 0.0);
+    }
+}
