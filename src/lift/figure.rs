@@ -40,8 +40,9 @@ pub struct FigurePoints {
     /// Every joint's point in panel pixels (y down); `None` where nothing
     /// places it.
     pub points: Vec<Option<Vector2<f64>>>,
-    /// Which joints a stroke placed (a pelvis put between the hips is not
-    /// drawn, though it has a point).
+    /// Which joints a stroke drew (a limb's first joint drawn on the trunk
+    /// is drawn, though it has no point; a pelvis put between the hips is
+    /// not drawn, though it has a point).
     pub drawn: Vec<bool>,
     /// The stroke (index into the figure's strokes) that placed each joint,
     /// the first one where several did.
@@ -280,6 +281,8 @@ pub fn joint_points(strokes: &[Stroke], skeleton: &Skeleton) -> Warned<FigurePoi
 
     // Every placement of every joint, stroke by stroke.
     let mut placed: Vec<Vec<(Vector2<f64>, usize)>> = vec![Vec::new(); n];
+    // Joints drawn on the trunk: drawn, but given no point.
+    let mut on_trunk_by: Vec<Option<usize>> = vec![None; n];
     for (k, (line, chain)) in polylines.iter().zip(&chains).enumerate() {
         let mut pairs = place_stroke(line, chain, skeleton);
         if let (Some(&first), Some(&start)) = (chain.first(), line.first()) {
@@ -299,6 +302,7 @@ pub fn joint_points(strokes: &[Stroke], skeleton: &Skeleton) -> Warned<FigurePoi
                     });
             if on_trunk && chain.len() > 1 {
                 pairs.retain(|(j, _)| *j != first);
+                on_trunk_by[first] = Some(k);
             }
         }
         for (j, p) in pairs {
@@ -313,6 +317,10 @@ pub fn joint_points(strokes: &[Stroke], skeleton: &Skeleton) -> Warned<FigurePoi
     for j in 0..n {
         let list = &placed[j];
         let Some(&(_, first)) = list.first() else {
+            if let Some(k) = on_trunk_by[j] {
+                drawn[j] = true;
+                sources[j] = Some(k);
+            }
             continue;
         };
         let mean = list.iter().map(|(p, _)| p).sum::<Vector2<f64>>() / list.len() as f64;
@@ -489,6 +497,7 @@ mod tests {
         assert!(f.warnings.is_empty(), "{:?}", f.warnings);
         assert_eq!(at(&f.value, s, "neck"), Some([213.0, 151.0]));
         assert_eq!(at(&f.value, s, "upper_arm.l"), None);
+        assert!(f.value.drawn[s.joint("upper_arm.l").unwrap()]);
         assert_eq!(at(&f.value, s, "forearm.l"), Some([185.0, 230.0]));
         assert_eq!(at(&f.value, s, "thigh.l"), None);
         assert_eq!(at(&f.value, s, "shin.l"), Some([200.0, 380.0]));

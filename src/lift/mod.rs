@@ -13,6 +13,7 @@
 //!    the root, on reprojection error under the true projection, the prior
 //!    and joint-limit penalties, with bone lengths fixed by construction.
 
+pub mod board;
 pub mod camera;
 pub mod figure;
 pub mod knn;
@@ -26,6 +27,7 @@ pub mod skeleton;
 pub mod solve;
 pub mod taylor;
 
+pub use board::{lift_board, lift_board_with, prior_from_clips, BoardLiftOptions, KeyPose};
 pub use camera::{LiftCamera, Projection};
 pub use prior::{PosePrior, PriorOptions};
 pub use skeleton::{LiftSkeleton, Role, Side};

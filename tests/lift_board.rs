@@ -1,0 +1,495 @@
+//! Lifting a storyboard's drawn figures: poses projected through a panel
+//! camera (as the storyboard sheet projects them) and written as strokes
+//! come back; long strokes resample; overlong limbs, sketches and broken
+//! figures are handled.
+
+use ekonte::board::Board;
+use ekonte::check::check_text;
+use ekonte::diag::Diagnostic;
+use ekonte::lift::board::frame::DrawingFrame;
+use ekonte::lift::{
+    lift_board, lift_board_with, prior_from_clips, BoardLiftOptions, KeyPose, LiftSkeleton,
+    PosePrior,
+};
+use ekonte::mocap::{load_library, Clip, Library, LibraryOptions};
+use ekonte::sheet::project::{bones, through_camera, Pose};
+use ekonte::skeleton::Skeleton;
+use ekonte::source::SourceMap;
+use nalgebra::{UnitQuaternion, Vector3};
+use std::path::Path;
+use std::sync::OnceLock;
+
+/// The clip the test poses come from, left out of the prior.
+const TEST_CLIP: &str = "walk_proud";
+const WIDTH: f64 = 1280.0;
+const HEIGHT: f64 = 720.0;
+/// The library's humanoid height.
+const CHARACTER_HEIGHT: f64 = 1.75;
+
+/// The limbs drawn, together every joint of the humanoid.
+const LIMBS: [&str; 13] = [
+    "spine", "head", "collar.l", "collar.r", "arm.l", "arm.r", "hand.l", "hand.r", "hips", "leg.l",
+    "leg.r", "foot.l", "foot.r",
+];
+
+fn humanoid() -> &'static Skeleton {
+    ekonte::stdlib::humanoid()
+}
+
+/// The stdlib motion library (loaded once).
+fn library() -> &'static Library {
+    static LIBRARY: OnceLock<Library> = OnceLock::new();
+    LIBRARY.get_or_init(|| {
+        let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/stdlib/motions"));
+        let mut sources = SourceMap::new();
+        load_library(dir, humanoid(), &LibraryOptions::default(), &mut sources)
+            .unwrap_or_else(|d| panic!("{d:#?}"))
+    })
+}
+
+/// The clip of the library called `name`.
+fn clip(name: &str) -> &'static Clip {
+    &library()
+        .clips
+        .iter()
+        .find(|c| c.name.contains(name))
+        .unwrap_or_else(|| panic!("no clip {name}"))
+        .clip
+}
+
+/// Frame `f` of the library clip `name`, turned by `yaw` and with the
+/// pelvis at rest height above the stage point `(x, z)`.
+fn library_pose(name: &str, f: usize, yaw: f64, x: f64, z: f64) -> KeyPose {
+    let skeleton = humanoid();
+    let clip = clip(name);
+    let rotations = skeleton
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(j, joint)| {
+            let local = clip
+                .skeleton
+                .joint(&joint.name)
+                .map_or_else(UnitQuaternion::identity, |i| clip.rotation(f, i));
+            if j == 0 {
+                UnitQuaternion::from_euler_angles(0.0, yaw, 0.0) * local
+            } else {
+                local
+            }
+        })
+        .collect();
+    let pelvis = skeleton.joints[0].offset[1] * CHARACTER_HEIGHT;
+    KeyPose {
+        panel: 0,
+        character: 0,
+        frame: 0,
+        rotations,
+        root: Vector3::new(x, pelvis, z),
+        drawn: vec![true; skeleton.joints.len()],
+        confidence: 1.0,
+    }
+}
+
+/// A storyboard of one panel with `camera`, mika standing at `at` (metres)
+/// and the `draws` block `strokes` (empty: no drawing).
+fn storyboard(camera: &str, at: [f64; 2], strokes: &str) -> String {
+    let draws = if strokes.is_empty() {
+        String::new()
+    } else {
+        format!("  mika draws {{\n{strokes}  }}\n")
+    };
+    format!(
+        "cast {{\n  mika: humanoid(height: {CHARACTER_HEIGHT}m)\n}}\n\npanel \"One\" 1s {{\n  camera {camera}\n  mika at ({}m, {}m) facing right\n{draws}}}\n",
+        at[0], at[1]
+    )
+}
+
+fn board(text: &str) -> Board {
+    let checked = check_text(Path::new("lift_board_test.ekonte"), text);
+    match checked.result {
+        Ok(w) => w.value,
+        Err(d) => panic!("{text}\n{d:#?}"),
+    }
+}
+
+/// The strokes of `limbs` drawing `pose` through the panel camera of
+/// `board` into a WIDTH × HEIGHT picture, each point mapped by `pixel`.
+/// `points(limb, chain)` gives the stroke's points from the chain's
+/// pixels.
+fn strokes(
+    board: &Board,
+    pose: &KeyPose,
+    limbs: &[&str],
+    pixel: impl Fn([f64; 2]) -> [f64; 2],
+    points: impl Fn(&str, &[[f64; 2]]) -> Vec<[f64; 2]>,
+) -> String {
+    let skeleton = humanoid();
+    let world: Vec<[f64; 3]> = pose
+        .positions(skeleton, CHARACTER_HEIGHT)
+        .iter()
+        .map(|p| [p.x, p.y, p.z])
+        .collect();
+    let view = through_camera(
+        &board.panels[0].camera,
+        &[Pose {
+            character: 0,
+            joints: world,
+            bones: bones(skeleton),
+        }],
+        WIDTH / HEIGHT,
+    );
+    let unit = &view.figures[0].points;
+    let mut out = String::new();
+    for limb in limbs {
+        let chain: Vec<[f64; 2]> = skeleton
+            .limb(limb)
+            .expect("a humanoid limb")
+            .joints
+            .iter()
+            .map(|&j| {
+                let [u, v] = unit[j].expect("in front of the camera");
+                pixel([u * WIDTH, v * HEIGHT])
+            })
+            .collect();
+        let pts: Vec<String> = points(limb, &chain)
+            .iter()
+            .map(|[x, y]| format!("({x:.4}, {y:.4})"))
+            .collect();
+        out.push_str(&format!("    {limb} {}\n", pts.join(" ")));
+    }
+    out
+}
+
+fn one_to_one(_: &str, chain: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    chain.to_vec()
+}
+
+/// The board of `pose` drawn through `camera` with every limb.
+fn drawn_board(
+    camera: &str,
+    pose: &KeyPose,
+    pixel: impl Fn([f64; 2]) -> [f64; 2],
+    points: impl Fn(&str, &[[f64; 2]]) -> Vec<[f64; 2]>,
+) -> Board {
+    let at = [pose.root.x, pose.root.z];
+    let empty = board(&storyboard(camera, at, ""));
+    let text = storyboard(camera, at, &strokes(&empty, pose, &LIMBS, pixel, points));
+    let drawn = board(&text);
+    assert_eq!(drawn.panels[0].camera.eye, empty.panels[0].camera.eye);
+    drawn
+}
+
+/// Mean, median and largest distance between the joints of two poses,
+/// metres.
+fn errors(a: &KeyPose, b: &KeyPose) -> (f64, f64, f64) {
+    let pa = a.positions(humanoid(), CHARACTER_HEIGHT);
+    let pb = b.positions(humanoid(), CHARACTER_HEIGHT);
+    let mut d: Vec<f64> = pa.iter().zip(&pb).map(|(x, y)| (x - y).norm()).collect();
+    d.sort_by(f64::total_cmp);
+    (
+        d.iter().sum::<f64>() / d.len() as f64,
+        d[d.len() / 2],
+        d[d.len() - 1],
+    )
+}
+
+/// The test's bound: a mean joint error of 3 cm, half the joints within
+/// 2 cm; a short end bone (a hand) may still flip in depth.
+fn assert_close(what: &str, pose: &KeyPose, truth: &KeyPose) {
+    let (mean, median, max) = errors(pose, truth);
+    let root = (pose.root - truth.root).norm();
+    eprintln!("{what}: mean {mean:.4} m, median {median:.4} m, max {max:.4} m, root {root:.4} m");
+    assert!(mean < 0.03 && median < 0.02 && max < 0.2, "{what}");
+    assert!(root < 0.01, "{what}: root {root}");
+}
+
+/// The pose prior of the stdlib motions but the proud walk the test poses
+/// come from (built once).
+fn prior() -> &'static PosePrior {
+    static PRIOR: OnceLock<PosePrior> = OnceLock::new();
+    PRIOR.get_or_init(|| {
+        let clips: Vec<&Clip> = library()
+            .clips
+            .iter()
+            .filter(|c| !c.name.contains(TEST_CLIP))
+            .map(|c| &c.clip)
+            .collect();
+        let skeleton = LiftSkeleton::from_skeleton(humanoid(), CHARACTER_HEIGHT);
+        prior_from_clips(&skeleton, &clips, 2)
+    })
+}
+
+fn lift_one(board: &Board, frame: DrawingFrame) -> (KeyPose, Vec<Diagnostic>) {
+    let options = BoardLiftOptions {
+        frame,
+        ..BoardLiftOptions::default()
+    };
+    let lifted = lift_board_with(board, Some(prior()), &options);
+    assert_eq!(lifted.value.len(), 1, "{:#?}", lifted.warnings);
+    (lifted.value[0].clone(), lifted.warnings)
+}
+
+const PERSPECTIVE: &str = "{ eye (2.2m, 1.5m, 4.5m) target (0.2m, 1.0m, -0.3m) fov 30deg }";
+const ORTHOGRAPHIC: &str =
+    "{ eye (2.2m, 1.5m, 4.5m) target (0.2m, 1.0m, -0.3m) orthographic 2.4m }";
+
+#[test]
+fn a_pose_drawn_in_the_panel_frame_comes_back() {
+    let panel = DrawingFrame::Panel {
+        width: WIDTH,
+        height: HEIGHT,
+    };
+    for camera in [PERSPECTIVE, ORTHOGRAPHIC] {
+        let truth = library_pose(TEST_CLIP, 12, 0.5, 0.2, -0.3);
+        let board = drawn_board(camera, &truth, |p| p, one_to_one);
+        let (pose, warnings) = lift_one(&board, panel);
+        assert!(warnings.is_empty(), "{warnings:#?}");
+        assert_close(&format!("panel frame, {camera}"), &pose, &truth);
+        assert!(pose.drawn.iter().all(|&d| d));
+        assert!(pose.confidence > 0.0 && pose.confidence <= 1.0);
+    }
+}
+
+#[test]
+fn a_pose_drawn_at_any_size_and_place_comes_back_fitted() {
+    for camera in [PERSPECTIVE, ORTHOGRAPHIC] {
+        let truth = library_pose(TEST_CLIP, 12, 0.5, 0.2, -0.3);
+        let board = drawn_board(
+            camera,
+            &truth,
+            |[x, y]| [0.4 * x + 37.0, 0.4 * y - 12.0],
+            one_to_one,
+        );
+        let (pose, warnings) = lift_one(&board, DrawingFrame::Fitted);
+        assert!(warnings.is_empty(), "{warnings:#?}");
+        assert_close(&format!("fitted, {camera}"), &pose, &truth);
+    }
+}
+
+/// `chain` (one pixel per joint) as a polyline of many points: each piece
+/// between two joints cut into pieces in proportion to its pixel length.
+fn many_points(_: &str, chain: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let mut out = vec![chain[0]];
+    for w in chain.windows(2) {
+        let steps = 1 + ((w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]) / 3.0) as usize;
+        for k in 1..=steps {
+            let t = k as f64 / steps as f64;
+            out.push([
+                w[0][0] + (w[1][0] - w[0][0]) * t,
+                w[0][1] + (w[1][1] - w[0][1]) * t,
+            ]);
+        }
+    }
+    out
+}
+
+#[test]
+fn strokes_with_many_points_are_resampled_to_the_same_joints() {
+    let truth = library_pose(TEST_CLIP, 12, 0.5, 0.2, -0.3);
+    let few = drawn_board(PERSPECTIVE, &truth, |p| p, one_to_one);
+    let many = drawn_board(PERSPECTIVE, &truth, |p| p, many_points);
+    let count = |b: &Board| match &b.panels[0].figures[0].source {
+        ekonte::board::FigureSource::Strokes { strokes } => {
+            strokes.iter().map(|s| s.points.len()).sum::<usize>()
+        }
+        _ => 0,
+    };
+    assert!(count(&many) > 5 * count(&few));
+    let (a, _) = lift_one(&few, DrawingFrame::Fitted);
+    let (b, _) = lift_one(&many, DrawingFrame::Fitted);
+    // The joints land on the polyline where the bone lengths put them: not
+    // exactly on the drawn joints (a projected bone is shorter than its
+    // share of the length), so the poses agree within a few centimetres.
+    let (mean, _, _) = errors(&a, &b);
+    let (to_truth, _, max) = errors(&b, &truth);
+    eprintln!("few against many points: mean {mean:.4} m; many against the truth: mean {to_truth:.4} m, max {max:.4} m");
+    assert!(mean < 0.05, "{mean}");
+    assert!(to_truth < 0.04 && max < 0.2, "{to_truth} {max}");
+}
+
+#[test]
+fn a_limb_drawn_too_long_is_reported_at_its_stroke() {
+    let truth = library_pose(TEST_CLIP, 12, 0.5, 0.2, -0.3);
+    // The left arm drawn 40 % longer from the shoulder.
+    let longer = |limb: &str, chain: &[[f64; 2]]| -> Vec<[f64; 2]> {
+        if limb != "arm.l" {
+            return chain.to_vec();
+        }
+        let o = chain[0];
+        chain
+            .iter()
+            .map(|p| [o[0] + 1.4 * (p[0] - o[0]), o[1] + 1.4 * (p[1] - o[1])])
+            .collect()
+    };
+    for frame in [
+        DrawingFrame::Fitted,
+        DrawingFrame::Panel {
+            width: WIDTH,
+            height: HEIGHT,
+        },
+    ] {
+        let board = drawn_board(PERSPECTIVE, &truth, |p| p, longer);
+        let (_, warnings) = lift_one(&board, frame);
+        let text = storyboard_text(&board);
+        let w: Vec<&Diagnostic> = warnings.iter().filter(|d| d.code == "W0402").collect();
+        assert_eq!(w.len(), 1, "{frame:?}: {warnings:#?}");
+        let span = w[0].span().expect("located");
+        assert!(
+            text[span.range()].starts_with("arm.l"),
+            "{}",
+            &text[span.range()]
+        );
+        assert!(w[0].message.contains("arm.l") && w[0].message.contains('%'));
+        assert!(w[0].help.as_deref().is_some_and(|h| h.contains("arms")));
+        eprintln!("{frame:?}: {}", w[0].message);
+    }
+}
+
+/// The text of the storyboard `board` was checked from.
+fn storyboard_text(board: &Board) -> String {
+    let strokes = match &board.panels[0].figures[0].source {
+        ekonte::board::FigureSource::Strokes { strokes } => strokes,
+        _ => panic!("strokes"),
+    };
+    // Rebuild the same text: the spans index into it.
+    let at = board.panels[0].stage[0].position;
+    let body: String = strokes
+        .iter()
+        .map(|s| {
+            let pts: Vec<String> = s
+                .points
+                .iter()
+                .map(|[x, y]| format!("({x:.4}, {y:.4})"))
+                .collect();
+            format!("    {} {}\n", s.limb, pts.join(" "))
+        })
+        .collect();
+    storyboard(PERSPECTIVE, at, &body)
+}
+
+#[test]
+fn the_ballet_example_with_its_svg_sketch_lifts_without_panic() {
+    let path = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/ballet.ekonte"
+    ));
+    let checked = ekonte::check::check_file(path);
+    let board = checked.result.expect("the example checks").value;
+    let lifted = lift_board(&board, Some(prior()));
+    let panels: Vec<usize> = lifted.value.iter().map(|k| k.panel).collect();
+    // Panel 0 is drawn in the storyboard, panel 1 is the SVG sketch; panel
+    // 2 draws only the arms, which cannot be placed without the pelvis.
+    assert_eq!(panels, [0, 1], "{:#?}", lifted.warnings);
+    assert!(lifted.warnings.iter().any(|d| d.code == "W0405"));
+    let odette = &board.cast[0];
+    for key in &lifted.value {
+        let stage = board.panels[key.panel].stage[0].position;
+        // On the floor where the stage puts her (the fit may slide the
+        // pelvis a little in the picture).
+        assert!((key.root.x - stage[0]).abs() < 0.05 && (key.root.z - stage[1]).abs() < 0.05);
+        let positions = key.positions(&odette.skeleton, odette.height);
+        assert!(positions.iter().all(|p| p.iter().all(|x| x.is_finite())));
+        // Standing: the head above the pelvis, the feet below it.
+        let head = odette.skeleton.joint("head").unwrap();
+        let foot = odette.skeleton.joint("foot.l").unwrap();
+        assert!(positions[head].y > key.root.y + 0.3, "{key:?}");
+        assert!(positions[foot].y < key.root.y - 0.5, "{key:?}");
+        assert_eq!(key.frame, board.panels[key.panel].start_frame);
+    }
+    // The arabesque raises the right leg behind: its foot well off the floor.
+    let arabesque = lifted.value[1].positions(&odette.skeleton, odette.height);
+    let foot_r = odette.skeleton.joint("foot.r").unwrap();
+    assert!(arabesque[foot_r].y > 0.5, "{:?}", arabesque[foot_r]);
+}
+
+#[test]
+fn named_poses_are_not_lifted() {
+    let path = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/dialogue.ekonte"
+    ));
+    let board = ekonte::check::check_file(path)
+        .result
+        .expect("the example checks")
+        .value;
+    let lifted = lift_board(&board, None);
+    let drawn: usize = board
+        .panels
+        .iter()
+        .flat_map(|p| &p.figures)
+        .filter(|f| !matches!(f.source, ekonte::board::FigureSource::Pose { .. }))
+        .count();
+    assert_eq!(lifted.value.len(), drawn, "{:#?}", lifted.warnings);
+    assert!(lifted.value.iter().all(|k| k.confidence > 0.0));
+}
+
+/// The warnings of lifting a one-panel storyboard drawn with `strokes`.
+fn lift_strokes(strokes: &str, frame: DrawingFrame) -> (usize, Vec<Diagnostic>) {
+    let board = board(&storyboard(PERSPECTIVE, [0.2, -0.3], strokes));
+    let options = BoardLiftOptions {
+        frame,
+        ..BoardLiftOptions::default()
+    };
+    let lifted = lift_board_with(&board, None, &options);
+    (lifted.value.len(), lifted.warnings)
+}
+
+#[test]
+fn degenerate_figures_are_skipped_with_a_located_warning() {
+    let panel = DrawingFrame::Panel {
+        width: WIDTH,
+        height: HEIGHT,
+    };
+    let cases = [
+        (
+            "    spine (5, 5) (5, 5) (5, 5) (5, 5)\n    leg.l (5, 5) (5, 5) (5, 5)\n",
+            DrawingFrame::Fitted,
+            "W0404",
+        ),
+        (
+            "    spine (5, 5) (5, 5) (5, 5) (5, 5)\n",
+            panel,
+            "W0404",
+        ),
+        (
+            "    spine (0, 9000000) (0, -9000000)\n    leg.l (0, 9000000) (-9000000, 9000000) (-9000000, -9000000)\n",
+            panel,
+            "W0404",
+        ),
+        (
+            "    arm.l (210, 185) (190, 140) (185, 95)\n",
+            DrawingFrame::Fitted,
+            "W0405",
+        ),
+    ];
+    for (strokes, frame, code) in cases {
+        let (lifted, warnings) = lift_strokes(strokes, frame);
+        assert_eq!(lifted, 0, "{strokes}");
+        assert!(
+            warnings
+                .iter()
+                .any(|d| d.code == code && d.span().is_some() && d.help.is_some()),
+            "{strokes}: {warnings:#?}"
+        );
+    }
+    // Fitted, a huge figure is only a big drawing: it lifts.
+    let (lifted, warnings) = lift_strokes(
+        "    spine (0, 9000000) (0, 6000000) (0, 3000000) (0, 0)\n    leg.l (0, 9000000) (0, 10000000) (0, 10000000)\n",
+        DrawingFrame::Fitted,
+    );
+    assert_eq!(lifted, 1, "{warnings:#?}");
+}
+
+#[test]
+fn a_character_behind_the_camera_is_not_lifted() {
+    let text = storyboard(
+        "{ eye (0m, 1.5m, -3m) target (0m, 1.5m, -6m) fov 30deg }",
+        [0.0, 0.0],
+        "    spine (0, 300) (0, 250) (0, 200) (0, 150)\n",
+    );
+    let lifted = lift_board(&board(&text), None);
+    assert!(lifted.value.is_empty());
+    assert_eq!(lifted.warnings.len(), 1, "{:#?}", lifted.warnings);
+    assert_eq!(lifted.warnings[0].code, "W0406");
+    assert_eq!(lifted.warnings[0].labels.len(), 2);
+}
