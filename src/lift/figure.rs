@@ -5,12 +5,14 @@
 //! `joints`, from the stroke's first point to its last):
 //!
 //! - a stroke with as many points as joints maps one to one;
-//! - one with more points is resampled along its polyline, the joints at
-//!   arc lengths in proportion to the bone lengths between them;
-//! - one with fewer points puts its ends on the chain's ends and every
-//!   point between on the joint whose share of the chain's length is
-//!   nearest to the point's share of the stroke's length (in order); the
-//!   other joints stay undrawn.
+//! - one with more points, or with fewer but at least three, is resampled
+//!   along its polyline, the joints at arc lengths in proportion to the
+//!   bone lengths between them (the points of a stroke are its shape: the
+//!   bend of a three-point spine is where the drawer saw the back bend,
+//!   not necessarily a joint);
+//! - a two-point stroke of a longer chain puts its ends on the chain's
+//!   ends; the joints between stay undrawn (a bare segment says nothing
+//!   about them).
 //!
 //! Strokes that place the same joint (the spine's end and the head's start
 //! at the neck) are joined: the joint takes the mean of their points, with
@@ -125,7 +127,7 @@ fn place_stroke(
     if n == 0 || m == 0 {
         return Vec::new();
     }
-    if m == 1 {
+    if m == 1 || n == 1 {
         return vec![(chain[0], stroke[0])];
     }
     if n == m {
@@ -134,31 +136,20 @@ fn place_stroke(
     let arc = cumulative(stroke.windows(2).map(|w| (w[1] - w[0]).norm()));
     let bones = cumulative(chain.windows(2).map(|w| path_length(skeleton, w[0], w[1])));
     let (arc_total, bone_total) = (arc[n - 1], bones[m - 1]);
-    let share = |values: &[f64], total: f64, i: usize, count: usize| {
-        if total > 0.0 {
-            values[i] / total
-        } else {
-            i as f64 / (count - 1) as f64
-        }
-    };
-    if n > m {
-        return (0..m)
-            .map(|i| {
-                let at = share(&bones, bone_total, i, m) * arc_total;
-                (chain[i], point_at(stroke, &arc, at))
-            })
-            .collect();
+    if n == 2 {
+        return vec![(chain[0], stroke[0]), (chain[m - 1], stroke[1])];
     }
-    // Fewer points than joints: ends to ends, inner points matched in order.
-    let points: Vec<f64> = (1..n - 1).map(|k| share(&arc, arc_total, k, n)).collect();
-    let joints: Vec<f64> = (1..m - 1)
-        .map(|i| share(&bones, bone_total, i, m))
-        .collect();
-    let mut out = vec![(chain[0], stroke[0]), (chain[m - 1], stroke[n - 1])];
-    for (k, i) in match_in_order(&points, &joints).into_iter().enumerate() {
-        out.push((chain[i + 1], stroke[k + 1]));
-    }
-    out
+    (0..m)
+        .map(|i| {
+            let share = if bone_total > 0.0 {
+                bones[i] / bone_total
+            } else {
+                i as f64 / (m - 1) as f64
+            };
+            let at = share * arc_total;
+            (chain[i], point_at(stroke, &arc, at))
+        })
+        .collect()
 }
 
 /// Running sums starting at 0.
@@ -186,41 +177,6 @@ fn point_at(stroke: &[Vector2<f64>], arc: &[f64], at: f64) -> Vector2<f64> {
         0.0
     };
     stroke[k - 1] + (stroke[k] - stroke[k - 1]) * t
-}
-
-/// For each of `points` (increasing shares), a distinct index into `joints`
-/// (increasing shares), in increasing order, minimising the summed
-/// distance between matched shares. Needs `points.len() <= joints.len()`.
-fn match_in_order(points: &[f64], joints: &[f64]) -> Vec<usize> {
-    let (n, m) = (points.len(), joints.len());
-    if n == 0 || n > m {
-        return Vec::new();
-    }
-    // cost[k][i]: best cost of matching points[..=k] with points[k] on joints[i].
-    let mut cost = vec![vec![f64::INFINITY; m]; n];
-    let mut from = vec![vec![0usize; m]; n];
-    for i in 0..m {
-        cost[0][i] = (points[0] - joints[i]).abs();
-    }
-    for k in 1..n {
-        let mut best = (f64::INFINITY, 0);
-        for i in k..m {
-            if cost[k - 1][i - 1] < best.0 {
-                best = (cost[k - 1][i - 1], i - 1);
-            }
-            cost[k][i] = best.0 + (points[k] - joints[i]).abs();
-            from[k][i] = best.1;
-        }
-    }
-    let mut i = (n - 1..m)
-        .min_by(|&a, &b| cost[n - 1][a].total_cmp(&cost[n - 1][b]))
-        .unwrap_or(n - 1);
-    let mut out = vec![0; n];
-    for k in (0..n).rev() {
-        out[k] = i;
-        i = from[k][i];
-    }
-    out
 }
 
 /// Distance from `p` to the polyline `line`.
@@ -458,18 +414,21 @@ mod tests {
     }
 
     #[test]
-    fn fewer_points_put_ends_on_ends_and_the_middle_on_the_nearest_joint() {
+    fn fewer_points_resample_and_two_points_place_the_ends() {
         let s = crate::stdlib::humanoid();
-        let spine = stroke(
-            s,
-            "spine",
-            &[[210.0, 300.0], [210.0, 180.0], [212.0, 150.0]],
-        );
+        // pelvis → spine 0.06, → chest 0.12, → neck 0.11 of the height:
+        // along 290 px of straight spine, the chest is 180 px up.
+        let spine = stroke(s, "spine", &[[0.0, 290.0], [0.0, 40.0], [0.0, 0.0]]);
         let f = joint_points(&[spine], s).value;
-        assert_eq!(at(&f, s, "pelvis"), Some([210.0, 300.0]));
-        assert_eq!(at(&f, s, "chest"), Some([210.0, 180.0]));
-        assert_eq!(at(&f, s, "neck"), Some([212.0, 150.0]));
-        assert_eq!(at(&f, s, "spine"), None);
+        assert_eq!(at(&f, s, "pelvis"), Some([0.0, 290.0]));
+        let chest = at(&f, s, "chest").unwrap();
+        assert!((chest[1] - 110.0).abs() < 1e-9, "{chest:?}");
+        assert_eq!(at(&f, s, "neck"), Some([0.0, 0.0]));
+        let arm = stroke(s, "arm.l", &[[0.0, 0.0], [100.0, 0.0]]);
+        let f = joint_points(&[arm], s).value;
+        assert_eq!(at(&f, s, "upper_arm.l"), Some([0.0, 0.0]));
+        assert_eq!(at(&f, s, "forearm.l"), None);
+        assert_eq!(at(&f, s, "hand.l"), Some([100.0, 0.0]));
     }
 
     #[test]
