@@ -378,9 +378,11 @@ fn the_ballet_example_with_its_svg_sketch_lifts_without_panic() {
     let lifted = lift_board(&board, Some(prior()));
     let panels: Vec<usize> = lifted.value.iter().map(|k| k.panel).collect();
     // Panel 0 is drawn in the storyboard, panel 1 is the SVG sketch; panel
-    // 2 draws only the arms, which cannot be placed without the pelvis.
-    assert_eq!(panels, [0, 1], "{:#?}", lifted.warnings);
-    assert!(lifted.warnings.iter().any(|d| d.code == "W0405"));
+    // 2 draws only the arms, placed as the previous drawing through the
+    // same camera was.
+    assert_eq!(panels, [0, 1, 2], "{:#?}", lifted.warnings);
+    assert!(lifted.value[2].drawn.iter().filter(|&&d| d).count() == 6);
+    assert!(!lifted.value[2].drawn[0]);
     let odette = &board.cast[0];
     for key in &lifted.value {
         let stage = board.panels[key.panel].stage[0].position;
@@ -400,6 +402,32 @@ fn the_ballet_example_with_its_svg_sketch_lifts_without_panic() {
     let arabesque = lifted.value[1].positions(&odette.skeleton, odette.height);
     let foot_r = odette.skeleton.joint("foot.r").unwrap();
     assert!(arabesque[foot_r].y > 0.5, "{:?}", arabesque[foot_r]);
+}
+
+#[test]
+fn a_figure_of_only_the_arms_is_placed_as_the_previous_drawing() {
+    let path = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/conductor.ekonte"
+    ));
+    let board = ekonte::check::check_file(path)
+        .result
+        .expect("the example checks")
+        .value;
+    let lifted = lift_board(&board, Some(prior()));
+    let panels: Vec<usize> = lifted.value.iter().map(|k| k.panel).collect();
+    assert_eq!(panels, [0, 2], "{:#?}", lifted.warnings);
+    let maestro = &board.cast[0];
+    let s = &maestro.skeleton;
+    let cut_off = lifted.value[1].positions(s, maestro.height);
+    // "Both hands stop high": above the shoulders.
+    for (hand, shoulder) in [("hand.l", "upper_arm.l"), ("hand.r", "upper_arm.r")] {
+        let (h, u) = (s.joint(hand).unwrap(), s.joint(shoulder).unwrap());
+        assert!(cut_off[h].y > cut_off[u].y, "{hand}: {:?}", cut_off[h]);
+    }
+    // Standing about where the first drawing stood.
+    let moved = lifted.value[1].root - lifted.value[0].root;
+    assert!(moved.x.hypot(moved.z) < 0.1, "{moved:?}");
 }
 
 #[test]
@@ -492,4 +520,43 @@ fn a_character_behind_the_camera_is_not_lifted() {
     assert_eq!(lifted.warnings.len(), 1, "{:#?}", lifted.warnings);
     assert_eq!(lifted.warnings[0].code, "W0406");
     assert_eq!(lifted.warnings[0].labels.len(), 2);
+}
+
+#[test]
+fn a_limb_drawn_too_long_in_a_sketch_is_reported_in_the_svg() {
+    let dir = std::env::temp_dir().join(format!("ekonte-lift-board-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    // A standing figure whose left arm is twice as long as the right.
+    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="400" height="500">
+  <g id="mika">
+    <polyline id="spine" points="200,280 200,170 200,140"/>
+    <polyline id="head" points="200,140 200,100"/>
+    <polyline id="arm.l" points="200,170 260,260 320,350"/>
+    <polyline id="arm.r" points="200,170 175,210 165,250"/>
+    <polyline id="leg.l" points="200,280 210,370 215,460"/>
+    <polyline id="leg.r" points="200,280 190,370 185,460"/>
+  </g>
+</svg>
+"#;
+    std::fs::write(dir.join("mika.svg"), svg).expect("writes the sketch");
+    let text = "cast {\n  mika: humanoid(height: 1.7m)\n}\n\npanel 1s {\n  camera full front\n  mika sketch \"mika.svg#mika\"\n}\n";
+    let checked = check_text(&dir.join("sketch.ekonte"), text);
+    let board = checked.result.as_ref().expect("checks").value.clone();
+    let lifted = lift_board(&board, Some(prior()));
+    assert_eq!(lifted.value.len(), 1, "{:#?}", lifted.warnings);
+    let w: Vec<&Diagnostic> = lifted
+        .warnings
+        .iter()
+        .filter(|d| d.code == "W0402")
+        .collect();
+    assert_eq!(w.len(), 1, "{:#?}", lifted.warnings);
+    let span = w[0].span().expect("located");
+    let file = checked.sources.get(span.file);
+    assert!(file.path.ends_with("mika.svg"), "{:?}", file.path);
+    assert!(
+        file.text[span.range()].contains("arm.l"),
+        "{}",
+        &file.text[span.range()]
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

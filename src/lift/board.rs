@@ -23,7 +23,8 @@ use super::figure::{joint_points, path_length, FigurePoints};
 use super::prior::{PosePrior, PriorOptions};
 use super::skeleton::LiftSkeleton;
 use super::solve::{lift, LiftInput, LiftOptions, Lifted};
-use crate::board::{Board, Figure, FigureSource, Panel, Projection, Stroke};
+use crate::animation::Track;
+use crate::board::{Board, Camera, Figure, FigureSource, Panel, Projection, Stroke};
 use crate::diag::{Diagnostic, Warned};
 use crate::mocap::Clip;
 use crate::skeleton::Skeleton;
@@ -56,26 +57,27 @@ impl KeyPose {
     /// World position (stage metres) of every joint, for the character's
     /// `skeleton` scaled to `height` (as [`crate::animation::Track::world_positions`]).
     pub fn positions(&self, skeleton: &Skeleton, height: f64) -> Vec<Vector3<f64>> {
-        let mut rot: Vec<UnitQuaternion<f64>> = Vec::with_capacity(skeleton.joints.len());
-        let mut pos: Vec<Vector3<f64>> = Vec::with_capacity(skeleton.joints.len());
-        for (j, joint) in skeleton.joints.iter().enumerate() {
-            let local = self
-                .rotations
-                .get(j)
-                .copied()
-                .unwrap_or_else(UnitQuaternion::identity);
-            match joint.parent.filter(|&p| p < j) {
-                None => {
-                    pos.push(self.root);
-                    rot.push(local);
-                }
-                Some(p) => {
-                    pos.push(pos[p] + rot[p] * (Vector3::from(joint.offset) * height));
-                    rot.push(rot[p] * local);
-                }
-            }
-        }
-        pos
+        let n = skeleton.joints.len();
+        let track = Track {
+            character: self.character,
+            joints: n,
+            root: vec![[self.root.x, self.root.y, self.root.z]],
+            rotations: (0..n)
+                .map(|j| {
+                    let q = self
+                        .rotations
+                        .get(j)
+                        .copied()
+                        .unwrap_or_else(UnitQuaternion::identity);
+                    [q.i, q.j, q.k, q.w]
+                })
+                .collect(),
+        };
+        track
+            .world_positions(skeleton, height, 0)
+            .into_iter()
+            .map(Vector3::from)
+            .collect()
     }
 }
 
@@ -104,8 +106,9 @@ impl Default for BoardLiftOptions {
 /// Bones shorter than this share of the character's height do not set a
 /// fitted drawing's scale (their drawn length is mostly the pen's wobble).
 const SHORTEST_SCALE_BONE: f64 = 0.04;
-/// A bone drawn this much longer than it is (as a fraction) is reported.
-const OVERLONG: f64 = 0.05;
+/// A bone drawn this much longer than it is (as a fraction) is reported:
+/// hand-drawn figures are seldom truer than that.
+const OVERLONG: f64 = 0.10;
 /// Nearest a pelvis may be in front of a pinhole camera, metres.
 const NEAREST_DEPTH: f64 = 0.1;
 /// Largest drawing, as a multiple of a [`DrawingFrame::Panel`]'s size.
@@ -130,6 +133,7 @@ pub fn lift_board_with(
         .collect();
     // The last key pose of each character: its panel's start and positions.
     let mut last: Vec<Option<(f64, Vec<Vector3<f64>>)>> = vec![None; board.cast.len()];
+    let mut anchors: Vec<Option<Anchor>> = vec![None; board.cast.len()];
     let mut poses = Vec::new();
     let mut warnings = Vec::new();
     for (index, panel) in board.panels.iter().enumerate() {
@@ -158,11 +162,13 @@ pub fn lift_board_with(
                 height: character.height,
                 prior,
                 neighbours: &neighbours,
+                previous: anchors[figure.character].as_ref(),
                 options,
             };
             let lifted = job.lift();
             warnings.extend(lifted.warnings);
-            if let Some(pose) = lifted.value {
+            if let Some((pose, anchor)) = lifted.value {
+                anchors[figure.character] = Some(anchor);
                 let key = KeyPose {
                     panel: index,
                     character: figure.character,
@@ -207,17 +213,41 @@ struct FigureJob<'a> {
     height: f64,
     prior: Option<&'a PosePrior>,
     neighbours: &'a [Vec<Vector3<f64>>],
+    previous: Option<&'a Anchor>,
     options: &'a BoardLiftOptions,
 }
 
+/// How a character's last lifted drawing was placed: a later figure of the
+/// character without a pelvis, through the same camera, is read in the
+/// same frame.
+#[derive(Debug, Clone, PartialEq)]
+struct Anchor {
+    /// The panel camera it was drawn through.
+    camera: Camera,
+    /// Its pixels to the camera's image.
+    map: PixelMap,
+    /// Its lifted pelvis, stage metres.
+    root: Vector3<f64>,
+}
+
+impl Anchor {
+    /// Whether `camera` sees the stage as this drawing's camera did.
+    fn camera_matches(&self, camera: &Camera) -> bool {
+        self.camera.eye == camera.eye
+            && self.camera.target == camera.target
+            && self.camera.projection == camera.projection
+    }
+}
+
 impl FigureJob<'_> {
-    /// The key pose (panel, character and frame left for the caller), or
-    /// `None` with the warning that says why not.
-    fn lift(&self) -> Warned<Option<KeyPose>> {
+    /// The key pose (panel, character and frame left for the caller) and
+    /// how its drawing was placed, or `None` with the warning that says
+    /// why not.
+    fn lift(&self) -> Warned<Option<(KeyPose, Anchor)>> {
         let drawn = joint_points(self.strokes, self.character);
         let mut warnings = drawn.warnings;
         let value = match self.lift_points(&drawn.value, &mut warnings) {
-            Ok(pose) => Some(pose),
+            Ok(done) => Some(done),
             Err(d) => {
                 warnings.push(d);
                 None
@@ -230,7 +260,7 @@ impl FigureJob<'_> {
         &self,
         figure: &FigurePoints,
         warnings: &mut Vec<Diagnostic>,
-    ) -> Result<KeyPose, Diagnostic> {
+    ) -> Result<(KeyPose, Anchor), Diagnostic> {
         let span = self.figure.span;
         let n = self.skeleton.len();
         let well_formed = n > 0
@@ -245,11 +275,25 @@ impl FigureJob<'_> {
             ));
         }
         self.check_size(figure)?;
-        let Some(pelvis_pixel) = figure.points[0] else {
-            return Err(report::no_pelvis(self.name, span));
-        };
         let view = PanelView::of(&self.panel.camera);
-        let pelvis = view.to_camera(&self.stage_pelvis());
+        let mut figure = figure.clone();
+        // The pelvis: drawn, or for a figure without one where the frame
+        // puts the stage position, or where the character's previous
+        // drawing through the same camera put it (its map reused).
+        let synthetic = figure.points[0].is_none();
+        let (pelvis, known_map) = match (figure.points[0], self.options.frame, self.previous) {
+            (Some(_), _, _) => (view.to_camera(&self.stage_pelvis()), None),
+            (None, DrawingFrame::Panel { width, height }, _) => {
+                let pelvis = view.to_camera(&self.stage_pelvis());
+                (pelvis, Some(PixelMap::panel(&view, width, height)))
+            }
+            (None, DrawingFrame::Fitted, Some(previous))
+                if previous.camera_matches(&self.panel.camera) =>
+            {
+                (view.to_camera(&previous.root), Some(previous.map))
+            }
+            (None, DrawingFrame::Fitted, _) => return Err(report::no_pelvis(self.name, span)),
+        };
         let perspective = matches!(view.projection, Projection::Perspective { .. });
         let in_front = pelvis.z.is_finite() && pelvis.z >= NEAREST_DEPTH;
         if perspective && !in_front {
@@ -259,11 +303,18 @@ impl FigureJob<'_> {
                 self.panel.camera.span,
             ));
         }
+        if let (true, Some(map)) = (synthetic, known_map) {
+            figure.points[0] = Some(map.pixel(&view.image_of(&pelvis)));
+        }
+        let Some(pelvis_pixel) = figure.points[0] else {
+            return Err(report::no_pelvis(self.name, span));
+        };
         let camera = view.lift_camera(pelvis.z);
-        let bones = self.drawn_bones(figure);
-        let map = match self.options.frame {
-            DrawingFrame::Panel { width, height } => PixelMap::panel(&view, width, height),
-            DrawingFrame::Fitted => {
+        let bones = self.drawn_bones(&figure, synthetic);
+        let mut map = match (known_map, self.options.frame) {
+            (Some(map), _) => map,
+            (None, DrawingFrame::Panel { width, height }) => PixelMap::panel(&view, width, height),
+            (None, DrawingFrame::Fitted) => {
                 let scale = fitted_scale(&bones, |_| 1.0).ok_or_else(|| {
                     report::unusable(
                         self.name,
@@ -274,16 +325,16 @@ impl FigureJob<'_> {
                 PixelMap::fitted(&view, pelvis_pixel, &pelvis, scale)
             }
         };
-        let (mut points, mut lifted) = self.lift_with(figure, &map, &camera);
-        if perspective && self.options.frame == DrawingFrame::Fitted {
+        let (mut points, mut lifted) = self.lift_with(&figure, &map, &camera);
+        if perspective && self.options.frame == DrawingFrame::Fitted && known_map.is_none() {
             // Nearer bones look longer: size the drawing again with every
             // bone's lifted depth, and lift it again.
             let depth = |b: &DrawnBone| {
                 (lifted.positions[b.from].z + lifted.positions[b.to].z) / 2.0 / pelvis.z
             };
             if let Some(scale) = fitted_scale(&bones, depth).filter(|s| s.is_finite()) {
-                let map = PixelMap::fitted(&view, pelvis_pixel, &pelvis, scale);
-                (points, lifted) = self.lift_with(figure, &map, &camera);
+                map = PixelMap::fitted(&view, pelvis_pixel, &pelvis, scale);
+                (points, lifted) = self.lift_with(&figure, &map, &camera);
             }
         }
         let finite = lifted
@@ -309,15 +360,22 @@ impl FigureJob<'_> {
             }
             LiftProjection::Pinhole { .. } => lifted.root,
         };
-        Ok(KeyPose {
+        let root = view.to_stage(&root);
+        let anchor = Anchor {
+            camera: self.panel.camera.clone(),
+            map,
+            root,
+        };
+        let pose = KeyPose {
             panel: 0,
             character: self.figure.character,
             frame: 0,
             rotations: lifted.local_rotations,
-            root: view.to_stage(&root),
-            drawn: figure.drawn.clone(),
+            root,
+            drawn: figure.drawn,
             confidence: lifted.confidence,
-        })
+        };
+        Ok((pose, anchor))
     }
 
     /// Refuses figures without a size, or too large to be meant.
@@ -342,6 +400,10 @@ impl FigureJob<'_> {
             ));
         }
         if let DrawingFrame::Panel { width, height } = self.options.frame {
+            let panel = width.min(height);
+            if !(panel.is_finite() && panel > 0.0) {
+                return Err(report::unusable(self.name, span, "the panel has no size"));
+            }
             if size > LARGEST_DRAWING * width.max(height) {
                 return Err(report::unusable(
                     self.name,
@@ -370,8 +432,9 @@ impl FigureJob<'_> {
     }
 
     /// Every drawn joint with its nearest drawn ancestor, where the path
-    /// between them is long enough to size the drawing by.
-    fn drawn_bones(&self, figure: &FigurePoints) -> Vec<DrawnBone> {
+    /// between them is long enough to size the drawing by (not from a
+    /// pelvis that was not drawn but placed from the stage).
+    fn drawn_bones(&self, figure: &FigurePoints, synthetic_pelvis: bool) -> Vec<DrawnBone> {
         let mut out = Vec::new();
         for j in 1..self.skeleton.len() {
             let Some(q) = figure.points[j] else { continue };
@@ -382,7 +445,9 @@ impl FigureJob<'_> {
                 }
                 a = self.skeleton.parents[p];
             }
-            let Some(a) = a else { continue };
+            let Some(a) = a.filter(|&a| a != 0 || !synthetic_pelvis) else {
+                continue;
+            };
             let metres = path_length(self.character, a, j) * self.height;
             let Some(qa) = figure.points[a] else { continue };
             if metres < SHORTEST_SCALE_BONE * self.height {

@@ -132,6 +132,11 @@ impl PixelMap {
         self.anchor_image + (q - self.anchor_pixel) * self.per_pixel
     }
 
+    /// The pixel of image point `image` (the inverse of [`PixelMap::image`]).
+    pub fn pixel(&self, image: &Vector2<f64>) -> Vector2<f64> {
+        self.anchor_pixel + (image - self.anchor_image) / self.per_pixel
+    }
+
     /// The map of a drawing that is the camera's `width` × `height` picture.
     pub fn panel(view: &PanelView, width: f64, height: f64) -> PixelMap {
         let per_pixel = match view.projection {

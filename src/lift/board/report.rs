@@ -5,7 +5,7 @@
 //! | W0402 | a limb is drawn longer than the character's bone allows (clamped) |
 //! | W0403 | strokes that should meet at a joint do not (see [`crate::lift::figure`]) |
 //! | W0404 | a figure is not lifted: it has no size, is far larger than the panel, or lifting it failed |
-//! | W0405 | a figure is not lifted: its pelvis is not drawn |
+//! | W0405 | a figure is not lifted: its pelvis is not drawn, and no earlier drawing through the same camera places it |
 //! | W0406 | a figure is not lifted: the character stands behind the camera |
 //!
 //! Figures that are not lifted are warnings, not errors: the motion fills
@@ -49,11 +49,19 @@ pub fn overlong(
             100.0 * length
         ),
     )
-    .with_help(format!(
-        "the bone is laid flat in the picture; shorten the stroke, or give `{character}` longer {0} (e.g. `{0}: {1:.0}%` in the cast)",
-        proportion(limb),
-        (100.0 * drawn / length).ceil()
-    ))
+    .with_help(help_for_overlong(character, limb, drawn / length))
+}
+
+/// What to do about a limb drawn `ratio` times as long as it is: shorten
+/// it, or (within the cast's 50 %–150 %) lengthen the body part.
+fn help_for_overlong(character: &str, limb: &str, ratio: f64) -> String {
+    let percent = (100.0 * ratio).ceil();
+    let part = proportion(limb);
+    if percent <= 150.0 {
+        format!("the bone is laid flat in the picture; shorten the stroke, or give `{character}` longer {part} (e.g. `{part}: {percent:.0}%` in the cast)")
+    } else {
+        format!("the bone is laid flat in the picture; shorten the stroke, or draw the rest of `{character}` larger")
+    }
 }
 
 /// W0404: the figure at `span` has no usable size (`why` says how).
@@ -73,7 +81,7 @@ pub fn no_pelvis(character: &str, span: Span) -> Diagnostic {
         format!("the figure of `{character}` is not lifted: its pelvis is not drawn"),
     )
     .at(span, "no `spine`, `hips` or both legs here")
-    .with_help("draw the `spine` from the pelvis (or the `hips`, or both legs) so the figure can be placed; the motion fills this panel meanwhile")
+    .with_help("draw the `spine` from the pelvis (or the `hips`, or both legs), or the whole figure in an earlier panel with the same camera, so this one can be placed; the motion fills this panel meanwhile")
 }
 
 /// W0406: the character of the figure at `span` stands behind the panel
