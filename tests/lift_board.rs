@@ -560,3 +560,85 @@ fn a_limb_drawn_too_long_in_a_sketch_is_reported_in_the_svg() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+mod random_figures {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A coordinate: mostly panel-sized, sometimes far out or repeated.
+    fn coordinate() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            8 => 0.0..800.0f64,
+            1 => -9.0e6..9.0e6f64,
+            1 => Just(100.0),
+        ]
+    }
+
+    fn stroke() -> impl Strategy<Value = String> {
+        (
+            prop::sample::select(LIMBS.to_vec()),
+            prop::collection::vec((coordinate(), coordinate()), 2..7),
+        )
+            .prop_map(|(limb, points)| {
+                let pts: Vec<String> = points
+                    .iter()
+                    .map(|(x, y)| format!("({x:.3}, {y:.3})"))
+                    .collect();
+                format!("    {limb} {}\n", pts.join(" "))
+            })
+    }
+
+    fn camera() -> impl Strategy<Value = &'static str> {
+        prop::sample::select(vec![
+            PERSPECTIVE,
+            ORTHOGRAPHIC,
+            "full front",
+            "close-up birds-eye",
+            "{ eye (0m, 20m, 0m) target (0m, 0m, 0m) fov 10deg }",
+            "{ eye (0.2m, 0.9m, -0.3m) target (0m, 0m, 0m) fov 120deg }",
+        ])
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+        /// Whatever is drawn, lifting returns (poses with finite numbers
+        /// and one rotation per joint, or located warnings), never panics.
+        #[test]
+        fn any_drawing_lifts_or_warns(
+            strokes in prop::collection::vec(stroke(), 1..8),
+            camera in camera(),
+            panel in any::<bool>(),
+        ) {
+            // A limb drawn twice is an error of the checker, not ours.
+            let mut seen = Vec::new();
+            let strokes: Vec<String> = strokes
+                .into_iter()
+                .filter(|s| {
+                    let limb = s.split_whitespace().next().unwrap_or("").to_string();
+                    let fresh = !seen.contains(&limb);
+                    seen.push(limb);
+                    fresh
+                })
+                .collect();
+            let text = storyboard(camera, [0.3, -0.2], &strokes.concat());
+            let board = board(&text);
+            let frame = if panel {
+                DrawingFrame::Panel { width: WIDTH, height: HEIGHT }
+            } else {
+                DrawingFrame::Fitted
+            };
+            let options = BoardLiftOptions { frame, ..BoardLiftOptions::default() };
+            let lifted = lift_board_with(&board, None, &options);
+            for key in &lifted.value {
+                prop_assert_eq!(key.rotations.len(), humanoid().joints.len());
+                prop_assert!(key.root.iter().all(|x| x.is_finite()));
+                prop_assert!(key.rotations.iter().all(|q| q.coords.iter().all(|x| x.is_finite())));
+            }
+            for d in &lifted.warnings {
+                prop_assert!(d.span().is_some(), "{:?}", d);
+            }
+            prop_assert!(lifted.value.len() + lifted.warnings.len() >= 1);
+        }
+    }
+}
