@@ -63,7 +63,10 @@ fn bench_build(c: &mut Criterion) {
     assert_eq!(board.frames, 18_000);
     let mut kept = Pipeline::new(None);
     let mut sources = ekonte::source::SourceMap::new();
-    let anim = kept.animate(&board, &mut sources).expect("synthesises").value;
+    let anim = kept
+        .animate(&board, &mut sources)
+        .expect("synthesises")
+        .value;
     group.sample_size(10);
     group.bench_function("10min/synth", |b| {
         b.iter(|| kept.animate(&board, &mut sources).expect("synthesises"))

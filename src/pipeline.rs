@@ -8,6 +8,7 @@ use crate::animation::Animation;
 use crate::board::Board;
 use crate::diag::{Diagnostics, Warned};
 use crate::ica::Cache;
+use crate::lift::{lift_board, prior_from_clips, LiftSkeleton, PosePrior};
 use crate::source::SourceMap;
 use crate::synth::library::{LibraryOrigin, MotionLibrary};
 use crate::synth::storyboard::DrawnPose;
@@ -19,7 +20,12 @@ use std::sync::Arc;
 pub struct Pipeline {
     cache: Option<Cache>,
     library: Option<Arc<MotionLibrary>>,
+    /// The pose prior fitted on the kept library's clips.
+    prior: Option<Arc<PosePrior>>,
 }
+
+/// Every how many library frames one goes into the pose prior.
+const PRIOR_STRIDE: usize = 3;
 
 impl Pipeline {
     /// A pipeline fitting feature spaces through `cache` (none: fit in
@@ -28,6 +34,7 @@ impl Pipeline {
         Pipeline {
             cache,
             library: None,
+            prior: None,
         }
     }
 
@@ -50,6 +57,7 @@ impl Pipeline {
         let Warned { value, warnings } = MotionLibrary::load(board, self.cache.as_ref(), sources)?;
         let value = Arc::new(value);
         self.library = Some(value.clone());
+        self.prior = None;
         Ok(Warned { value, warnings })
     }
 
@@ -64,13 +72,37 @@ impl Pipeline {
             value: library,
             mut warnings,
         } = self.library(board, sources)?;
-        let drawn: Vec<DrawnPose> = Vec::new();
+        let prior = self.prior(&library);
+        let lifted = lift_board(board, Some(&prior));
+        warnings.extend(lifted.warnings);
+        let drawn: Vec<DrawnPose> = lifted
+            .value
+            .into_iter()
+            .map(|k| DrawnPose {
+                panel: k.panel,
+                character: k.character,
+                rotations: k.rotations,
+            })
+            .collect();
         let animation = crate::synth::synthesize(board, &library, &drawn)?;
         warnings.extend(animation.warnings);
         Ok(Warned {
             value: animation.value,
             warnings,
         })
+    }
+
+    /// The pose prior of `library` (the kept one when it is the same).
+    fn prior(&mut self, library: &Arc<MotionLibrary>) -> Arc<PosePrior> {
+        if let Some(prior) = &self.prior {
+            return prior.clone();
+        }
+        let skeleton = LiftSkeleton::from_skeleton(crate::stdlib::humanoid(), library.height);
+        let clips: Vec<&crate::mocap::Clip> =
+            library.library.clips.iter().map(|c| &c.clip).collect();
+        let prior = Arc::new(prior_from_clips(&skeleton, &clips, PRIOR_STRIDE));
+        self.prior = Some(prior.clone());
+        prior
     }
 
     /// The files the last loaded library was read from (to watch).

@@ -200,12 +200,12 @@ fn infers_the_arabesque_tilted_and_drawn_backwards() {
     };
     let backwards = |svg: &str| {
         svg.replace(
-            "points=\"218,165 270,150 320,140\"",
-            "points=\"320,140 270,150 218,165\"",
+            "points=\"216,185 268,170 318,160\"",
+            "points=\"318,160 268,170 216,185\"",
         )
         .replace(
-            "points=\"200,280 215,170 225,140\"",
-            "points=\"225,140 215,170 200,280\"",
+            "points=\"200,280 210,228 219,176\"",
+            "points=\"219,176 210,228 200,280\"",
         )
     };
     let labelled = strokes(&tilt(&arabesque()), Some("odette"));

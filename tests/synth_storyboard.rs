@@ -70,7 +70,10 @@ fn a_walk_reaches_its_target_with_alternating_planted_feet() {
         both += (slow[0] && slow[1]) as usize;
     }
     let n = (b - 1 - a) as f64;
-    println!("planted l {} r {} both {} of {n}", planted[0], planted[1], both);
+    println!(
+        "planted l {} r {} both {} of {n}",
+        planted[0], planted[1], both
+    );
     assert!(planted.iter().all(|&p| p as f64 > 0.2 * n), "{planted:?}");
     assert!((both as f64) < 0.5 * n, "{both}");
     // The feet stay on the floor: no toe below it by more than 3 cm.
@@ -101,7 +104,12 @@ panel 1s {\n  a idles\n}\n";
         let want = ekonte::synth::keyframes::euler_xyz(r.angles);
         let [x, y, z, w] = track.rotation(k, r.joint);
         let got = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z));
-        assert!(got.angle_to(&want) < 1e-6, "joint {}: {}", r.joint, got.angle_to(&want));
+        assert!(
+            got.angle_to(&want) < 1e-6,
+            "joint {}: {}",
+            r.joint,
+            got.angle_to(&want)
+        );
     }
 }
 
@@ -115,8 +123,7 @@ fn synthesis_is_deterministic_and_identity_styles_change_nothing() {
         "style mika {\n    ic 1 gain 1\n    ic 2 offset 0\n  }\n  mika walks to",
     );
     let (_, c, _) = animate(&identity);
-    let diff = a
-        .tracks[0]
+    let diff = a.tracks[0]
         .rotations
         .iter()
         .zip(&c.tracks[0].rotations)
@@ -156,4 +163,3 @@ fn tempdir() -> std::path::PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
-

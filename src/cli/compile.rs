@@ -3,9 +3,9 @@
 use super::{BuildArgs, CheckArgs, Emit, FmtArgs, Format};
 use crate::check::{check_file, Checked};
 use crate::diag::{self, Diagnostic};
-use crate::source::SourceMap;
 use crate::emit;
 use crate::pipeline::Pipeline;
+use crate::source::SourceMap;
 use crate::synth::library::default_cache;
 use std::io::{IsTerminal, Write};
 use std::path::Path;

@@ -124,18 +124,22 @@ impl MotionLibrary {
             LibraryRef::Stdlib => {
                 let files: Vec<(PathBuf, &str)> = crate::stdlib::MOTIONS
                     .iter()
-                    .map(|(name, text)| (crate::stdlib::display_path(&format!("motions/{name}")), *text))
+                    .map(|(name, text)| {
+                        (
+                            crate::stdlib::display_path(&format!("motions/{name}")),
+                            *text,
+                        )
+                    })
                     .collect();
                 load_library_texts(&files, humanoid, &options, sources)?
             }
-            LibraryRef::Folder { path, span } => {
-                load_library(path, humanoid, &options, sources).map_err(|mut d| {
+            LibraryRef::Folder { path, span } => load_library(path, humanoid, &options, sources)
+                .map_err(|mut d| {
                     for e in d.iter_mut().filter(|e| e.span().is_none()) {
                         *e = e.clone().at(*span, "the library named here");
                     }
                     d
-                })?
-            }
+                })?,
         };
         Self::from_library(origin, library, options.height, board.fps, cache)
     }
@@ -148,7 +152,10 @@ impl MotionLibrary {
         fps: u32,
         cache: Option<&Cache>,
     ) -> Result<Warned<MotionLibrary>, Diagnostics> {
-        let legs = library.clips.first().and_then(|c| find_legs(&c.clip.skeleton));
+        let legs = library
+            .clips
+            .first()
+            .and_then(|c| find_legs(&c.clip.skeleton));
         let contacts: Vec<Vec<[bool; 2]>> = library
             .clips
             .iter()
@@ -233,6 +240,10 @@ mod tests {
         for name in lib.library.clips[0].clip.skeleton.names() {
             assert!(humanoid.joint(name).is_some(), "{name}");
         }
-        assert!(lib.all.clips.iter().any(|c| c.content.as_deref() == Some("walk")));
+        assert!(lib
+            .all
+            .clips
+            .iter()
+            .any(|c| c.content.as_deref() == Some("walk")));
     }
 }

@@ -150,13 +150,35 @@ impl<'a> CharacterMotion<'a> {
             value: mut synthesis,
             warnings: w,
         } = inbetween(self.db, &keys, &STORYBOARD_OPTIONS);
-        warnings.extend(w);
+        warnings.extend(w.into_iter().map(|d| self.locate(d)));
         self.style(&mut synthesis, keys[0].frame);
         let key_frames: Vec<usize> = keys.iter().map(|k| k.frame).collect();
         let clip = self.decode(&synthesis, &key_frames);
         Warned {
             value: self.to_track(&clip, keys[0].frame),
             warnings,
+        }
+    }
+
+    /// A synthesis warning pointed at the panel whose key it names first.
+    fn locate(&self, d: Diagnostic) -> Diagnostic {
+        if d.span().is_some() {
+            return d;
+        }
+        let first = (0..self.board.panels.len())
+            .filter_map(|p| {
+                let at = d
+                    .message
+                    .find(&format!("of {}", panel_label(self.board, p)))?;
+                Some((at, p))
+            })
+            .min();
+        match first {
+            Some((_, p)) => {
+                let span = self.board.panels[p].span;
+                d.at(span, "the motion from this panel on")
+            }
+            None => d,
         }
     }
 
@@ -198,7 +220,14 @@ impl<'a> CharacterMotion<'a> {
             let frame = panel.start_frame as usize;
             let label = panel_label(board, p);
             match out.last_mut() {
-                Some(b) if b.frame == frame => *b = Boundary { frame, root, pose, label },
+                Some(b) if b.frame == frame => {
+                    *b = Boundary {
+                        frame,
+                        root,
+                        pose,
+                        label,
+                    }
+                }
                 _ => out.push(Boundary {
                     frame,
                     root,
@@ -427,7 +456,10 @@ impl<'a> CharacterMotion<'a> {
         let total = synthesis.theta.nrows();
         for (i, (start, edits)) in uses.iter().enumerate() {
             let end = uses.get(i + 1).map_or(first + total, |u| u.0);
-            let (a, b) = (start.saturating_sub(first).min(total), end.saturating_sub(first).min(total));
+            let (a, b) = (
+                start.saturating_sub(first).min(total),
+                end.saturating_sub(first).min(total),
+            );
             if b <= a + 1 || edits.is_empty() {
                 continue;
             }
@@ -466,7 +498,12 @@ impl<'a> CharacterMotion<'a> {
             let local: Vec<usize> = keys.iter().map(|k| k - first).collect();
             let mut contacts = synthesis.contacts.clone();
             contacts.resize(frames, [false; 2]);
-            let own = detect_above(&clip, legs, self.floor, super::clip_adapter::OUTPUT_CONTACT_SPEED);
+            let own = detect_above(
+                &clip,
+                legs,
+                self.floor,
+                super::clip_adapter::OUTPUT_CONTACT_SPEED,
+            );
             for (c, o) in contacts.iter_mut().zip(own) {
                 c[0] |= o[0];
                 c[1] |= o[1];
@@ -507,14 +544,23 @@ impl<'a> CharacterMotion<'a> {
 /// For each joint of `skeleton`, the library clips' joint of that name; `None`
 /// when some joint of the clips is missing from the skeleton or has another
 /// parent (the library cannot animate it).
-fn joint_map(skeleton: &crate::skeleton::Skeleton, motions: &MotionLibrary) -> Option<Vec<Option<usize>>> {
+fn joint_map(
+    skeleton: &crate::skeleton::Skeleton,
+    motions: &MotionLibrary,
+) -> Option<Vec<Option<usize>>> {
     let clip = &motions.library.clips.first()?.clip.skeleton;
-    let map: Vec<Option<usize>> = skeleton.joints.iter().map(|j| clip.joint(&j.name)).collect();
+    let map: Vec<Option<usize>> = skeleton
+        .joints
+        .iter()
+        .map(|j| clip.joint(&j.name))
+        .collect();
     let found = map.iter().flatten().count();
     let parents_agree = skeleton.joints.iter().zip(&map).all(|(j, k)| match k {
         None => true,
-        Some(k) => clip.joints[*k].parent.map(|p| clip.joints[p].name.as_str())
-            == j.parent.map(|p| skeleton.joints[p].name.as_str()),
+        Some(k) => {
+            clip.joints[*k].parent.map(|p| clip.joints[p].name.as_str())
+                == j.parent.map(|p| skeleton.joints[p].name.as_str())
+        }
     });
     (found == clip.joints.len() && parents_agree).then_some(map)
 }
@@ -527,7 +573,10 @@ fn keep_above_floor(clip: &mut Clip, legs: &[super::contact::Leg; 2], floor: f64
     let need: Vec<f64> = (0..frames)
         .map(|f| {
             let p = clip.global_pose(f).positions;
-            let lowest = legs.iter().map(|l| p[l.toe].y).fold(f64::INFINITY, f64::min);
+            let lowest = legs
+                .iter()
+                .map(|l| p[l.toe].y)
+                .fold(f64::INFINITY, f64::min);
             (floor - lowest).max(0.0)
         })
         .collect();
@@ -606,7 +655,11 @@ fn nearest_frame(
         let rows = db.clips[c].y.nrows();
         let take = ((rows as f64 * share).ceil() as usize).clamp(1, rows.max(1));
         for (f, row) in db.clips[c].y.rows().into_iter().enumerate().take(take) {
-            let d: f64 = row.iter().zip(y.iter()).map(|(a, b)| (a - b) * (a - b)).sum();
+            let d: f64 = row
+                .iter()
+                .zip(y.iter())
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum();
             if d < best.0 {
                 best = (d, c, f);
             }

@@ -132,8 +132,12 @@ impl Compiler for AnimationCompiler {
                 inputs: c.inputs.clone(),
                 diagnostics: diag::render(&c.sources, &d, self.color, self.width),
             })?;
-        c.warnings
-            .push_str(&diag::render(&c.sources, &anim.warnings, self.color, self.width));
+        c.warnings.push_str(&diag::render(
+            &c.sources,
+            &anim.warnings,
+            self.color,
+            self.width,
+        ));
         let anim = anim.value;
         let files =
             crate::emit::outputs(&c.board, &anim, &self.request).map_err(|message| Failed {
