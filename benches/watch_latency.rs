@@ -1,5 +1,6 @@
-//! Latency of `ekonte watch`: from saving a storyboard to its new output on
-//! the disk, over 50 saves of each example.
+//! Latency of `ekonte watch`: from saving a storyboard to its new glTF on
+//! the disk (checked, lifted, synthesised from the motion library kept in
+//! memory, packed), over 50 saves of each example.
 //!
 //! Run with `cargo bench --bench watch_latency`. It prints, per example, the
 //! median and 95th percentile of the save-to-output time and of the compile
@@ -14,7 +15,7 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 const SAVES: usize = 50;
-const EXAMPLES: [&str; 4] = ["walk", "dialogue", "ballet", "walk-styles"];
+const EXAMPLES: [&str; 5] = ["walk", "dialogue", "ballet", "walk-styles", "conductor"];
 
 fn main() {
     let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
@@ -43,7 +44,7 @@ fn main() {
 /// the watcher printed, in milliseconds.
 fn measure(dir: &Path, name: &str) -> (Vec<f64>, Vec<f64>) {
     let file = dir.join(format!("{name}.ekonte"));
-    let out = dir.join(format!("{name}.json"));
+    let out = dir.join(format!("{name}.glb"));
     let original = fs::read_to_string(&file).unwrap();
     let (mut child, log) = start(dir, name);
     wait_for(|| compiled(&log) == 1);
@@ -51,10 +52,12 @@ fn measure(dir: &Path, name: &str) -> (Vec<f64>, Vec<f64>) {
     for i in 0..SAVES {
         let marker = format!("title \"save {i}\"");
         let text = retitle(&original, &marker);
-        let needle = format!("\"title\": \"save {i}\"");
+        let needle = format!("\"save {i}\"");
         let start = Instant::now();
         fs::write(&file, text).unwrap();
-        wait_for(|| fs::read_to_string(&out).is_ok_and(|s| s.contains(&needle)));
+        wait_for(|| {
+            fs::read(&out).is_ok_and(|b| String::from_utf8_lossy(&b).contains(&needle))
+        });
         latency.push(start.elapsed().as_secs_f64() * 1e3);
         // Saves a person makes are apart; let the watcher settle.
         std::thread::sleep(Duration::from_millis(20));
@@ -89,7 +92,7 @@ fn retitle(text: &str, title: &str) -> String {
 fn start(dir: &Path, name: &str) -> (Child, Arc<Mutex<String>>) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_ekonte"))
         .args(["watch", &format!("{name}.ekonte")])
-        .args(["-o", &format!("{name}.json")])
+        .args(["-o", &format!("{name}.glb")])
         .current_dir(dir)
         .env("NO_COLOR", "1")
         .stdout(Stdio::null())
