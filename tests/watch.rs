@@ -269,3 +269,48 @@ fn watch_follows_a_folder_removed_and_recreated() {
     fs::remove_file(panels.join("aki.svg")).unwrap();
     w.wait_for("the sketch removed again", || w.failed() > f);
 }
+
+#[test]
+fn watch_notices_a_missing_include_created() {
+    let dir = project("missing");
+    let out = dir.join("out.json");
+    let cast = dir.join("shared/cast.ekonte");
+    fs::remove_file(&cast).unwrap();
+    let w = Watcher::start(&dir);
+    w.wait_for("the missing include reported", || w.failed() > 0);
+    assert!(w.log().contains("E0101"), "{}", w.log());
+    assert!(!out.exists(), "nothing is written on failure");
+
+    // Created: compiled at last.
+    fs::write(&cast, CAST).unwrap();
+    expect_output(&w, &out, 0, "\"title\": \"v0\"");
+
+    // Another include, in a folder that does not exist yet either.
+    let n = w.compiled();
+    let f = w.failed();
+    let scene = storyboard("v1").replace(
+        "include \"shared/cast.ekonte\"\n",
+        "include \"shared/cast.ekonte\"\ninclude \"more/deeper/extra.ekonte\"\n",
+    );
+    fs::write(dir.join("scene.ekonte"), scene).unwrap();
+    w.wait_for("the second missing include reported", || w.failed() > f);
+    fs::create_dir_all(dir.join("more/deeper")).unwrap();
+    fs::write(dir.join("more/deeper/extra.ekonte"), "// nothing yet\n").unwrap();
+    expect_output(&w, &out, n, "\"title\": \"v1\"");
+}
+
+#[test]
+fn watch_notices_a_missing_sketch_created_by_rename() {
+    let dir = project("missing-sketch");
+    let out = dir.join("out.json");
+    let sketch = dir.join("panels/aki.svg");
+    fs::remove_file(&sketch).unwrap();
+    let w = Watcher::start(&dir);
+    w.wait_for("the missing sketch reported", || w.failed() > 0);
+    assert!(w.log().contains("E0104"), "{}", w.log());
+    // Saved the way many editors do: a temporary file renamed into place.
+    let tmp = dir.join("panels/.aki.svg.tmp");
+    fs::write(&tmp, SKETCH).unwrap();
+    fs::rename(&tmp, &sketch).unwrap();
+    expect_output(&w, &out, 0, "aki.svg");
+}

@@ -58,7 +58,7 @@ pub struct Loaded {
     pub items: Vec<SourcedItem>,
     /// The main file.
     pub main: FileId,
-    /// Files read from disk, in reading order.
+    /// Files read from disk or tried (missing includes), in reading order.
     pub inputs: Vec<PathBuf>,
 }
 
@@ -183,9 +183,12 @@ impl Loader<'_> {
             );
             return;
         }
+        // Listed before reading, so that a missing include is watched for.
+        if !self.inputs.contains(&target) {
+            self.inputs.push(target.clone());
+        }
         match self.files.read(&target) {
             Ok(bytes) => {
-                self.inputs.push(target.clone());
                 self.stack.last_mut().expect("inside a file").1 = Some(s.span);
                 self.file(&target, &bytes, out);
             }

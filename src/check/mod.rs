@@ -31,6 +31,12 @@ use units::Dim;
 /// diagnostics) and the Board with warnings, or the diagnostics.
 pub struct Checked {
     pub sources: SourceMap,
+    /// Every path the check read or tried to read, also when it failed: the
+    /// storyboard, its includes, the sketches, and a library folder that was
+    /// not found. Missing files are listed too, so that `ekonte watch`
+    /// notices when they are created. Equal to the Board's `inputs` on
+    /// success (where nothing is missing).
+    pub inputs: Vec<PathBuf>,
     pub result: Result<Warned<Board>, Diagnostics>,
 }
 
@@ -57,6 +63,7 @@ pub fn check_file(path: &Path) -> Checked {
             sources.add(path, String::new());
             Checked {
                 sources,
+                inputs: vec![path.to_path_buf()],
                 result: Err(vec![d]),
             }
         }
@@ -79,6 +86,10 @@ pub fn check_bytes(files: &dyn Files, path: &Path, bytes: &[u8]) -> Checked {
     let mut checker = Checker::new(files, &sources, diags);
     checker.inputs = loaded.inputs;
     let board = checker.run(&loaded.items, loaded.main, syntax_failed);
+    let inputs = match &board {
+        Some(b) => b.inputs.clone(),
+        None => std::mem::take(&mut checker.inputs),
+    };
     let mut diags = checker.diags;
     diags.sort_by_key(|d| {
         let s = d.span();
@@ -99,7 +110,11 @@ pub fn check_bytes(files: &dyn Files, path: &Path, bytes: &[u8]) -> Checked {
         }),
         _ => Err(diags),
     };
-    Checked { sources, result }
+    Checked {
+        sources,
+        inputs,
+        result,
+    }
 }
 
 /// A skeleton of the stdlib, checked (used by [`crate::stdlib::humanoid`]).
@@ -300,6 +315,9 @@ impl<'a> Checker<'a> {
                 Item::Library(s) => {
                     let path = load::resolve(self.path_of(it.file), &s.value);
                     if !self.files.exists(&path) {
+                        // Watched for its creation; only on failure, as a
+                        // library found is a folder input, not a file.
+                        self.inputs.push(path);
                         self.error(
                             Diagnostic::error("E0106", format!("motion library `{}` not found", s.value))
                                 .at(s.span, "no such folder")

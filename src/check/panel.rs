@@ -545,6 +545,10 @@ impl Checker<'_> {
             return None;
         }
         let resolved = load::resolve(self.path_of(file), file_part);
+        // Listed even when missing, so that `ekonte watch` sees it created.
+        if !self.inputs.contains(&resolved) {
+            self.inputs.push(resolved.clone());
+        }
         if !self.files.exists(&resolved) {
             self.error(
                 Diagnostic::error("E0104", format!("sketch `{file_part}` not found"))
@@ -552,9 +556,6 @@ impl Checker<'_> {
                     .with_help("paths are relative to the folder of this storyboard"),
             );
             return None;
-        }
-        if !self.inputs.contains(&resolved) {
-            self.inputs.push(resolved.clone());
         }
         // Not in the map: it could not be read, which the loader reported.
         let svg = self.sources.find(&resolved)?;

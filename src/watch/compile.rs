@@ -21,7 +21,8 @@ pub struct Compiled {
 /// A failed compilation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Failed {
-    /// The files read before the compilation failed.
+    /// The files read before the compilation failed, and those it looked
+    /// for and did not find (watched for their creation).
     pub inputs: Vec<PathBuf>,
     /// Every diagnostic, rendered for the terminal.
     pub diagnostics: String,
@@ -68,13 +69,8 @@ fn check(main: &Path, color: bool, width: usize) -> Result<Checked, Failed> {
             })
         }
         Err(_) => Err(Failed {
-            // The stdlib is compiled in; every other source was read from disk.
-            inputs: checked
-                .sources
-                .files()
-                .map(|(_, f)| f.path.clone())
-                .filter(|p| !p.starts_with("<stdlib>"))
-                .collect(),
+            // What was read and what was looked for: missing files included.
+            inputs: checked.inputs,
             diagnostics: rendered,
         }),
     }
