@@ -236,8 +236,31 @@ fn watch_rebuilds_when_the_motion_library_changes() {
     let w = Watcher::start(&dir);
     expect_output(&w, &out, 0, "\"kind\": \"folder\"");
     let n = w.compiled();
+    // Not read by the library: other files, subfolders (a cache is written
+    // there during a build; it must not start the next one).
+    fs::write(dir.join("motions/notes.txt"), "unrelated").unwrap();
+    fs::create_dir_all(dir.join("motions/old")).unwrap();
+    fs::write(dir.join("motions/old/walk.bvh"), "HIERARCHY\n").unwrap();
+    std::thread::sleep(5 * ekonte::watch::DEBOUNCE);
+    assert_eq!(w.compiled(), n, "{}", w.log());
     fs::write(dir.join("motions/walk.bvh"), "HIERARCHY\n").unwrap();
     w.wait_for("a rebuild after a new clip", || w.compiled() > n);
+    let n = w.compiled();
+    fs::write(dir.join("motions/labels.txt"), "walk walk normal\n").unwrap();
+    w.wait_for("a rebuild after new labels", || w.compiled() > n);
+}
+
+#[test]
+fn watch_notices_a_missing_library_created() {
+    let dir = project("missing-library");
+    let text = storyboard("v0").replace("fps 30\n", "fps 30\nlibrary \"motions\"\n");
+    fs::write(dir.join("scene.ekonte"), text).unwrap();
+    let out = dir.join("out.json");
+    let w = Watcher::start(&dir);
+    w.wait_for("the missing library reported", || w.failed() > 0);
+    assert!(w.log().contains("E0106"), "{}", w.log());
+    fs::create_dir(dir.join("motions")).unwrap();
+    expect_output(&w, &out, 0, "\"kind\": \"folder\"");
 }
 
 #[test]

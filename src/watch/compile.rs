@@ -8,9 +8,11 @@ use std::path::{Path, PathBuf};
 /// A successful compilation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Compiled {
-    /// Every file the compilation read.
+    /// Every file the compilation read. A directory here counts as one of
+    /// the `folders`, so a compiler may list a motion library with its files.
     pub inputs: Vec<PathBuf>,
-    /// Folders whose whole content is an input (a motion library).
+    /// Folders whose clips are inputs (a motion library): the `.bvh` files
+    /// and the `labels.txt` directly in them, as the library reads them.
     pub folders: Vec<PathBuf>,
     /// The files to write and their bytes.
     pub outputs: Vec<(PathBuf, Vec<u8>)>,
@@ -22,7 +24,9 @@ pub struct Compiled {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Failed {
     /// The files read before the compilation failed, and those it looked
-    /// for and did not find (watched for their creation).
+    /// for and did not find (watched for their creation). A directory here
+    /// is a folder of clips, as in [`Compiled::inputs`]: a compilation that
+    /// fails in the motion library lists the library folder here.
     pub inputs: Vec<PathBuf>,
     /// Every diagnostic, rendered for the terminal.
     pub diagnostics: String,
