@@ -1,7 +1,8 @@
 // Driven by tests/preview_browser.rs: opens the preview of a running
 // `ekonte watch --serve` in headless Chromium and checks that the first
 // frame is drawn, that the player plays and scrubs, that an edit of the
-// storyboard reloads the page, and that a broken edit shows the banner.
+// storyboard reloads the page keeping the camera, the time and the play
+// state, and that a broken edit shows the banner.
 //
 // Arguments: URL STORYBOARD GOOD_EDIT BROKEN_EDIT USER_DATA_DIR [SCREENSHOT]
 // Environment: EKONTE_NODE_PREFIX (where playwright-core is installed),
@@ -88,6 +89,23 @@ try {
   await page.click("#play");
   await poll(page, () => document.getElementById("view").dataset.frame !== "5", null, "play does not advance");
 
+  // Paused at frame 30, orbited and zoomed: kept across the reload below.
+  await page.evaluate(() => { const s = document.getElementById("scrub"); s.value = "30"; s.dispatchEvent(new Event("input")); });
+  const initialView = await page.evaluate(() => document.getElementById("view").dataset.view);
+  const box = await page.locator("#view").boundingBox();
+  const [cx, cy] = [box.x + box.width / 2, box.y + box.height / 2];
+  await page.mouse.move(cx, cy);
+  await page.mouse.down();
+  await page.mouse.move(cx + 80, cy + 30, { steps: 4 });
+  await page.mouse.up();
+  await page.mouse.wheel(0, 400);
+  const view = await poll(page, (v) => {
+    const now = document.getElementById("view").dataset.view;
+    return now !== v && now;
+  }, initialView, "orbit and zoom do not move the camera");
+  const distances = [initialView, view].map((v) => Number(v.split(" ")[2]));
+  if (!(distances[1] > distances[0])) fail("the wheel did not zoom out: " + distances);
+
   // An edit reloads the page with the new title and generation.
   const generation = await page.evaluate(() => Number(document.body.dataset.generation));
   writeFileSync(storyboard, readFileSync(goodEdit));
@@ -98,14 +116,28 @@ try {
     "the edit did not reload the page"
   );
   if (await page.locator("#banner").count()) fail("a banner after a good edit");
+  const kept = await page.evaluate(() => [
+    document.getElementById("view").dataset.view,
+    document.getElementById("view").dataset.frame,
+    document.getElementById("play").textContent,
+  ]);
+  if (kept[0] !== view || kept[1] !== "30" || kept[2] !== "Play") {
+    fail("the reload did not keep the view (" + view + ", 30, Play): " + kept);
+  }
+  // Playing when the next reload comes: still playing after it.
+  await page.click("#play");
+  const generation2 = await page.evaluate(() => Number(document.body.dataset.generation));
 
   // A broken edit shows the banner with the diagnostics.
   writeFileSync(storyboard, readFileSync(brokenEdit));
   const banner = await poll(page, () => document.getElementById("banner")?.textContent, null, "no banner after a broken edit");
   if (!banner.includes("nobody")) fail("the banner does not show the diagnostic: " + banner);
+  await poll(page, (g) => Number(document.body.dataset.generation) > g && document.getElementById("view")?.dataset.frame !== undefined, generation2, "the broken edit did not reload the page");
+  const playing = await page.evaluate(() => [document.getElementById("play").textContent, document.getElementById("view").dataset.view]);
+  if (playing[0] !== "Pause" || playing[1] !== view) fail("the reload did not keep playing and the view: " + playing);
   if (screenshot) await page.screenshot({ path: screenshot, fullPage: true });
   if (errors.length) fail("script errors: " + errors.join("; "));
-  console.log("ok: drawn " + drawn + " pixels; reloaded; banner shown");
+  console.log("ok: drawn " + drawn + " pixels; reloaded keeping the view; banner shown");
 } finally {
   await context.close();
 }

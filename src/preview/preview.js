@@ -1,13 +1,22 @@
 // The ekonte preview player: draws the stick figures of /animation.json on a
 // canvas with a small orbiting perspective camera, plays, scrubs, shows the
-// dialogue, and reloads the page when /events announces a new build.
+// dialogue, and reloads the page when /events announces a new build. The
+// orbit, the zoom, the time and whether it plays are kept across reloads in
+// sessionStorage (this tab only).
 "use strict";
 (function () {
+  const STATE_KEY = "ekonte-preview-view";
+  // Saves the player's state; set once the animation is shown.
+  let save = null;
   const generation = Number(document.body.dataset.generation);
   const events = new EventSource("/events");
   events.addEventListener("update", function (e) {
-    if (Number(e.data) !== generation) location.reload();
+    if (Number(e.data) !== generation) {
+      if (save) save();
+      location.reload();
+    }
   });
+  window.addEventListener("pagehide", function () { if (save) save(); });
 
   const canvas = document.getElementById("view");
   if (!canvas) return;
@@ -25,6 +34,49 @@
   let last = null;
   let clockTime = 0;
   const view = { yaw: 0.5, pitch: 0.35, distance: 8, center: [0, 1, 0] };
+  // Whether the user moved the camera: until then, each build is framed anew.
+  let moved = false;
+
+  // The state saved by the page before this one, or null.
+  function saved() {
+    try {
+      const s = JSON.parse(sessionStorage.getItem(STATE_KEY));
+      return s && typeof s === "object" ? s : null;
+    } catch (e) {
+      return null; // storage disabled, or not ours
+    }
+  }
+
+  function finite(x) { return typeof x === "number" && isFinite(x); }
+
+  // Takes the camera, time and play state of `s` where they make sense.
+  function restore(s) {
+    if (s.moved && finite(s.yaw) && finite(s.pitch) && finite(s.distance) &&
+        Array.isArray(s.center) && s.center.length === 3 && s.center.every(finite)) {
+      view.yaw = s.yaw;
+      view.pitch = Math.max(-1.4, Math.min(1.4, s.pitch));
+      view.distance = Math.max(1, s.distance);
+      view.center = s.center.slice();
+      moved = true;
+    }
+    if (finite(s.time) && s.time >= 0) {
+      frame = Math.min(Math.floor(s.time * data.fps + 1e-6), Math.max(0, data.frames - 1));
+    }
+    if (typeof s.playing === "boolean") playing = s.playing;
+    play.textContent = playing ? "Pause" : "Play";
+    clockTime = frame / data.fps;
+  }
+
+  function store() {
+    try {
+      sessionStorage.setItem(STATE_KEY, JSON.stringify({
+        yaw: view.yaw, pitch: view.pitch, distance: view.distance, center: view.center,
+        moved: moved, time: frame / data.fps, playing: playing,
+      }));
+    } catch (e) {
+      // Storage disabled or full: the next page starts afresh.
+    }
+  }
 
   fetch("/animation.json", { cache: "no-store" })
     .then(function (r) { if (!r.ok) throw new Error(r.status); return r.json(); })
@@ -35,6 +87,9 @@
     data = d;
     scrub.max = String(Math.max(0, d.frames - 1));
     frame0Fit();
+    const s = saved();
+    if (s) restore(s);
+    save = store;
     for (const p of d.panels) {
       const m = document.createElement("div");
       m.className = "marker";
@@ -110,6 +165,7 @@
     const t = frame / data.fps;
     clock.textContent = t.toFixed(2) + " s";
     scrub.value = String(frame);
+    canvas.dataset.view = [view.yaw, view.pitch, view.distance].map(function (x) { return x.toFixed(4); }).join(" ");
     const cue = data.dialogue.find(function (d) { return d.start <= t && t < d.end; });
     subtitle.textContent = cue ? cue.speaker + ": " + cue.text : "";
     canvas.dataset.frame = String(frame);
@@ -151,6 +207,7 @@
     if (!drag || !data) return;
     view.yaw -= (e.clientX - drag[0]) * 0.01;
     view.pitch = Math.max(-1.4, Math.min(1.4, view.pitch + (e.clientY - drag[1]) * 0.01));
+    moved = true;
     drag = [e.clientX, e.clientY];
     draw();
   });
@@ -159,6 +216,7 @@
     if (!data) return;
     e.preventDefault();
     view.distance = Math.max(1, view.distance * Math.exp(e.deltaY * 0.001));
+    moved = true;
     draw();
   }, { passive: false });
 })();
