@@ -196,6 +196,8 @@ fn good_input_builds() {
     let build = ekonte(&[
         "build".as_ref(),
         input.as_os_str(),
+        "--emit".as_ref(),
+        "board".as_ref(),
         "-o".as_ref(),
         out.as_os_str(),
     ]);

@@ -91,18 +91,7 @@ pub fn check_bytes(files: &dyn Files, path: &Path, bytes: &[u8]) -> Checked {
         None => std::mem::take(&mut checker.inputs),
     };
     let mut diags = checker.diags;
-    diags.sort_by_key(|d| {
-        let s = d.span();
-        (s.map(|s| s.file), s.map(|s| s.start))
-    });
-    if diags.len() > MAX_DIAGNOSTICS {
-        let more = diags.len() - MAX_DIAGNOSTICS;
-        diags.truncate(MAX_DIAGNOSTICS);
-        diags.push(Diagnostic::error(
-            "E0099",
-            format!("{more} more problems not shown; fix these first"),
-        ));
-    }
+    limit(&mut diags, MAX_DIAGNOSTICS);
     let result = match board {
         Some(board) if !has_errors(&diags) => Ok(Warned {
             value: board,
@@ -115,6 +104,43 @@ pub fn check_bytes(files: &dyn Files, path: &Path, bytes: &[u8]) -> Checked {
         inputs,
         result,
     }
+}
+
+/// Sorts `diags` by position and keeps at most `max` of them, errors first,
+/// followed by one that says how many were left out: E0099 (an error) when
+/// errors were left out, W0099 when only warnings were, so that too many
+/// warnings never fail a build. Since errors are kept first, the check fails
+/// exactly when an error is shown.
+fn limit(diags: &mut Diagnostics, max: usize) {
+    let position = |d: &Diagnostic| {
+        let s = d.span();
+        (s.map(|s| s.file), s.map(|s| s.start))
+    };
+    diags.sort_by_key(position);
+    if diags.len() <= max {
+        return;
+    }
+    // Stable: errors, then warnings, each still in source order.
+    diags.sort_by_key(|d| !d.is_error());
+    let dropped = diags.split_off(max);
+    diags.sort_by_key(position);
+    let more = dropped.len();
+    let mut note = if dropped.iter().any(Diagnostic::is_error) {
+        Diagnostic::error(
+            "E0099",
+            format!("{more} more problems not shown; fix these first"),
+        )
+    } else {
+        Diagnostic::warning("W0099", format!("{more} more warnings not shown"))
+    };
+    if let Some(span) = dropped
+        .iter()
+        .filter_map(Diagnostic::span)
+        .min_by_key(|s| (s.file, s.start))
+    {
+        note = note.at(span, "the first of them");
+    }
+    diags.push(note);
 }
 
 /// A skeleton of the stdlib, checked (used by [`crate::stdlib::humanoid`]).

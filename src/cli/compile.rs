@@ -1,5 +1,6 @@
 //! `ekonte check`, `ekonte build` and `ekonte fmt`.
 
+use super::report::Reporter;
 use super::{BuildArgs, CheckArgs, Emit, FmtArgs, Format};
 use crate::check::{check_file, Checked};
 use crate::diag::{self, Diagnostic};
@@ -37,13 +38,19 @@ pub(crate) fn fail(message: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(2)
 }
 
-fn summary(checked: &Checked) -> (usize, usize) {
-    let errors = checked
+/// The codes of the notes that say how many diagnostics were not shown.
+const NOT_SHOWN: [&str; 2] = ["E0099", "W0099"];
+
+/// The errors and warnings shown, and whether more were left out. The notes
+/// of those left out are not counted: errors are kept first, so the check
+/// failed (exit code 1) exactly when the count of errors is not zero.
+fn summary(checked: &Checked) -> (usize, usize, bool) {
+    let (notes, shown): (Vec<&Diagnostic>, Vec<&Diagnostic>) = checked
         .diagnostics()
         .iter()
-        .filter(|d| d.is_error())
-        .count();
-    (errors, checked.diagnostics().len() - errors)
+        .partition(|d| NOT_SHOWN.contains(&d.code));
+    let errors = shown.iter().filter(|d| d.is_error()).count();
+    (errors, shown.len() - errors, !notes.is_empty())
 }
 
 /// Whether a path can be read at all (otherwise exit code 2, not 1).
@@ -73,19 +80,20 @@ pub fn check(args: CheckArgs) -> ExitCode {
                 }
             }
         }
-        let (errors, warnings) = summary(&checked);
-        if errors > 0 {
+        let (errors, warnings, more) = summary(&checked);
+        if checked.result.is_err() {
             worst = 1;
         }
         if args.format == Format::Human {
-            if errors > 0 {
+            let more = if more { ", and more not shown" } else { "" };
+            if checked.result.is_err() {
                 eprintln!(
-                    "{}: {errors} error(s), {warnings} warning(s)",
+                    "{}: {errors} error(s), {warnings} warning(s){more}",
                     path.display()
                 );
             } else {
                 eprintln!(
-                    "{}: ok{}",
+                    "{}: ok{}{more}",
                     path.display(),
                     if warnings > 0 {
                         format!(", {warnings} warning(s)")
@@ -118,15 +126,24 @@ pub fn build(args: BuildArgs) -> ExitCode {
         Emit::Board => args.file.with_extension("board.json"),
     });
     if kind == Emit::Gltf && main_out != stdout && emit::gltf_form(&main_out).is_none() {
+        let json = main_out
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
         return fail(format!(
-            "the output `{}` must end in `.glb` or `.gltf`",
-            main_out.display()
+            "the output `{}` must end in `.glb` or `.gltf`{}",
+            main_out.display(),
+            if json {
+                "; add `--emit board` to write the checked storyboard as JSON"
+            } else {
+                ""
+            }
         ));
     }
     let checked = check_file(&args.file);
-    report(&checked.sources, checked.diagnostics(), args.format);
+    let mut reporter = Reporter::new(&checked.sources, args.format, main_out == stdout);
+    reporter.add(checked.diagnostics());
     let Ok(board) = &checked.result else {
-        return ExitCode::from(1);
+        return reporter.finish(ExitCode::from(1));
     };
     let board = &board.value;
     let mut request = emit::Request {
@@ -157,8 +174,8 @@ pub fn build(args: BuildArgs) -> ExitCode {
         let anim = match synth::synthesize(board) {
             Ok(a) => a,
             Err(diags) => {
-                report(&checked.sources, &diags, args.format);
-                return ExitCode::from(1);
+                reporter.add(&diags);
+                return reporter.finish(ExitCode::from(1));
             }
         };
         if kind == Emit::Gltf && to_stdout.is_none() && request.gltf.is_none() {
@@ -166,7 +183,7 @@ pub fn build(args: BuildArgs) -> ExitCode {
         }
         match emit::outputs(board, &anim, &request) {
             Ok(more) => files.extend(more),
-            Err(message) => return fail(message),
+            Err(message) => return reporter.finish(fail(message)),
         }
     }
     if let Some(bytes) = to_stdout {
@@ -174,13 +191,13 @@ pub fn build(args: BuildArgs) -> ExitCode {
     }
     for f in &files {
         if let Err(e) = crate::fmt::write_atomically(&f.path, &f.bytes) {
-            return fail(format!("cannot write `{}`: {e}", f.path.display()));
+            return reporter.finish(fail(format!("cannot write `{}`: {e}", f.path.display())));
         }
         if args.format == Format::Human {
             eprintln!("wrote {}", f.path.display());
         }
     }
-    ExitCode::SUCCESS
+    reporter.finish(ExitCode::SUCCESS)
 }
 
 /// `ekonte fmt FILE…`.

@@ -9,6 +9,7 @@ pub mod ica;
 pub mod learn_style;
 pub mod library;
 mod library_svg;
+mod report;
 pub mod sheet;
 pub mod watch;
 
@@ -119,12 +120,12 @@ pub enum Emit {
 pub struct BuildArgs {
     /// The storyboard to compile.
     pub file: PathBuf,
-    /// What to write as the main output; by default the Board when the
-    /// output ends in `.json`, glTF otherwise.
+    /// What to write as the main output; glTF unless `--emit board`.
     #[arg(long, value_enum)]
     pub emit: Option<Emit>,
-    /// Main output file: `.glb` or `.gltf` (+ `.bin`) for glTF, `-` for
-    /// stdout; defaults to the input with `.glb` (`.board.json` for the Board).
+    /// Main output file: `.glb` or `.gltf` (+ `.bin`) for glTF, any name
+    /// for the Board, `-` for stdout; defaults to the input with `.glb`
+    /// (`.board.json` for the Board).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Also write each character's motion as BVH (with several characters,
@@ -140,20 +141,11 @@ pub struct BuildArgs {
 }
 
 impl BuildArgs {
-    /// What to emit: `--emit`, or else what the output's extension suggests.
+    /// What to emit: `--emit`, glTF by default. An output named `.json` does
+    /// not choose the Board by itself: the user may have meant glTF (whose
+    /// JSON form is `.gltf`), so `build` refuses it without `--emit board`.
     pub fn emit_kind(&self) -> Emit {
-        self.emit.unwrap_or_else(|| {
-            let json = self
-                .output
-                .as_ref()
-                .and_then(|o| o.extension())
-                .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-            if json {
-                Emit::Board
-            } else {
-                Emit::Gltf
-            }
-        })
+        self.emit.unwrap_or(Emit::Gltf)
     }
 }
 
