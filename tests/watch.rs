@@ -179,6 +179,13 @@ fn watch_recompiles_on_every_kind_of_save() {
     )
     .unwrap();
     expect_output(&w, &out, n, "\"height\": 1.75");
+    // The rebuild names the file that changed, then its compile time.
+    assert!(
+        w.log()
+            .contains("changed: shared/cast.ekonte\ncompiled in "),
+        "{}",
+        w.log()
+    );
 
     // A sketch edited.
     let n = w.compiled();

@@ -97,6 +97,20 @@ pub fn run(args: WatchArgs) -> ExitCode {
 /// Prints one step of the loop to stderr.
 fn print(status: Status) {
     match status {
+        Status::Changed { paths, rescan } => {
+            let cwd = std::env::current_dir().and_then(|d| d.canonicalize()).ok();
+            let mut names: Vec<String> = paths
+                .iter()
+                .map(|p| {
+                    let shown = cwd.as_ref().and_then(|d| p.strip_prefix(d).ok());
+                    shown.unwrap_or(p).display().to_string()
+                })
+                .collect();
+            if rescan {
+                names.push("(events were lost: rebuilding)".into());
+            }
+            eprintln!("changed: {}", names.join(", "));
+        }
         Status::Compiled {
             elapsed,
             outputs,

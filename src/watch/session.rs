@@ -5,6 +5,7 @@ use super::compile::Compiler;
 use super::inputs::WatchSet;
 use super::watcher::{FsWatcher, Signal};
 use notify_debouncer_full::notify;
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{channel, Receiver, Sender};
 use std::time::{Duration, Instant};
@@ -12,6 +13,14 @@ use std::time::{Duration, Instant};
 /// What happened in one step of the loop, for the caller to show.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Status {
+    /// Inputs changed; a rebuild follows (its outcome is the next status).
+    Changed {
+        /// The inputs that changed, as file events name them (absolute),
+        /// sorted, without repeats.
+        paths: Vec<PathBuf>,
+        /// Events were lost, so anything may have changed.
+        rescan: bool,
+    },
     /// A compilation succeeded and its outputs were written.
     Compiled {
         /// Time to compile and write.
@@ -85,29 +94,35 @@ impl<C: Compiler> Watch<C> {
         // first compilation is not missed.
         self.rewatch(&mut report);
         self.rebuild(&mut report);
-        while let Some(changed) = self.wait(&mut report) {
-            if changed {
+        while let Some((paths, rescan)) = self.wait(&mut report) {
+            if rescan || !paths.is_empty() {
+                report(Status::Changed {
+                    paths: paths.into_iter().collect(),
+                    rescan,
+                });
                 self.rebuild(&mut report);
             }
         }
     }
 
     /// Waits for signals and takes all that are pending: `None` when asked
-    /// to stop, otherwise whether an input changed.
-    fn wait(&mut self, report: &mut impl FnMut(Status)) -> Option<bool> {
+    /// to stop, otherwise the inputs that changed and whether events were lost.
+    fn wait(&mut self, report: &mut impl FnMut(Status)) -> Option<(BTreeSet<PathBuf>, bool)> {
         let first = self.signals.recv().ok()?;
-        let mut changed = false;
+        let mut changed = BTreeSet::new();
+        let mut lost = false;
         for signal in std::iter::once(first).chain(self.signals.try_iter()) {
             match signal {
                 Signal::Stop => return None,
                 Signal::Changed { paths, rescan } => {
-                    changed |= rescan || paths.iter().any(|p| self.inputs.is_input(p));
+                    lost |= rescan;
+                    changed.extend(paths.iter().filter(|p| self.inputs.is_input(p)).cloned());
                     self.watcher.forget(&paths);
                 }
                 Signal::Error(e) => report(Status::Problem(format!("watching: {e}"))),
             }
         }
-        Some(changed)
+        Some((changed, lost))
     }
 
     fn rebuild(&mut self, report: &mut impl FnMut(Status)) {
