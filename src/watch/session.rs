@@ -8,7 +8,7 @@ use notify_debouncer_full::notify;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{channel, Receiver, Sender};
-use std::time::{Duration, Instant};
+use std::time::{Duration, Instant, SystemTime};
 
 /// What happened in one step of the loop, for the caller to show.
 #[derive(Debug, Clone, PartialEq)]
@@ -93,14 +93,14 @@ impl<C: Compiler> Watch<C> {
         // Watch the storyboard's folder first, so that a save during the
         // first compilation is not missed.
         self.rewatch(&mut report);
-        self.rebuild(&mut report);
+        self.rebuild(&mut report, false);
         while let Some((paths, rescan)) = self.wait(&mut report) {
             if rescan || !paths.is_empty() {
                 report(Status::Changed {
                     paths: paths.into_iter().collect(),
                     rescan,
                 });
-                self.rebuild(&mut report);
+                self.rebuild(&mut report, true);
             }
         }
     }
@@ -125,7 +125,14 @@ impl<C: Compiler> Watch<C> {
         Some((changed, lost))
     }
 
-    fn rebuild(&mut self, report: &mut impl FnMut(Status)) {
+    /// Compiles, writes, watches what the compilation names. With
+    /// `look_again`, an input changed during the compilation in a directory
+    /// not watched before is looked for; not on the first build, where the
+    /// files were just written by whoever started the watch (and a save
+    /// racing the start is unlikely), since every later rebuild starts at
+    /// least [`super::DEBOUNCE`] after the changes that caused it.
+    fn rebuild(&mut self, report: &mut impl FnMut(Status), look_again: bool) {
+        let since = SystemTime::now() - CLOCK_SLACK;
         let start = Instant::now();
         match self.compiler.compile(&self.main) {
             Ok(compiled) => {
@@ -151,7 +158,20 @@ impl<C: Compiler> Watch<C> {
                 });
             }
         }
+        let new: Vec<PathBuf> = (self.inputs.directories().into_keys())
+            .filter(|d| look_again && !self.watcher.is_watching(d))
+            .collect();
         self.rewatch(report);
+        // An input created or written in a directory that was not watched
+        // until now, after the compilation started (a missing include saved
+        // while it compiled), sent no event: look for one.
+        let changed = changed_since(&new, since, &self.inputs);
+        if !changed.is_empty() {
+            let _ = self.sender.send(Signal::Changed {
+                paths: changed,
+                rescan: false,
+            });
+        }
     }
 
     fn rewatch(&mut self, report: &mut impl FnMut(Status)) {
@@ -159,6 +179,25 @@ impl<C: Compiler> Watch<C> {
             report(Status::Problem(problem));
         }
     }
+}
+
+/// How much earlier than the clock a file's modification time may read: the
+/// kernel stamps files with a coarse clock (a tick of up to 10 ms).
+const CLOCK_SLACK: Duration = Duration::from_millis(20);
+
+/// The inputs directly in `dirs` modified at `since` or later.
+fn changed_since(dirs: &[PathBuf], since: SystemTime, inputs: &WatchSet) -> Vec<PathBuf> {
+    dirs.iter()
+        .filter_map(|d| std::fs::read_dir(d).ok())
+        .flat_map(|entries| entries.flatten())
+        .filter(|e| inputs.is_input(&e.path()))
+        .filter(|e| {
+            e.metadata()
+                .and_then(|m| m.modified())
+                .is_ok_and(|t| t >= since)
+        })
+        .map(|e| e.path())
+        .collect()
 }
 
 /// Writes every output atomically; stops at the first failure.
@@ -171,4 +210,101 @@ fn write_all(outputs: &[(PathBuf, Vec<u8>)]) -> Result<(), String> {
 
 fn cannot_write(path: &Path, e: &std::io::Error) -> String {
     format!("cannot write `{}`: {e}", path.display())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::watch::{Compiled, Failed};
+
+    /// Succeeds, then fails reporting `missing` as an input and creates it
+    /// while "compiling", as a save racing the rebuild would; then succeeds.
+    struct Racing {
+        missing: PathBuf,
+        output: PathBuf,
+        calls: usize,
+    }
+
+    impl Compiler for Racing {
+        fn compile(&mut self, main: &Path) -> Result<Compiled, Failed> {
+            self.calls += 1;
+            let inputs = if self.calls == 1 {
+                vec![main.to_path_buf()]
+            } else {
+                vec![main.to_path_buf(), self.missing.clone()]
+            };
+            if self.calls == 2 {
+                std::fs::write(&self.missing, "now here").unwrap();
+                return Err(Failed {
+                    inputs: vec![main.to_path_buf(), self.missing.clone()],
+                    diagnostics: "missing".into(),
+                });
+            }
+            Ok(Compiled {
+                inputs,
+                folders: Vec::new(),
+                outputs: vec![(self.output.clone(), b"out".to_vec())],
+                warnings: String::new(),
+            })
+        }
+    }
+
+    #[test]
+    fn a_missing_input_created_before_its_folder_is_watched_is_not_missed() {
+        let dir = std::env::temp_dir().join(format!("ekonte-watch-race-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        // `other` exists but is watched only once the failure names a file in it.
+        std::fs::create_dir_all(dir.join("other")).unwrap();
+        let main = dir.join("main.ekonte");
+        std::fs::write(&main, "").unwrap();
+        let compiler = Racing {
+            missing: dir.join("other/late.ekonte"),
+            output: dir.join("out.json"),
+            calls: 0,
+        };
+        let watch = Watch::new(&main, compiler).unwrap();
+        let stopper = watch.stopper();
+        let (tx, rx) = channel();
+        let thread = std::thread::spawn(move || watch.run(move |s| tx.send(s).unwrap()));
+        let deadline = Instant::now() + Duration::from_secs(10);
+        let mut seen = Vec::new();
+        let mut compiled = 0;
+        while compiled < 2 {
+            let left = deadline.saturating_duration_since(Instant::now());
+            match rx.recv_timeout(left) {
+                Ok(s) => {
+                    if matches!(s, Status::Compiled { .. }) {
+                        compiled += 1;
+                        if compiled == 1 {
+                            // The edit that makes the storyboard name the file.
+                            std::fs::write(&main, "include").unwrap();
+                        }
+                    }
+                    seen.push(s);
+                }
+                Err(_) => panic!("no rebuild after the racing creation: {seen:?}"),
+            }
+        }
+        stopper.stop();
+        thread.join().unwrap();
+        let kinds: Vec<&str> = seen
+            .iter()
+            .map(|s| match s {
+                Status::Changed { .. } => "changed",
+                Status::Compiled { .. } => "compiled",
+                Status::Failed { .. } => "failed",
+                Status::Problem(_) => "problem",
+            })
+            .collect();
+        assert_eq!(
+            kinds,
+            ["compiled", "changed", "failed", "changed", "compiled"],
+            "{seen:?}"
+        );
+        assert!(
+            matches!(&seen[3], Status::Changed { paths, .. } if paths.iter().any(|p| p.ends_with("other/late.ekonte"))),
+            "{seen:?}"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

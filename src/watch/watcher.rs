@@ -103,6 +103,11 @@ impl FsWatcher {
         problems
     }
 
+    /// Whether `dir` is watched now.
+    pub fn is_watching(&self, dir: &std::path::Path) -> bool {
+        self.watched.contains_key(dir)
+    }
+
     /// Drops the watches of these paths where they are watched directories:
     /// an event about a directory itself means it was removed, replaced or
     /// renamed, and its watch died with it. The next [`FsWatcher::watch_only`]
