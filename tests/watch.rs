@@ -294,6 +294,20 @@ fn watch_follows_a_folder_removed_and_recreated() {
     fs::write(panels.join("aki.svg"), SKETCH).unwrap();
     w.wait_for("a rebuild after the replacement", || w.compiled() > n);
 
+    // Replaced by a rename, as some tools do: a new folder moved over it.
+    let n = w.compiled();
+    let fresh = dir.join("panels.new");
+    fs::create_dir(&fresh).unwrap();
+    fs::write(fresh.join("aki.svg"), SKETCH.replace("225,140", "229,139")).unwrap();
+    fs::rename(&panels, dir.join("panels.old")).unwrap();
+    fs::rename(&fresh, &panels).unwrap();
+    expect_output(&w, &out, n, "229.0");
+    // Changes in the old folder, under its new name, are not inputs.
+    let n = w.compiled();
+    fs::write(dir.join("panels.old/aki.svg"), "stale").unwrap();
+    std::thread::sleep(5 * ekonte::watch::DEBOUNCE);
+    assert_eq!(w.compiled(), n, "{}", w.log());
+
     // The new folder is watched, not the dead one.
     let f = w.failed();
     fs::remove_file(panels.join("aki.svg")).unwrap();
