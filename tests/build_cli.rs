@@ -115,11 +115,9 @@ fn errors_left_out_are_an_error() {
     );
 }
 
-#[test]
-fn build_prints_one_json_array_when_synthesis_fails_after_check() {
-    let dir = scratch("build_cli_json");
-    // Checks with a warning (an unused character), then is too long to
-    // synthesise (E0801).
+/// A storyboard that checks with a warning (an unused character), then is
+/// too long to synthesise (E0801).
+fn too_long(dir: &Path) -> PathBuf {
     let file = dir.join("long.ekonte");
     std::fs::write(
         &file,
@@ -128,6 +126,24 @@ fn build_prints_one_json_array_when_synthesis_fails_after_check() {
          panel \"Longer\" 3000s {\n  a at (1m, 0m)\n}\n",
     )
     .unwrap();
+    file
+}
+
+/// The codes of the one JSON array `stdout` must hold.
+fn json_codes(stdout: &[u8]) -> Vec<String> {
+    let text = String::from_utf8_lossy(stdout);
+    let all: serde_json::Value = serde_json::from_str(&text).expect("one JSON document");
+    all.as_array()
+        .expect("an array")
+        .iter()
+        .map(|d| d["code"].as_str().unwrap().to_string())
+        .collect()
+}
+
+#[test]
+fn build_prints_one_json_array_when_synthesis_fails_after_check() {
+    let dir = scratch("build_cli_json");
+    let file = too_long(&dir);
     let glb = dir.join("long.glb");
     let out = ekonte(&[
         OsStr::new("build"),
@@ -138,16 +154,26 @@ fn build_prints_one_json_array_when_synthesis_fails_after_check() {
         glb.as_os_str(),
     ]);
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
-    let stdout = String::from_utf8(out.stdout).unwrap();
-    let all: serde_json::Value = serde_json::from_str(&stdout).expect("one JSON document");
-    let codes: Vec<&str> = all
-        .as_array()
-        .expect("an array")
-        .iter()
-        .map(|d| d["code"].as_str().unwrap())
-        .collect();
-    assert_eq!(codes, ["W0101", "E0801"], "{stdout}");
+    assert_eq!(json_codes(&out.stdout), ["W0101", "E0801"]);
     assert!(!glb.exists());
+}
+
+#[test]
+fn sheet_prints_one_json_array_too() {
+    let dir = scratch("build_cli_sheet_json");
+    let file = too_long(&dir);
+    let svg = dir.join("long.svg");
+    let out = ekonte(&[
+        OsStr::new("sheet"),
+        file.as_os_str(),
+        OsStr::new("--format"),
+        OsStr::new("json"),
+        OsStr::new("-o"),
+        svg.as_os_str(),
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert_eq!(json_codes(&out.stdout), ["W0101", "E0801"]);
+    assert!(!svg.exists());
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! The diagnostics of one `ekonte build`, which come from several stages
+//! The diagnostics of one `ekonte build` or `ekonte sheet`, which come from several stages
 //! (checking, synthesis): printed as they come for people, gathered into one
 //! JSON array printed when the build ends for editors, so that stdout holds
 //! exactly one JSON document whatever failed.

@@ -1,6 +1,7 @@
 //! `ekonte sheet FILE -o OUT.svg`: the storyboard sheet.
 
-use super::compile::{fail, report};
+use super::compile::fail;
+use super::report::Reporter;
 use super::Format;
 use crate::check::check_file;
 use std::path::PathBuf;
@@ -25,28 +26,31 @@ pub fn run(args: SheetArgs) -> ExitCode {
     if !args.file.is_file() {
         return fail(format!("cannot read `{}`", args.file.display()));
     }
+    let output = args
+        .output
+        .unwrap_or_else(|| args.file.with_extension("svg"));
+    let to_stdout = output == std::path::Path::new("-");
     let checked = check_file(&args.file);
-    report(&checked.sources, checked.diagnostics(), args.format);
+    // One JSON array of every diagnostic, on stderr when stdout has the SVG.
+    let mut reporter = Reporter::new(&checked.sources, args.format, to_stdout);
+    reporter.add(checked.diagnostics());
     let Ok(board) = &checked.result else {
-        return ExitCode::from(1);
+        return reporter.finish(ExitCode::from(1));
     };
     let anim = match crate::synth::synthesize(&board.value) {
         Ok(a) => a,
         Err(diags) => {
-            report(&checked.sources, &diags, args.format);
-            return ExitCode::from(1);
+            reporter.add(&diags);
+            return reporter.finish(ExitCode::from(1));
         }
     };
     let svg = crate::sheet::sheet(&board.value, &anim);
-    let output = args
-        .output
-        .unwrap_or_else(|| args.file.with_extension("svg"));
-    if output == std::path::Path::new("-") {
+    if to_stdout {
         print!("{svg}");
-        return ExitCode::SUCCESS;
+        return reporter.finish(ExitCode::SUCCESS);
     }
     match crate::fmt::write_atomically(&output, svg.as_bytes()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => fail(format!("cannot write `{}`: {e}", output.display())),
+        Ok(()) => reporter.finish(ExitCode::SUCCESS),
+        Err(e) => reporter.finish(fail(format!("cannot write `{}`: {e}", output.display()))),
     }
 }
