@@ -4,8 +4,10 @@ use super::report::Reporter;
 use super::{BuildArgs, CheckArgs, Emit, FmtArgs, Format};
 use crate::check::{check_file, Checked};
 use crate::diag::{self, Diagnostic};
+use crate::emit;
+use crate::pipeline::Pipeline;
 use crate::source::SourceMap;
-use crate::{emit, synth};
+use crate::synth::library::default_cache;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::process::ExitCode;
@@ -139,13 +141,22 @@ pub fn build(args: BuildArgs) -> ExitCode {
             }
         ));
     }
-    let checked = check_file(&args.file);
-    let mut reporter = Reporter::new(&checked.sources, args.format, main_out == stdout);
-    reporter.add(checked.diagnostics());
-    let Ok(board) = &checked.result else {
-        return reporter.finish(ExitCode::from(1));
+    let Checked {
+        mut sources,
+        result,
+        ..
+    } = check_file(&args.file);
+    let mut reporter = Reporter::new(args.format, main_out == stdout);
+    let board = match &result {
+        Ok(board) => {
+            reporter.add(&sources, &board.warnings);
+            &board.value
+        }
+        Err(errors) => {
+            reporter.add(&sources, errors);
+            return reporter.finish(&sources, ExitCode::from(1));
+        }
     };
-    let board = &board.value;
     let mut request = emit::Request {
         gltf: None,
         bvh: args.bvh.clone(),
@@ -171,11 +182,15 @@ pub fn build(args: BuildArgs) -> ExitCode {
     }
     let wants_motion = kind == Emit::Gltf || request != emit::Request::default();
     if wants_motion {
-        let anim = match synth::synthesize(board) {
-            Ok(a) => a,
+        let mut pipeline = Pipeline::new(if args.no_cache { None } else { default_cache() });
+        let anim = match pipeline.animate(board, &mut sources) {
+            Ok(a) => {
+                reporter.add(&sources, &a.warnings);
+                a.value
+            }
             Err(diags) => {
-                reporter.add(&diags);
-                return reporter.finish(ExitCode::from(1));
+                reporter.add(&sources, &diags);
+                return reporter.finish(&sources, ExitCode::from(1));
             }
         };
         if kind == Emit::Gltf && to_stdout.is_none() && request.gltf.is_none() {
@@ -183,7 +198,7 @@ pub fn build(args: BuildArgs) -> ExitCode {
         }
         match emit::outputs(board, &anim, &request) {
             Ok(more) => files.extend(more),
-            Err(message) => return reporter.finish(fail(message)),
+            Err(message) => return reporter.finish(&sources, fail(message)),
         }
     }
     if let Some(bytes) = to_stdout {
@@ -191,13 +206,16 @@ pub fn build(args: BuildArgs) -> ExitCode {
     }
     for f in &files {
         if let Err(e) = crate::fmt::write_atomically(&f.path, &f.bytes) {
-            return reporter.finish(fail(format!("cannot write `{}`: {e}", f.path.display())));
+            return reporter.finish(
+                &sources,
+                fail(format!("cannot write `{}`: {e}", f.path.display())),
+            );
         }
         if args.format == Format::Human {
             eprintln!("wrote {}", f.path.display());
         }
     }
-    reporter.finish(ExitCode::SUCCESS)
+    reporter.finish(&sources, ExitCode::SUCCESS)
 }
 
 /// `ekonte fmt FILE…`.

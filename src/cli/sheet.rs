@@ -30,27 +30,44 @@ pub fn run(args: SheetArgs) -> ExitCode {
         .output
         .unwrap_or_else(|| args.file.with_extension("svg"));
     let to_stdout = output == std::path::Path::new("-");
-    let checked = check_file(&args.file);
+    let crate::check::Checked {
+        mut sources,
+        result,
+        ..
+    } = check_file(&args.file);
     // One JSON array of every diagnostic, on stderr when stdout has the SVG.
-    let mut reporter = Reporter::new(&checked.sources, args.format, to_stdout);
-    reporter.add(checked.diagnostics());
-    let Ok(board) = &checked.result else {
-        return reporter.finish(ExitCode::from(1));
-    };
-    let anim = match crate::synth::synthesize(&board.value) {
-        Ok(a) => a,
-        Err(diags) => {
-            reporter.add(&diags);
-            return reporter.finish(ExitCode::from(1));
+    let mut reporter = Reporter::new(args.format, to_stdout);
+    let board = match &result {
+        Ok(board) => {
+            reporter.add(&sources, &board.warnings);
+            &board.value
+        }
+        Err(errors) => {
+            reporter.add(&sources, errors);
+            return reporter.finish(&sources, ExitCode::from(1));
         }
     };
-    let svg = crate::sheet::sheet(&board.value, &anim);
+    let mut pipeline = crate::pipeline::Pipeline::new(crate::synth::library::default_cache());
+    let anim = match pipeline.animate(board, &mut sources) {
+        Ok(a) => {
+            reporter.add(&sources, &a.warnings);
+            a.value
+        }
+        Err(diags) => {
+            reporter.add(&sources, &diags);
+            return reporter.finish(&sources, ExitCode::from(1));
+        }
+    };
+    let svg = crate::sheet::sheet(board, &anim);
     if to_stdout {
         print!("{svg}");
-        return reporter.finish(ExitCode::SUCCESS);
+        return reporter.finish(&sources, ExitCode::SUCCESS);
     }
     match crate::fmt::write_atomically(&output, svg.as_bytes()) {
-        Ok(()) => reporter.finish(ExitCode::SUCCESS),
-        Err(e) => reporter.finish(fail(format!("cannot write `{}`: {e}", output.display()))),
+        Ok(()) => reporter.finish(&sources, ExitCode::SUCCESS),
+        Err(e) => reporter.finish(
+            &sources,
+            fail(format!("cannot write `{}`: {e}", output.display())),
+        ),
     }
 }
