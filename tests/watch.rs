@@ -54,9 +54,15 @@ struct Watcher {
 
 impl Watcher {
     fn start(dir: &Path) -> Watcher {
+        Watcher::start_to(dir, "out.json")
+    }
+
+    /// Watching with `-o OUTPUT`, the feature-space cache kept in `dir`.
+    fn start_to(dir: &Path, output: &str) -> Watcher {
         let mut child = Command::new(env!("CARGO_BIN_EXE_ekonte"))
-            .args(["watch", "scene.ekonte", "-o", "out.json"])
+            .args(["watch", "scene.ekonte", "-o", output])
             .current_dir(dir)
+            .env("EKONTE_CACHE_DIR", dir.join("cache"))
             .env("NO_COLOR", "1")
             .stdin(Stdio::null())
             .stdout(Stdio::null())
@@ -84,13 +90,24 @@ impl Watcher {
     fn compiled(&self) -> usize {
         self.log()
             .lines()
-            .filter(|l| l.starts_with("compiled in ") && l.ends_with(" ms → out.json"))
+            .filter(|l| l.starts_with("compiled in ") && l.contains(" ms → out."))
             .count()
     }
 
     /// Number of failed compilations reported so far.
     fn failed(&self) -> usize {
         self.log().matches("not compiled").count()
+    }
+
+    /// Waits until no rebuild happens for a while; the number of them.
+    fn settle(&self) -> usize {
+        loop {
+            let n = self.compiled() + self.failed();
+            std::thread::sleep(5 * ekonte::watch::DEBOUNCE);
+            if self.compiled() + self.failed() == n {
+                return self.compiled();
+            }
+        }
     }
 
     /// Polls `condition` until it holds; panics with the log if it never does.
@@ -302,8 +319,9 @@ fn watch_follows_a_folder_removed_and_recreated() {
     fs::rename(&panels, dir.join("panels.old")).unwrap();
     fs::rename(&fresh, &panels).unwrap();
     expect_output(&w, &out, n, "229.0");
-    // Changes in the old folder, under its new name, are not inputs.
-    let n = w.compiled();
+    // Changes in the old folder, under its new name, are not inputs. (The
+    // renames may have come in two batches: let their rebuilds finish.)
+    let n = w.settle();
     fs::write(dir.join("panels.old/aki.svg"), "stale").unwrap();
     std::thread::sleep(5 * ekonte::watch::DEBOUNCE);
     assert_eq!(w.compiled(), n, "{}", w.log());
@@ -357,4 +375,42 @@ fn watch_notices_a_missing_sketch_created_by_rename() {
     fs::write(&tmp, SKETCH).unwrap();
     fs::rename(&tmp, &sketch).unwrap();
     expect_output(&w, &out, 0, "aki.svg");
+}
+
+#[test]
+fn watch_rebuilds_the_animation_when_a_broken_clip_is_fixed() {
+    let dir = project("clips");
+    let motions = dir.join("motions");
+    fs::create_dir_all(&motions).unwrap();
+    for (name, text) in ekonte::stdlib::MOTIONS {
+        if name.contains("_walk_") || name.contains("_idle_") {
+            fs::write(motions.join(name), text).unwrap();
+        }
+    }
+    fs::write(motions.join("broken.bvh"), "HIERARCHY\n").unwrap();
+    let text = storyboard("v0").replace("fps 30\n", "fps 30\nlibrary \"motions\"\n");
+    fs::write(dir.join("scene.ekonte"), text).unwrap();
+    let out = dir.join("out.glb");
+    let w = Watcher::start_to(&dir, "out.glb");
+    // The library does not load: reported, nothing written.
+    w.wait_for("the broken clip reported", || w.failed() > 0);
+    assert!(!out.exists());
+    // The clip removed: the library loads, the animation is written.
+    fs::remove_file(motions.join("broken.bvh")).unwrap();
+    w.wait_for("a rebuild without the broken clip", || {
+        w.compiled() > 0 && out.is_file()
+    });
+    assert!(
+        w.log().contains("changed: motions/broken.bvh"),
+        "{}",
+        w.log()
+    );
+    // A clip edited after a good build rebuilds too.
+    let n = w.compiled();
+    let walk = ekonte::stdlib::MOTIONS
+        .iter()
+        .find(|(name, _)| name.contains("_walk_"))
+        .unwrap();
+    fs::write(motions.join(walk.0), walk.1).unwrap();
+    w.wait_for("a rebuild after a clip was saved", || w.compiled() > n);
 }

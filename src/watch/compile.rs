@@ -129,7 +129,8 @@ impl Compiler for AnimationCompiler {
             .pipeline
             .animate(&c.board, &mut c.sources)
             .map_err(|d| Failed {
-                inputs: c.inputs.clone(),
+                // The library folder too: a broken clip's fix must rebuild.
+                inputs: [c.inputs.clone(), c.folders.clone()].concat(),
                 diagnostics: diag::render(&c.sources, &d, self.color, self.width),
             })?;
         c.warnings.push_str(&diag::render(
@@ -145,7 +146,8 @@ impl Compiler for AnimationCompiler {
                 diagnostics: format!("error: {message}\n"),
             })?;
         Ok(Compiled {
-            inputs: c.inputs,
+            // The library's folder and clips (a directory stands for its clips).
+            inputs: [c.inputs, self.pipeline.inputs()].concat(),
             folders: c.folders,
             outputs: files.into_iter().map(|f| (f.path, f.bytes)).collect(),
             warnings: c.warnings,

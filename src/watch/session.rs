@@ -134,30 +134,30 @@ impl<C: Compiler> Watch<C> {
     fn rebuild(&mut self, report: &mut impl FnMut(Status), look_again: bool) {
         let since = SystemTime::now() - CLOCK_SLACK;
         let start = Instant::now();
-        match self.compiler.compile(&self.main) {
+        let status = match self.compiler.compile(&self.main) {
             Ok(compiled) => {
                 let outputs: Vec<PathBuf> =
                     compiled.outputs.iter().map(|(p, _)| p.clone()).collect();
                 self.inputs = WatchSet::new(&compiled.inputs, &compiled.folders, &outputs);
                 self.inputs.add_files([&self.main]);
                 match write_all(&compiled.outputs) {
-                    Ok(()) => report(Status::Compiled {
+                    Ok(()) => Status::Compiled {
                         elapsed: start.elapsed(),
                         outputs,
                         warnings: compiled.warnings,
-                    }),
-                    Err(problem) => report(Status::Problem(problem)),
+                    },
+                    Err(problem) => Status::Problem(problem),
                 }
             }
             Err(failed) => {
                 // Keep watching what the last good compilation read too: a
                 // deleted sketch is no longer read, but its return matters.
                 self.inputs.add_files(&failed.inputs);
-                report(Status::Failed {
+                Status::Failed {
                     diagnostics: failed.diagnostics,
-                });
+                }
             }
-        }
+        };
         let new: Vec<PathBuf> = (self.inputs.directories().into_keys())
             .filter(|d| look_again && !self.watcher.is_watching(d))
             .collect();
@@ -172,6 +172,9 @@ impl<C: Compiler> Watch<C> {
                 rescan: false,
             });
         }
+        // Reported once the new inputs are watched: a change made as soon as
+        // the outcome is seen is not missed.
+        report(status);
     }
 
     fn rewatch(&mut self, report: &mut impl FnMut(Status)) {
