@@ -1,0 +1,198 @@
+//! Lifting a storyboard's drawn figures to key poses (brief, "Lifting").
+//!
+//! Every figure drawn with strokes (`draws { … }`) or as an SVG sketch is
+//! turned into 2D joints ([`crate::lift::figure`]), mapped into the image of
+//! its panel's camera ([`frame`]) and lifted ([`crate::lift::lift`]) with
+//! the character's bone lengths, the library's pose prior ([`clips`]) and
+//! the key pose lifted for the same character in an earlier panel nearby
+//! (one figure at a time: `job`). A figure without a pelvis (only the arms
+//! drawn) is read in the frame of the character's previous drawing through
+//! the same camera, its pelvis where that one's was lifted. Figures given
+//! as named poses are not drawings and are skipped. Figures that cannot be
+//! lifted are skipped with a warning ([`report`]).
+//!
+//! The result is in stage terms: local rotations relative to the rest pose
+//! (the convention of [`crate::animation::Track`]), the root's in stage axes
+//! (Y up, +Z to the audience) with the figure's facing, and the pelvis in
+//! stage metres: under a pinhole on the drawn pelvis's ray at the depth of
+//! the character's stage position, under orthography on the ray through
+//! the drawn pelvis at that depth.
+
+pub mod clips;
+pub mod frame;
+mod job;
+pub mod report;
+
+pub use clips::prior_from_clips;
+
+use super::prior::PosePrior;
+use super::skeleton::LiftSkeleton;
+use super::solve::LiftOptions;
+use crate::animation::Track;
+use crate::board::{Board, FigureSource};
+use crate::diag::Warned;
+use crate::skeleton::Skeleton;
+use frame::DrawingFrame;
+use job::{Anchor, FigureJob};
+use nalgebra::{UnitQuaternion, Vector3};
+
+/// A key pose lifted from one drawn figure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeyPose {
+    /// Index into `board.panels`.
+    pub panel: usize,
+    /// Index into `board.cast`.
+    pub character: usize,
+    /// The panel's start frame.
+    pub frame: u64,
+    /// Local rotation of every joint of the character's skeleton relative
+    /// to its rest pose (the convention of [`crate::animation::Track`]);
+    /// the root's is in stage axes (Y up, +Z to the audience) and includes
+    /// the figure's facing.
+    pub rotations: Vec<UnitQuaternion<f64>>,
+    /// The pelvis position in stage coordinates, metres.
+    pub root: Vector3<f64>,
+    /// Which joints were drawn.
+    pub drawn: Vec<bool>,
+    /// How well the pose explains the drawing and the prior, in (0, 1].
+    pub confidence: f64,
+}
+
+impl KeyPose {
+    /// World position (stage metres) of every joint, for the character's
+    /// `skeleton` scaled to `height` (as [`crate::animation::Track::world_positions`]).
+    pub fn positions(&self, skeleton: &Skeleton, height: f64) -> Vec<Vector3<f64>> {
+        let n = skeleton.joints.len();
+        let track = Track {
+            character: self.character,
+            joints: n,
+            root: vec![[self.root.x, self.root.y, self.root.z]],
+            rotations: (0..n)
+                .map(|j| {
+                    let q = self
+                        .rotations
+                        .get(j)
+                        .copied()
+                        .unwrap_or_else(UnitQuaternion::identity);
+                    [q.i, q.j, q.k, q.w]
+                })
+                .collect(),
+        };
+        track
+            .world_positions(skeleton, height, 0)
+            .into_iter()
+            .map(Vector3::from)
+            .collect()
+    }
+}
+
+/// Settings of [`lift_board_with`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoardLiftOptions {
+    /// How drawings relate to the camera's picture.
+    pub frame: DrawingFrame,
+    /// The lifter's settings.
+    pub lift: LiftOptions,
+    /// A character's key pose lifted at most this many seconds before a
+    /// panel starts is passed to the lifter as a neighbour.
+    pub coherence_seconds: f64,
+}
+
+impl Default for BoardLiftOptions {
+    fn default() -> BoardLiftOptions {
+        BoardLiftOptions {
+            frame: DrawingFrame::Fitted,
+            lift: LiftOptions::default(),
+            coherence_seconds: 4.0,
+        }
+    }
+}
+
+/// Lifts every drawn figure of `board` with the default settings.
+pub fn lift_board(board: &Board, prior: Option<&PosePrior>) -> Warned<Vec<KeyPose>> {
+    lift_board_with(board, prior, &BoardLiftOptions::default())
+}
+
+/// Lifts every drawn figure of `board`, in panel order. The prior is used
+/// for characters whose joint tree it was fitted on.
+pub fn lift_board_with(
+    board: &Board,
+    prior: Option<&PosePrior>,
+    options: &BoardLiftOptions,
+) -> Warned<Vec<KeyPose>> {
+    let skeletons: Vec<LiftSkeleton> = board
+        .cast
+        .iter()
+        .map(|c| LiftSkeleton::from_skeleton(&c.skeleton, c.height))
+        .collect();
+    // The last key pose of each character: its panel's start and positions.
+    let mut last: Vec<Option<(f64, Vec<Vector3<f64>>)>> = vec![None; board.cast.len()];
+    let mut anchors: Vec<Option<Anchor>> = vec![None; board.cast.len()];
+    let mut poses = Vec::new();
+    let mut warnings = Vec::new();
+    for (index, panel) in board.panels.iter().enumerate() {
+        for figure in &panel.figures {
+            let strokes = match &figure.source {
+                FigureSource::Strokes { strokes } | FigureSource::Sketch { strokes, .. } => strokes,
+                FigureSource::Pose { .. } => continue,
+            };
+            let Some(character) = board.cast.get(figure.character) else {
+                continue;
+            };
+            let skeleton = &skeletons[figure.character];
+            let prior = prior.filter(|p| prior_fits(p, skeleton));
+            let neighbours: Vec<Vec<Vector3<f64>>> = last[figure.character]
+                .iter()
+                .filter(|(start, _)| panel.start - start <= options.coherence_seconds)
+                .map(|(_, p)| p.clone())
+                .collect();
+            let job = FigureJob {
+                panel,
+                figure,
+                strokes,
+                skeleton,
+                character: &character.skeleton,
+                name: &character.name,
+                height: character.height,
+                prior,
+                neighbours: &neighbours,
+                previous: anchors[figure.character].as_ref(),
+                options,
+            };
+            let lifted = job.lift();
+            warnings.extend(lifted.warnings);
+            if let Some((pose, anchor)) = lifted.value {
+                anchors[figure.character] = Some(anchor);
+                let key = KeyPose {
+                    panel: index,
+                    character: figure.character,
+                    frame: panel.start_frame,
+                    ..pose
+                };
+                last[figure.character] = Some((
+                    panel.start,
+                    key.positions(&character.skeleton, character.height),
+                ));
+                poses.push(key);
+            }
+        }
+    }
+    Warned {
+        value: poses,
+        warnings,
+    }
+}
+
+/// Whether `prior` was fitted on a joint tree like `skeleton`'s: the same
+/// bones, and library poses of as many joints.
+pub(crate) fn prior_fits(prior: &PosePrior, skeleton: &LiftSkeleton) -> bool {
+    let n = skeleton.len();
+    let bones: Vec<usize> = (1..n)
+        .filter(|&j| skeleton.offsets[j].norm() > 1e-9)
+        .collect();
+    prior.bones == bones
+        && prior.mean.len() == 3 * bones.len()
+        && prior.whiten.nrows() == prior.mean.len()
+        && prior.whiten.ncols() == prior.mean.len()
+        && prior.library.iter().all(|p| p.len() == n)
+}
