@@ -54,9 +54,15 @@ struct Watcher {
 
 impl Watcher {
     fn start(dir: &Path) -> Watcher {
+        Watcher::start_to(dir, "out.json")
+    }
+
+    /// Watching with `-o OUTPUT`, the feature-space cache kept in `dir`.
+    fn start_to(dir: &Path, output: &str) -> Watcher {
         let mut child = Command::new(env!("CARGO_BIN_EXE_ekonte"))
-            .args(["watch", "scene.ekonte", "-o", "out.json"])
+            .args(["watch", "scene.ekonte", "-o", output])
             .current_dir(dir)
+            .env("EKONTE_CACHE_DIR", dir.join("cache"))
             .env("NO_COLOR", "1")
             .stdin(Stdio::null())
             .stdout(Stdio::null())
@@ -84,13 +90,24 @@ impl Watcher {
     fn compiled(&self) -> usize {
         self.log()
             .lines()
-            .filter(|l| l.starts_with("compiled in ") && l.ends_with(" ms → out.json"))
+            .filter(|l| l.starts_with("compiled in ") && l.contains(" ms → out."))
             .count()
     }
 
     /// Number of failed compilations reported so far.
     fn failed(&self) -> usize {
         self.log().matches("not compiled").count()
+    }
+
+    /// Waits until no rebuild happens for a while; the number of them.
+    fn settle(&self) -> usize {
+        loop {
+            let n = self.compiled() + self.failed();
+            std::thread::sleep(5 * ekonte::watch::DEBOUNCE);
+            if self.compiled() + self.failed() == n {
+                return self.compiled();
+            }
+        }
     }
 
     /// Polls `condition` until it holds; panics with the log if it never does.
@@ -179,6 +196,13 @@ fn watch_recompiles_on_every_kind_of_save() {
     )
     .unwrap();
     expect_output(&w, &out, n, "\"height\": 1.75");
+    // The rebuild names the file that changed, then its compile time.
+    assert!(
+        w.log()
+            .contains("changed: shared/cast.ekonte\ncompiled in "),
+        "{}",
+        w.log()
+    );
 
     // A sketch edited.
     let n = w.compiled();
@@ -236,8 +260,31 @@ fn watch_rebuilds_when_the_motion_library_changes() {
     let w = Watcher::start(&dir);
     expect_output(&w, &out, 0, "\"kind\": \"folder\"");
     let n = w.compiled();
+    // Not read by the library: other files, subfolders (a cache is written
+    // there during a build; it must not start the next one).
+    fs::write(dir.join("motions/notes.txt"), "unrelated").unwrap();
+    fs::create_dir_all(dir.join("motions/old")).unwrap();
+    fs::write(dir.join("motions/old/walk.bvh"), "HIERARCHY\n").unwrap();
+    std::thread::sleep(5 * ekonte::watch::DEBOUNCE);
+    assert_eq!(w.compiled(), n, "{}", w.log());
     fs::write(dir.join("motions/walk.bvh"), "HIERARCHY\n").unwrap();
     w.wait_for("a rebuild after a new clip", || w.compiled() > n);
+    let n = w.compiled();
+    fs::write(dir.join("motions/labels.txt"), "walk walk normal\n").unwrap();
+    w.wait_for("a rebuild after new labels", || w.compiled() > n);
+}
+
+#[test]
+fn watch_notices_a_missing_library_created() {
+    let dir = project("missing-library");
+    let text = storyboard("v0").replace("fps 30\n", "fps 30\nlibrary \"motions\"\n");
+    fs::write(dir.join("scene.ekonte"), text).unwrap();
+    let out = dir.join("out.json");
+    let w = Watcher::start(&dir);
+    w.wait_for("the missing library reported", || w.failed() > 0);
+    assert!(w.log().contains("E0106"), "{}", w.log());
+    fs::create_dir(dir.join("motions")).unwrap();
+    expect_output(&w, &out, 0, "\"kind\": \"folder\"");
 }
 
 #[test]
@@ -264,8 +311,106 @@ fn watch_follows_a_folder_removed_and_recreated() {
     fs::write(panels.join("aki.svg"), SKETCH).unwrap();
     w.wait_for("a rebuild after the replacement", || w.compiled() > n);
 
+    // Replaced by a rename, as some tools do: a new folder moved over it.
+    let n = w.compiled();
+    let fresh = dir.join("panels.new");
+    fs::create_dir(&fresh).unwrap();
+    fs::write(fresh.join("aki.svg"), SKETCH.replace("225,140", "229,139")).unwrap();
+    fs::rename(&panels, dir.join("panels.old")).unwrap();
+    fs::rename(&fresh, &panels).unwrap();
+    expect_output(&w, &out, n, "229.0");
+    // Changes in the old folder, under its new name, are not inputs. (The
+    // renames may have come in two batches: let their rebuilds finish.)
+    let n = w.settle();
+    fs::write(dir.join("panels.old/aki.svg"), "stale").unwrap();
+    std::thread::sleep(5 * ekonte::watch::DEBOUNCE);
+    assert_eq!(w.compiled(), n, "{}", w.log());
+
     // The new folder is watched, not the dead one.
     let f = w.failed();
     fs::remove_file(panels.join("aki.svg")).unwrap();
     w.wait_for("the sketch removed again", || w.failed() > f);
+}
+
+#[test]
+fn watch_notices_a_missing_include_created() {
+    let dir = project("missing");
+    let out = dir.join("out.json");
+    let cast = dir.join("shared/cast.ekonte");
+    fs::remove_file(&cast).unwrap();
+    let w = Watcher::start(&dir);
+    w.wait_for("the missing include reported", || w.failed() > 0);
+    assert!(w.log().contains("E0101"), "{}", w.log());
+    assert!(!out.exists(), "nothing is written on failure");
+
+    // Created: compiled at last.
+    fs::write(&cast, CAST).unwrap();
+    expect_output(&w, &out, 0, "\"title\": \"v0\"");
+
+    // Another include, in a folder that does not exist yet either.
+    let n = w.compiled();
+    let f = w.failed();
+    let scene = storyboard("v1").replace(
+        "include \"shared/cast.ekonte\"\n",
+        "include \"shared/cast.ekonte\"\ninclude \"more/deeper/extra.ekonte\"\n",
+    );
+    fs::write(dir.join("scene.ekonte"), scene).unwrap();
+    w.wait_for("the second missing include reported", || w.failed() > f);
+    fs::create_dir_all(dir.join("more/deeper")).unwrap();
+    fs::write(dir.join("more/deeper/extra.ekonte"), "// nothing yet\n").unwrap();
+    expect_output(&w, &out, n, "\"title\": \"v1\"");
+}
+
+#[test]
+fn watch_notices_a_missing_sketch_created_by_rename() {
+    let dir = project("missing-sketch");
+    let out = dir.join("out.json");
+    let sketch = dir.join("panels/aki.svg");
+    fs::remove_file(&sketch).unwrap();
+    let w = Watcher::start(&dir);
+    w.wait_for("the missing sketch reported", || w.failed() > 0);
+    assert!(w.log().contains("E0104"), "{}", w.log());
+    // Saved the way many editors do: a temporary file renamed into place.
+    let tmp = dir.join("panels/.aki.svg.tmp");
+    fs::write(&tmp, SKETCH).unwrap();
+    fs::rename(&tmp, &sketch).unwrap();
+    expect_output(&w, &out, 0, "aki.svg");
+}
+
+#[test]
+fn watch_rebuilds_the_animation_when_a_broken_clip_is_fixed() {
+    let dir = project("clips");
+    let motions = dir.join("motions");
+    fs::create_dir_all(&motions).unwrap();
+    for (name, text) in ekonte::stdlib::MOTIONS {
+        if name.contains("_walk_") || name.contains("_idle_") {
+            fs::write(motions.join(name), text).unwrap();
+        }
+    }
+    fs::write(motions.join("broken.bvh"), "HIERARCHY\n").unwrap();
+    let text = storyboard("v0").replace("fps 30\n", "fps 30\nlibrary \"motions\"\n");
+    fs::write(dir.join("scene.ekonte"), text).unwrap();
+    let out = dir.join("out.glb");
+    let w = Watcher::start_to(&dir, "out.glb");
+    // The library does not load: reported, nothing written.
+    w.wait_for("the broken clip reported", || w.failed() > 0);
+    assert!(!out.exists());
+    // The clip removed: the library loads, the animation is written.
+    fs::remove_file(motions.join("broken.bvh")).unwrap();
+    w.wait_for("a rebuild without the broken clip", || {
+        w.compiled() > 0 && out.is_file()
+    });
+    assert!(
+        w.log().contains("changed: motions/broken.bvh"),
+        "{}",
+        w.log()
+    );
+    // A clip edited after a good build rebuilds too.
+    let n = w.compiled();
+    let walk = ekonte::stdlib::MOTIONS
+        .iter()
+        .find(|(name, _)| name.contains("_walk_"))
+        .unwrap();
+    fs::write(motions.join(walk.0), walk.1).unwrap();
+    w.wait_for("a rebuild after a clip was saved", || w.compiled() > n);
 }

@@ -31,6 +31,12 @@ use units::Dim;
 /// diagnostics) and the Board with warnings, or the diagnostics.
 pub struct Checked {
     pub sources: SourceMap,
+    /// Every path the check read or tried to read, also when it failed: the
+    /// storyboard, its includes, the sketches, and a library folder that was
+    /// not found. Missing files are listed too, so that `ekonte watch`
+    /// notices when they are created. Equal to the Board's `inputs` on
+    /// success (where nothing is missing).
+    pub inputs: Vec<PathBuf>,
     pub result: Result<Warned<Board>, Diagnostics>,
 }
 
@@ -57,6 +63,7 @@ pub fn check_file(path: &Path) -> Checked {
             sources.add(path, String::new());
             Checked {
                 sources,
+                inputs: vec![path.to_path_buf()],
                 result: Err(vec![d]),
             }
         }
@@ -79,19 +86,12 @@ pub fn check_bytes(files: &dyn Files, path: &Path, bytes: &[u8]) -> Checked {
     let mut checker = Checker::new(files, &sources, diags);
     checker.inputs = loaded.inputs;
     let board = checker.run(&loaded.items, loaded.main, syntax_failed);
+    let inputs = match &board {
+        Some(b) => b.inputs.clone(),
+        None => std::mem::take(&mut checker.inputs),
+    };
     let mut diags = checker.diags;
-    diags.sort_by_key(|d| {
-        let s = d.span();
-        (s.map(|s| s.file), s.map(|s| s.start))
-    });
-    if diags.len() > MAX_DIAGNOSTICS {
-        let more = diags.len() - MAX_DIAGNOSTICS;
-        diags.truncate(MAX_DIAGNOSTICS);
-        diags.push(Diagnostic::error(
-            "E0099",
-            format!("{more} more problems not shown; fix these first"),
-        ));
-    }
+    limit(&mut diags, MAX_DIAGNOSTICS);
     let result = match board {
         Some(board) if !has_errors(&diags) => Ok(Warned {
             value: board,
@@ -99,7 +99,48 @@ pub fn check_bytes(files: &dyn Files, path: &Path, bytes: &[u8]) -> Checked {
         }),
         _ => Err(diags),
     };
-    Checked { sources, result }
+    Checked {
+        sources,
+        inputs,
+        result,
+    }
+}
+
+/// Sorts `diags` by position and keeps at most `max` of them, errors first,
+/// followed by one that says how many were left out: E0099 (an error) when
+/// errors were left out, W0099 when only warnings were, so that too many
+/// warnings never fail a build. Since errors are kept first, the check fails
+/// exactly when an error is shown.
+fn limit(diags: &mut Diagnostics, max: usize) {
+    let position = |d: &Diagnostic| {
+        let s = d.span();
+        (s.map(|s| s.file), s.map(|s| s.start))
+    };
+    diags.sort_by_key(position);
+    if diags.len() <= max {
+        return;
+    }
+    // Stable: errors, then warnings, each still in source order.
+    diags.sort_by_key(|d| !d.is_error());
+    let dropped = diags.split_off(max);
+    diags.sort_by_key(position);
+    let more = dropped.len();
+    let mut note = if dropped.iter().any(Diagnostic::is_error) {
+        Diagnostic::error(
+            "E0099",
+            format!("{more} more problems not shown; fix these first"),
+        )
+    } else {
+        Diagnostic::warning("W0099", format!("{more} more warnings not shown"))
+    };
+    if let Some(span) = dropped
+        .iter()
+        .filter_map(Diagnostic::span)
+        .min_by_key(|s| (s.file, s.start))
+    {
+        note = note.at(span, "the first of them");
+    }
+    diags.push(note);
 }
 
 /// A skeleton of the stdlib, checked (used by [`crate::stdlib::humanoid`]).
@@ -300,6 +341,9 @@ impl<'a> Checker<'a> {
                 Item::Library(s) => {
                     let path = load::resolve(self.path_of(it.file), &s.value);
                     if !self.files.exists(&path) {
+                        // Watched for its creation; only on failure, as a
+                        // library found is a folder input, not a file.
+                        self.inputs.push(path);
                         self.error(
                             Diagnostic::error("E0106", format!("motion library `{}` not found", s.value))
                                 .at(s.span, "no such folder")

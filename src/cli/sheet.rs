@@ -1,6 +1,7 @@
 //! `ekonte sheet FILE -o OUT.svg`: the storyboard sheet.
 
-use super::compile::{fail, report};
+use super::compile::fail;
+use super::report::Reporter;
 use super::Format;
 use crate::check::check_file;
 use std::path::PathBuf;
@@ -25,41 +26,48 @@ pub fn run(args: SheetArgs) -> ExitCode {
     if !args.file.is_file() {
         return fail(format!("cannot read `{}`", args.file.display()));
     }
+    let output = args
+        .output
+        .unwrap_or_else(|| args.file.with_extension("svg"));
+    let to_stdout = output == std::path::Path::new("-");
     let crate::check::Checked {
         mut sources,
         result,
+        ..
     } = check_file(&args.file);
+    // One JSON array of every diagnostic, on stderr when stdout has the SVG.
+    let mut reporter = Reporter::new(args.format, to_stdout);
     let board = match &result {
         Ok(board) => {
-            report(&sources, &board.warnings, args.format);
+            reporter.add(&sources, &board.warnings);
             &board.value
         }
         Err(errors) => {
-            report(&sources, errors, args.format);
-            return ExitCode::from(1);
+            reporter.add(&sources, errors);
+            return reporter.finish(&sources, ExitCode::from(1));
         }
     };
     let mut pipeline = crate::pipeline::Pipeline::new(crate::synth::library::default_cache());
     let anim = match pipeline.animate(board, &mut sources) {
         Ok(a) => {
-            report(&sources, &a.warnings, args.format);
+            reporter.add(&sources, &a.warnings);
             a.value
         }
         Err(diags) => {
-            report(&sources, &diags, args.format);
-            return ExitCode::from(1);
+            reporter.add(&sources, &diags);
+            return reporter.finish(&sources, ExitCode::from(1));
         }
     };
     let svg = crate::sheet::sheet(board, &anim);
-    let output = args
-        .output
-        .unwrap_or_else(|| args.file.with_extension("svg"));
-    if output == std::path::Path::new("-") {
+    if to_stdout {
         print!("{svg}");
-        return ExitCode::SUCCESS;
+        return reporter.finish(&sources, ExitCode::SUCCESS);
     }
     match crate::fmt::write_atomically(&output, svg.as_bytes()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => fail(format!("cannot write `{}`: {e}", output.display())),
+        Ok(()) => reporter.finish(&sources, ExitCode::SUCCESS),
+        Err(e) => reporter.finish(
+            &sources,
+            fail(format!("cannot write `{}`: {e}", output.display())),
+        ),
     }
 }

@@ -39,6 +39,7 @@ fn build(main: &Path, pipeline: &mut crate::pipeline::Pipeline) -> Result<Build,
     let crate::check::Checked {
         mut sources,
         result,
+        ..
     } = crate::check::check_file(main);
     let board = match &result {
         Ok(b) => &b.value,

@@ -8,9 +8,11 @@ use std::path::{Path, PathBuf};
 /// A successful compilation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Compiled {
-    /// Every file the compilation read.
+    /// Every file the compilation read. A directory here counts as one of
+    /// the `folders`, so a compiler may list a motion library with its files.
     pub inputs: Vec<PathBuf>,
-    /// Folders whose whole content is an input (a motion library).
+    /// Folders whose clips are inputs (a motion library): the `.bvh` files
+    /// and the `labels.txt` directly in them, as the library reads them.
     pub folders: Vec<PathBuf>,
     /// The files to write and their bytes.
     pub outputs: Vec<(PathBuf, Vec<u8>)>,
@@ -21,7 +23,10 @@ pub struct Compiled {
 /// A failed compilation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Failed {
-    /// The files read before the compilation failed.
+    /// The files read before the compilation failed, and those it looked
+    /// for and did not find (watched for their creation). A directory here
+    /// is a folder of clips, as in [`Compiled::inputs`]: a compilation that
+    /// fails in the motion library lists the library folder here.
     pub inputs: Vec<PathBuf>,
     /// Every diagnostic, rendered for the terminal.
     pub diagnostics: String,
@@ -68,13 +73,8 @@ fn check(main: &Path, color: bool, width: usize) -> Result<Checked, Failed> {
             })
         }
         Err(_) => Err(Failed {
-            // The stdlib is compiled in; every other source was read from disk.
-            inputs: checked
-                .sources
-                .files()
-                .map(|(_, f)| f.path.clone())
-                .filter(|p| !p.starts_with("<stdlib>"))
-                .collect(),
+            // What was read and what was looked for: missing files included.
+            inputs: checked.inputs,
             diagnostics: rendered,
         }),
     }
@@ -129,7 +129,8 @@ impl Compiler for AnimationCompiler {
             .pipeline
             .animate(&c.board, &mut c.sources)
             .map_err(|d| Failed {
-                inputs: c.inputs.clone(),
+                // The library folder too: a broken clip's fix must rebuild.
+                inputs: [c.inputs.clone(), c.folders.clone()].concat(),
                 diagnostics: diag::render(&c.sources, &d, self.color, self.width),
             })?;
         c.warnings.push_str(&diag::render(
@@ -145,7 +146,8 @@ impl Compiler for AnimationCompiler {
                 diagnostics: format!("error: {message}\n"),
             })?;
         Ok(Compiled {
-            inputs: c.inputs,
+            // The library's folder and clips (a directory stands for its clips).
+            inputs: [c.inputs, self.pipeline.inputs()].concat(),
             folders: c.folders,
             outputs: files.into_iter().map(|f| (f.path, f.bytes)).collect(),
             warnings: c.warnings,

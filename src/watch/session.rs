@@ -5,13 +5,22 @@ use super::compile::Compiler;
 use super::inputs::WatchSet;
 use super::watcher::{FsWatcher, Signal};
 use notify_debouncer_full::notify;
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{channel, Receiver, Sender};
-use std::time::{Duration, Instant};
+use std::time::{Duration, Instant, SystemTime};
 
 /// What happened in one step of the loop, for the caller to show.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Status {
+    /// Inputs changed; a rebuild follows (its outcome is the next status).
+    Changed {
+        /// The inputs that changed, as file events name them (absolute),
+        /// sorted, without repeats.
+        paths: Vec<PathBuf>,
+        /// Events were lost, so anything may have changed.
+        rescan: bool,
+    },
     /// A compilation succeeded and its outputs were written.
     Compiled {
         /// Time to compile and write.
@@ -84,59 +93,88 @@ impl<C: Compiler> Watch<C> {
         // Watch the storyboard's folder first, so that a save during the
         // first compilation is not missed.
         self.rewatch(&mut report);
-        self.rebuild(&mut report);
-        while let Some(changed) = self.wait(&mut report) {
-            if changed {
-                self.rebuild(&mut report);
+        self.rebuild(&mut report, false);
+        while let Some((paths, rescan)) = self.wait(&mut report) {
+            if rescan || !paths.is_empty() {
+                report(Status::Changed {
+                    paths: paths.into_iter().collect(),
+                    rescan,
+                });
+                self.rebuild(&mut report, true);
             }
         }
     }
 
     /// Waits for signals and takes all that are pending: `None` when asked
-    /// to stop, otherwise whether an input changed.
-    fn wait(&mut self, report: &mut impl FnMut(Status)) -> Option<bool> {
+    /// to stop, otherwise the inputs that changed and whether events were lost.
+    fn wait(&mut self, report: &mut impl FnMut(Status)) -> Option<(BTreeSet<PathBuf>, bool)> {
         let first = self.signals.recv().ok()?;
-        let mut changed = false;
+        let mut changed = BTreeSet::new();
+        let mut lost = false;
         for signal in std::iter::once(first).chain(self.signals.try_iter()) {
             match signal {
                 Signal::Stop => return None,
                 Signal::Changed { paths, rescan } => {
-                    changed |= rescan || paths.iter().any(|p| self.inputs.is_input(p));
+                    lost |= rescan;
+                    changed.extend(paths.iter().filter(|p| self.inputs.is_input(p)).cloned());
                     self.watcher.forget(&paths);
                 }
                 Signal::Error(e) => report(Status::Problem(format!("watching: {e}"))),
             }
         }
-        Some(changed)
+        Some((changed, lost))
     }
 
-    fn rebuild(&mut self, report: &mut impl FnMut(Status)) {
+    /// Compiles, writes, watches what the compilation names. With
+    /// `look_again`, an input changed during the compilation in a directory
+    /// not watched before is looked for; not on the first build, where the
+    /// files were just written by whoever started the watch (and a save
+    /// racing the start is unlikely), since every later rebuild starts at
+    /// least [`super::DEBOUNCE`] after the changes that caused it.
+    fn rebuild(&mut self, report: &mut impl FnMut(Status), look_again: bool) {
+        let since = SystemTime::now() - CLOCK_SLACK;
         let start = Instant::now();
-        match self.compiler.compile(&self.main) {
+        let status = match self.compiler.compile(&self.main) {
             Ok(compiled) => {
                 let outputs: Vec<PathBuf> =
                     compiled.outputs.iter().map(|(p, _)| p.clone()).collect();
                 self.inputs = WatchSet::new(&compiled.inputs, &compiled.folders, &outputs);
                 self.inputs.add_files([&self.main]);
                 match write_all(&compiled.outputs) {
-                    Ok(()) => report(Status::Compiled {
+                    Ok(()) => Status::Compiled {
                         elapsed: start.elapsed(),
                         outputs,
                         warnings: compiled.warnings,
-                    }),
-                    Err(problem) => report(Status::Problem(problem)),
+                    },
+                    Err(problem) => Status::Problem(problem),
                 }
             }
             Err(failed) => {
                 // Keep watching what the last good compilation read too: a
                 // deleted sketch is no longer read, but its return matters.
                 self.inputs.add_files(&failed.inputs);
-                report(Status::Failed {
+                Status::Failed {
                     diagnostics: failed.diagnostics,
-                });
+                }
             }
-        }
+        };
+        let new: Vec<PathBuf> = (self.inputs.directories().into_keys())
+            .filter(|d| look_again && !self.watcher.is_watching(d))
+            .collect();
         self.rewatch(report);
+        // An input created or written in a directory that was not watched
+        // until now, after the compilation started (a missing include saved
+        // while it compiled), sent no event: look for one.
+        let changed = changed_since(&new, since, &self.inputs);
+        if !changed.is_empty() {
+            let _ = self.sender.send(Signal::Changed {
+                paths: changed,
+                rescan: false,
+            });
+        }
+        // Reported once the new inputs are watched: a change made as soon as
+        // the outcome is seen is not missed.
+        report(status);
     }
 
     fn rewatch(&mut self, report: &mut impl FnMut(Status)) {
@@ -144,6 +182,25 @@ impl<C: Compiler> Watch<C> {
             report(Status::Problem(problem));
         }
     }
+}
+
+/// How much earlier than the clock a file's modification time may read: the
+/// kernel stamps files with a coarse clock (a tick of up to 10 ms).
+const CLOCK_SLACK: Duration = Duration::from_millis(20);
+
+/// The inputs directly in `dirs` modified at `since` or later.
+fn changed_since(dirs: &[PathBuf], since: SystemTime, inputs: &WatchSet) -> Vec<PathBuf> {
+    dirs.iter()
+        .filter_map(|d| std::fs::read_dir(d).ok())
+        .flat_map(|entries| entries.flatten())
+        .filter(|e| inputs.is_input(&e.path()))
+        .filter(|e| {
+            e.metadata()
+                .and_then(|m| m.modified())
+                .is_ok_and(|t| t >= since)
+        })
+        .map(|e| e.path())
+        .collect()
 }
 
 /// Writes every output atomically; stops at the first failure.
@@ -156,4 +213,101 @@ fn write_all(outputs: &[(PathBuf, Vec<u8>)]) -> Result<(), String> {
 
 fn cannot_write(path: &Path, e: &std::io::Error) -> String {
     format!("cannot write `{}`: {e}", path.display())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::watch::{Compiled, Failed};
+
+    /// Succeeds, then fails reporting `missing` as an input and creates it
+    /// while "compiling", as a save racing the rebuild would; then succeeds.
+    struct Racing {
+        missing: PathBuf,
+        output: PathBuf,
+        calls: usize,
+    }
+
+    impl Compiler for Racing {
+        fn compile(&mut self, main: &Path) -> Result<Compiled, Failed> {
+            self.calls += 1;
+            let inputs = if self.calls == 1 {
+                vec![main.to_path_buf()]
+            } else {
+                vec![main.to_path_buf(), self.missing.clone()]
+            };
+            if self.calls == 2 {
+                std::fs::write(&self.missing, "now here").unwrap();
+                return Err(Failed {
+                    inputs: vec![main.to_path_buf(), self.missing.clone()],
+                    diagnostics: "missing".into(),
+                });
+            }
+            Ok(Compiled {
+                inputs,
+                folders: Vec::new(),
+                outputs: vec![(self.output.clone(), b"out".to_vec())],
+                warnings: String::new(),
+            })
+        }
+    }
+
+    #[test]
+    fn a_missing_input_created_before_its_folder_is_watched_is_not_missed() {
+        let dir = std::env::temp_dir().join(format!("ekonte-watch-race-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        // `other` exists but is watched only once the failure names a file in it.
+        std::fs::create_dir_all(dir.join("other")).unwrap();
+        let main = dir.join("main.ekonte");
+        std::fs::write(&main, "").unwrap();
+        let compiler = Racing {
+            missing: dir.join("other/late.ekonte"),
+            output: dir.join("out.json"),
+            calls: 0,
+        };
+        let watch = Watch::new(&main, compiler).unwrap();
+        let stopper = watch.stopper();
+        let (tx, rx) = channel();
+        let thread = std::thread::spawn(move || watch.run(move |s| tx.send(s).unwrap()));
+        let deadline = Instant::now() + Duration::from_secs(10);
+        let mut seen = Vec::new();
+        let mut compiled = 0;
+        while compiled < 2 {
+            let left = deadline.saturating_duration_since(Instant::now());
+            match rx.recv_timeout(left) {
+                Ok(s) => {
+                    if matches!(s, Status::Compiled { .. }) {
+                        compiled += 1;
+                        if compiled == 1 {
+                            // The edit that makes the storyboard name the file.
+                            std::fs::write(&main, "include").unwrap();
+                        }
+                    }
+                    seen.push(s);
+                }
+                Err(_) => panic!("no rebuild after the racing creation: {seen:?}"),
+            }
+        }
+        stopper.stop();
+        thread.join().unwrap();
+        let kinds: Vec<&str> = seen
+            .iter()
+            .map(|s| match s {
+                Status::Changed { .. } => "changed",
+                Status::Compiled { .. } => "compiled",
+                Status::Failed { .. } => "failed",
+                Status::Problem(_) => "problem",
+            })
+            .collect();
+        assert_eq!(
+            kinds,
+            ["compiled", "changed", "failed", "changed", "compiled"],
+            "{seen:?}"
+        );
+        assert!(
+            matches!(&seen[3], Status::Changed { paths, .. } if paths.iter().any(|p| p.ends_with("other/late.ekonte"))),
+            "{seen:?}"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
