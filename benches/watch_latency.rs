@@ -55,9 +55,7 @@ fn measure(dir: &Path, name: &str) -> (Vec<f64>, Vec<f64>) {
         let needle = format!("\"save {i}\"");
         let start = Instant::now();
         fs::write(&file, text).unwrap();
-        wait_for(|| {
-            fs::read(&out).is_ok_and(|b| String::from_utf8_lossy(&b).contains(&needle))
-        });
+        wait_for(|| fs::read(&out).is_ok_and(|b| String::from_utf8_lossy(&b).contains(&needle)));
         latency.push(start.elapsed().as_secs_f64() * 1e3);
         // Saves a person makes are apart; let the watcher settle.
         std::thread::sleep(Duration::from_millis(20));
