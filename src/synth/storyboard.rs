@@ -502,12 +502,13 @@ impl<'a> CharacterMotion<'a> {
                 &clip,
                 legs,
                 self.floor,
-                super::clip_adapter::OUTPUT_CONTACT_SPEED,
+                CONTACT_SPEED,
             );
             for (c, o) in contacts.iter_mut().zip(own) {
                 c[0] |= o[0];
                 c[1] |= o[1];
             }
+            drop_sliding_runs(&clip, legs, &mut contacts);
             plant(&mut clip, legs, &contacts, &local);
             keep_above_floor(&mut clip, legs, self.floor);
         }
@@ -593,6 +594,45 @@ fn keep_above_floor(clip: &mut Clip, legs: &[super::contact::Leg; 2], floor: f64
         clip.root_translation[f].y += lift;
     }
 }
+
+/// Clears the contact runs whose toe travels more than [`MAX_PLANT_TRAVEL`]
+/// in the unplanted result: there the bend through a key pose has moved the
+/// clip's planted foot, and holding it would stretch the leg and snap back.
+fn drop_sliding_runs(clip: &Clip, legs: &[super::contact::Leg; 2], contacts: &mut [[bool; 2]]) {
+    let toes: Vec<[Vector3<f64>; 2]> = (0..contacts.len().min(clip.frames()))
+        .map(|f| {
+            let p = clip.global_pose(f).positions;
+            [p[legs[0].toe], p[legs[1].toe]]
+        })
+        .collect();
+    for s in 0..2 {
+        let mut f = 0;
+        while f < toes.len() {
+            if !contacts[f][s] {
+                f += 1;
+                continue;
+            }
+            let start = f;
+            while f + 1 < toes.len() && contacts[f + 1][s] {
+                f += 1;
+            }
+            let (a, b) = (toes[start][s], toes[f][s]);
+            if (a.x - b.x).hypot(a.z - b.z) > MAX_PLANT_TRAVEL {
+                for c in &mut contacts[start..=f] {
+                    c[s] = false;
+                }
+            }
+            f += 1;
+        }
+    }
+}
+
+/// Farthest a toe may travel during a contact run that is still planted, m.
+const MAX_PLANT_TRAVEL: f64 = 0.2;
+
+/// Fastest toe (m/s) of the result that is planted when it is low, beside
+/// the contacts of the clips: only a foot that is nearly still already.
+const CONTACT_SPEED: f64 = 0.4;
 
 /// Half-width (frames) of the smoothing of [`keep_above_floor`].
 const FLOOR_WINDOW: usize = 4;
