@@ -498,17 +498,12 @@ impl<'a> CharacterMotion<'a> {
             let local: Vec<usize> = keys.iter().map(|k| k - first).collect();
             let mut contacts = synthesis.contacts.clone();
             contacts.resize(frames, [false; 2]);
-            let own = detect_above(
-                &clip,
-                legs,
-                self.floor,
-                CONTACT_SPEED,
-            );
+            let own = detect_above(&clip, legs, self.floor, CONTACT_SPEED);
             for (c, o) in contacts.iter_mut().zip(own) {
                 c[0] |= o[0];
                 c[1] |= o[1];
             }
-            drop_sliding_runs(&clip, legs, &mut contacts);
+            drop_sliding_runs(&clip, legs, &local, &mut contacts);
             plant(&mut clip, legs, &contacts, &local);
             keep_above_floor(&mut clip, legs, self.floor);
         }
@@ -595,16 +590,27 @@ fn keep_above_floor(clip: &mut Clip, legs: &[super::contact::Leg; 2], floor: f64
     }
 }
 
-/// Clears the contact runs whose toe travels more than [`MAX_PLANT_TRAVEL`]
-/// in the unplanted result: there the bend through a key pose has moved the
-/// clip's planted foot, and holding it would stretch the leg and snap back.
-fn drop_sliding_runs(clip: &Clip, legs: &[super::contact::Leg; 2], contacts: &mut [[bool; 2]]) {
+/// Clears the contact runs that end just before a key or start just after
+/// one (too near it to fade the correction out) while their toe travels more
+/// than [`MAX_PLANT_TRAVEL`] in the unplanted result: there the bend through
+/// the key has moved the clip's planted foot, and holding it would stretch
+/// the leg and snap back at the key.
+fn drop_sliding_runs(
+    clip: &Clip,
+    legs: &[super::contact::Leg; 2],
+    keys: &[usize],
+    contacts: &mut [[bool; 2]],
+) {
     let toes: Vec<[Vector3<f64>; 2]> = (0..contacts.len().min(clip.frames()))
         .map(|f| {
             let p = clip.global_pose(f).positions;
             [p[legs[0].toe], p[legs[1].toe]]
         })
         .collect();
+    let near_key = |start: usize, end: usize| {
+        keys.iter()
+            .any(|&k| (end < k && k - end <= KEY_MARGIN) || (start > k && start - k <= KEY_MARGIN))
+    };
     for s in 0..2 {
         let mut f = 0;
         while f < toes.len() {
@@ -617,7 +623,7 @@ fn drop_sliding_runs(clip: &Clip, legs: &[super::contact::Leg; 2], contacts: &mu
                 f += 1;
             }
             let (a, b) = (toes[start][s], toes[f][s]);
-            if (a.x - b.x).hypot(a.z - b.z) > MAX_PLANT_TRAVEL {
+            if near_key(start, f) && (a.x - b.x).hypot(a.z - b.z) > MAX_PLANT_TRAVEL {
                 for c in &mut contacts[start..=f] {
                     c[s] = false;
                 }
@@ -626,6 +632,10 @@ fn drop_sliding_runs(clip: &Clip, legs: &[super::contact::Leg; 2], contacts: &mu
         }
     }
 }
+
+/// How near a key (frames) a contact run must end or start for
+/// [`drop_sliding_runs`]: the planting's fade length.
+const KEY_MARGIN: usize = 4;
 
 /// Farthest a toe may travel during a contact run that is still planted, m.
 const MAX_PLANT_TRAVEL: f64 = 0.2;
