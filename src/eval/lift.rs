@@ -268,6 +268,11 @@ pub fn run(config: &LiftEvalConfig) -> Result<LiftReport, Diagnostics> {
                         stdlib[pose.clip].clone()
                     };
                     let skeleton = tree.skeleton.with_lengths(&lengths);
+                    let options = if proportions == "exact" {
+                        config.options
+                    } else {
+                        config.options.with_approximate_lengths()
+                    };
                     let mut timed =
                         |name: &'static str, f: &mut dyn FnMut() -> Vec<Vector3<f64>>| {
                             let t = Instant::now();
@@ -295,7 +300,7 @@ pub fn run(config: &LiftEvalConfig) -> Result<LiftReport, Diagnostics> {
                                 prior: Some(prior),
                                 neighbours: &[],
                             };
-                            lift(&input, &config.options).positions
+                            lift(&input, &options).positions
                         });
                     }
                 }

@@ -15,6 +15,7 @@
 
 pub mod camera;
 pub mod knn;
+pub mod lengths;
 pub mod lm;
 pub mod pose;
 pub mod prior;

@@ -2,7 +2,11 @@
 //! root at once. Residuals: reprojection error under the camera's true
 //! projection, the pose prior's whitened distance, the distance to the
 //! neighbouring key poses and joint-limit excess. Bone lengths are fixed by
-//! construction ([`PoseState`] holds rotations, not points).
+//! construction ([`PoseState`] holds rotations, not points), unless the
+//! given lengths are only approximate (`length_sigma > 0`): then each bone,
+//! or each left/right pair sharing one length, also gets a log-scale on its
+//! given length, held near 0 by a Gaussian prior of that width. A bone's
+//! drawing bounds its length from below through the reprojection error.
 //!
 //! Increments: each joint with children turns by a rotation vector δ in the
 //! camera frame (G ← exp(δ)·G), the root moves in the image plane (its depth
@@ -10,6 +14,7 @@
 //! own so the prior stays blind to which way the figure faces.
 
 use super::camera::LiftCamera;
+use super::lengths::{length_groups, stature_bones};
 use super::lm::Problem;
 use super::pose::PoseState;
 use super::prior::{yaw, PosePrior};
@@ -28,6 +33,13 @@ pub struct RefineWeights {
     pub temporal_sigma: f64,
     /// Expected excess over a joint limit, radians.
     pub limit_sigma: f64,
+    /// Expected log-ratio of the true bone lengths to the given ones; 0
+    /// keeps the given lengths exactly.
+    pub length_sigma: f64,
+    /// Expected relative deviation of the figure's stature (the bones from
+    /// the pelvis to the head and to an ankle) from the given lengths'; 0
+    /// leaves it free. Only with `length_sigma > 0`.
+    pub stature_sigma: f64,
 }
 
 /// A refinement state: the pose and the heading the prior sees it under.
@@ -37,6 +49,45 @@ pub struct RefineState {
     pub pose: PoseState,
     /// The prior's heading variable, radians about world +Y.
     pub heading: f64,
+    /// Log-scale of each joint's bone on its given length (all 0 when the
+    /// lengths are fixed).
+    pub scales: Vec<f64>,
+}
+
+impl RefineState {
+    /// A state with the given lengths unscaled.
+    pub fn new(pose: PoseState, heading: f64) -> RefineState {
+        let scales = vec![0.0; pose.global.len()];
+        RefineState {
+            pose,
+            heading,
+            scales,
+        }
+    }
+
+    /// Every joint's position, bones scaled.
+    pub fn positions(&self, skeleton: &LiftSkeleton) -> Vec<Vector3<f64>> {
+        let mut out: Vec<Vector3<f64>> = Vec::with_capacity(skeleton.len());
+        for j in 0..skeleton.len() {
+            match skeleton.parents[j] {
+                None => out.push(self.pose.root),
+                Some(p) => out.push(
+                    out[p] + self.pose.global[p] * skeleton.offsets[j] * self.scales[j].exp(),
+                ),
+            }
+        }
+        out
+    }
+
+    /// Every joint's bone length, scaled (0 at the root).
+    pub fn lengths(&self, skeleton: &LiftSkeleton) -> Vec<f64> {
+        skeleton
+            .offsets
+            .iter()
+            .zip(&self.scales)
+            .map(|(o, s)| o.norm() * s.exp())
+            .collect()
+    }
 }
 
 /// The refinement problem of one figure.
@@ -52,6 +103,16 @@ pub struct Refinement<'a> {
     root_column: usize,
     heading_column: Option<usize>,
     limited: Vec<usize>,
+    /// Length group of each joint, when lengths are free.
+    group: Vec<Option<usize>>,
+    /// Parameter column of the first length group.
+    scale_column: usize,
+    /// Number of length groups (0 when lengths are fixed).
+    groups: usize,
+    /// The bones whose lengths sum to the figure's stature (empty when
+    /// lengths are fixed), and their given sum.
+    stature: Vec<usize>,
+    stature_length: f64,
     params: usize,
 }
 
@@ -86,6 +147,19 @@ impl<'a> Refinement<'a> {
             params += 1;
             params - 1
         });
+        let (group, groups) = if weights.length_sigma > 0.0 {
+            length_groups(skeleton)
+        } else {
+            (vec![None; skeleton.len()], 0)
+        };
+        let scale_column = params;
+        params += groups;
+        let stature = if groups > 0 && weights.stature_sigma > 0.0 {
+            stature_bones(skeleton)
+        } else {
+            Vec::new()
+        };
+        let stature_length = stature.iter().map(|&j| skeleton.offsets[j].norm()).sum();
         let limited = (0..skeleton.len())
             .filter(|&j| {
                 skeleton.limits[j].is_some() && column[j].is_some() && skeleton.parents[j].is_some()
@@ -102,12 +176,17 @@ impl<'a> Refinement<'a> {
             root_column,
             heading_column,
             limited,
+            group,
+            scale_column,
+            groups,
+            stature,
+            stature_length,
             params,
         }
     }
 
     /// Number of residual rows.
-    fn rows(&self) -> (usize, usize, usize, usize) {
+    fn rows(&self) -> (usize, usize, usize, usize, usize) {
         let reprojection = 2 * self.points.iter().filter(|p| p.is_some()).count();
         let prior = self.prior.map_or(0, |p| p.mean.len());
         let temporal = if self.temporal.is_empty() {
@@ -115,7 +194,13 @@ impl<'a> Refinement<'a> {
         } else {
             3 * (self.skeleton.len() - 1)
         };
-        (reprojection, prior, temporal, 3 * self.limited.len())
+        (
+            reprojection,
+            prior,
+            temporal,
+            3 * self.limited.len(),
+            self.groups + usize::from(!self.stature.is_empty()),
+        )
     }
 
     /// Unit bone direction of joint `j` (camera frame).
@@ -148,9 +233,9 @@ impl Problem for Refinement<'_> {
     type State = RefineState;
 
     fn residuals(&self, state: &RefineState) -> DVector<f64> {
-        let (nr, np, nt, nl) = self.rows();
-        let mut r = DVector::zeros(nr + np + nt + nl);
-        let pos = state.pose.positions(self.skeleton);
+        let (nr, np, nt, nl, ng) = self.rows();
+        let mut r = DVector::zeros(nr + np + nt + nl + ng);
+        let pos = state.positions(self.skeleton);
         let k = self.camera.metres_per_unit() / self.weights.reprojection_sigma;
         let mut row = 0;
         for (j, p) in self.points.iter().enumerate() {
@@ -185,14 +270,30 @@ impl Problem for Refinement<'_> {
                 row += 1;
             }
         }
+        for (j, g) in self.group.iter().enumerate() {
+            // The first joint of each group carries its scale.
+            if let Some(g) = *g {
+                if self.group[..j].iter().all(|h| *h != Some(g)) {
+                    r[row + g] = state.scales[j] / self.weights.length_sigma;
+                }
+            }
+        }
+        if !self.stature.is_empty() {
+            let sum: f64 = self
+                .stature
+                .iter()
+                .map(|&j| self.skeleton.offsets[j].norm() * state.scales[j].exp())
+                .sum();
+            r[row + self.groups] = (sum / self.stature_length - 1.0) / self.weights.stature_sigma;
+        }
         r
     }
 
     fn linearise(&self, state: &RefineState) -> (DVector<f64>, DMatrix<f64>) {
         let r = self.residuals(state);
-        let (nr, np, nt, _) = self.rows();
+        let (nr, np, nt, nl, _) = self.rows();
         let mut jac = DMatrix::zeros(r.len(), self.params);
-        let pos = state.pose.positions(self.skeleton);
+        let pos = state.positions(self.skeleton);
         let k = self.camera.metres_per_unit() / self.weights.reprojection_sigma;
         let mut row = 0;
         for (j, p) in self.points.iter().enumerate() {
@@ -208,8 +309,13 @@ impl Problem for Refinement<'_> {
             let mut cur = j;
             while let Some(a) = self.skeleton.parents[cur] {
                 let col = self.column[a].expect("ancestors have children");
-                let block = jp * (-skew(&(pos[cur] - pos[a])));
+                let bone = pos[cur] - pos[a];
+                let block = jp * (-skew(&bone));
                 jac.fixed_view_mut::<2, 3>(row, col).copy_from(&block);
+                if let Some(g) = self.group[cur] {
+                    let mut view = jac.fixed_view_mut::<2, 1>(row, self.scale_column + g);
+                    view += jp * bone;
+                }
                 cur = a;
             }
             row += 2;
@@ -267,6 +373,17 @@ impl Problem for Refinement<'_> {
                 }
             }
         }
+        let row = row + nl;
+        for g in 0..self.groups {
+            jac[(row + g, self.scale_column + g)] = 1.0 / self.weights.length_sigma;
+        }
+        for &j in &self.stature {
+            let g = self.group[j].expect("stature bones have lengths");
+            jac[(row + self.groups, self.scale_column + g)] += self.skeleton.offsets[j].norm()
+                * state.scales[j].exp()
+                / self.stature_length
+                / self.weights.stature_sigma;
+        }
         (r, jac)
     }
 
@@ -282,6 +399,11 @@ impl Problem for Refinement<'_> {
         out.pose.root.y += delta[self.root_column + 1];
         if let Some(h) = self.heading_column {
             out.heading += delta[h];
+        }
+        for (j, g) in self.group.iter().enumerate() {
+            if let Some(g) = g {
+                out.scales[j] += delta[self.scale_column + g];
+            }
         }
         out
     }

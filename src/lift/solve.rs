@@ -3,13 +3,13 @@
 
 use super::camera::LiftCamera;
 use super::knn::nearest;
-use super::lm::{minimise, LmOptions};
+use super::lm::{minimise, LmOptions, LmReport, Problem};
 use super::pose::PoseState;
 use super::prior::{heading, yaw, PosePrior};
 use super::refine::{RefineState, RefineWeights, Refinement};
 use super::signs::{SignProblem, SignWeights};
 use super::skeleton::LiftSkeleton;
-use super::taylor::{signs_of, solutions};
+use super::taylor::{place, ray_distance2, signs_of, solutions};
 use nalgebra::{Rotation3, UnitQuaternion, Vector2, Vector3};
 
 /// What is known about one figure.
@@ -56,14 +56,40 @@ impl Default for LiftOptions {
                 temporal: 5.0,
             },
             refine: RefineWeights {
-                reprojection_sigma: 0.005,
+                reprojection_sigma: 0.002,
                 prior: 1.0,
                 temporal_sigma: 0.3,
                 limit_sigma: 0.05,
+                length_sigma: 0.0,
+                stature_sigma: 0.0,
             },
             estimate_noise: true,
             lm: LmOptions::default(),
         }
+    }
+}
+
+/// How far (1σ of the log-ratio) the true bone lengths may lie from given
+/// lengths that are only proportions, such as the stdlib humanoid's scaled to
+/// the character's height. Wide: rigs place the shoulder and spine joints
+/// very differently (Bandai Namco's upper-arm bone is a third of the
+/// humanoid's, its lower spine bone nearly twice).
+pub const APPROXIMATE_LENGTH_SIGMA: f64 = 1.0;
+
+/// How far (1σ, relative) the figure's stature may lie from the given
+/// lengths' when those are proportions scaled to the character's height:
+/// the height is known, how it divides among the bones is not.
+pub const APPROXIMATE_STATURE_SIGMA: f64 = 0.02;
+
+impl LiftOptions {
+    /// These options for bone lengths known only approximately (for instance
+    /// the stdlib humanoid's proportions scaled to the character's height):
+    /// the refinement fits every bone's length, left and right alike, near
+    /// the given one, their stature near the given stature.
+    pub fn with_approximate_lengths(mut self) -> LiftOptions {
+        self.refine.length_sigma = APPROXIMATE_LENGTH_SIGMA;
+        self.refine.stature_sigma = APPROXIMATE_STATURE_SIGMA;
+        self
     }
 }
 
@@ -85,6 +111,9 @@ pub struct Lifted {
     pub clamped: Vec<usize>,
     /// The depth sign chosen for every bone (+1: child deeper).
     pub signs: Vec<i8>,
+    /// Every joint's bone length as lifted (0 at the root): the given
+    /// lengths, unless the options let them vary.
+    pub lengths: Vec<f64>,
 }
 
 impl Lifted {
@@ -100,15 +129,115 @@ impl Lifted {
 pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
     let skeleton = input.skeleton;
     let camera = input.camera;
-    let n = skeleton.len();
-    let lengths = skeleton.lengths();
-    let size: f64 = lengths.iter().sum();
-    let to_camera = camera.rotation;
+    let temporal = temporal_directions(skeleton, camera, input.neighbours);
+    let mut weights = options.refine;
+    if options.estimate_noise {
+        weights.reprojection_sigma =
+            weights
+                .reprojection_sigma
+                .max(noise_estimate(skeleton, camera, input.points));
+    }
+    let problem = Refinement::new(
+        skeleton,
+        camera,
+        input.points,
+        input.prior,
+        &temporal,
+        weights,
+    );
+    let unscaled = vec![0.0; skeleton.len()];
+    let (mut starts, fallback) = starts(input, skeleton, options.candidates);
+    let mut search = SignProblem {
+        skeleton,
+        camera,
+        points: input.points,
+        fallback: &fallback,
+        prior: input.prior,
+        temporal: &temporal,
+        weights: options.signs,
+    };
+    let (mut state, mut report) = pass(&search, &starts, &problem, &unscaled, &options.lm);
+    if weights.length_sigma > 0.0 {
+        // The signs were searched with the given lengths; search again with
+        // the fitted ones and keep the better fit.
+        let fitted = skeleton.with_lengths(&state.lengths(skeleton));
+        let mut w2 = weights;
+        if options.estimate_noise {
+            w2.reprojection_sigma = options.refine.reprojection_sigma.max(noise_estimate(
+                &fitted,
+                camera,
+                input.points,
+            ));
+        }
+        let problem = Refinement::new(skeleton, camera, input.points, input.prior, &temporal, w2);
+        report.cost = 0.5 * problem.residuals(&state).norm_squared();
+        search.skeleton = &fitted;
+        starts.insert(0, signs_of(skeleton, &state.positions(skeleton)));
+        let (again, again_report) = pass(&search, &starts, &problem, &state.scales, &options.lm);
+        if again_report.cost < report.cost {
+            (state, report) = (again, again_report);
+        }
+    }
+    let positions = state.positions(skeleton);
+    let rows = 2 * input.points.iter().filter(|p| p.is_some()).count()
+        + input.prior.map_or(0, |p| p.mean.len());
+    Lifted {
+        signs: signs_of(skeleton, &positions),
+        local_rotations: state.pose.locals(skeleton, &camera.rotation),
+        root: state.pose.root,
+        confidence: (-report.cost / rows.max(1) as f64).exp(),
+        clamped: clamped(skeleton, camera, input.points, &positions),
+        lengths: state.lengths(skeleton),
+        positions,
+    }
+}
 
-    // Candidate poses from the library: their signs start the search, the
-    // best one stands in for undrawn joints.
+/// One sign search from `starts` and a refinement from its result, with
+/// log-scales `scales` on the input's lengths; the search places the bones
+/// with its own tree's lengths.
+fn pass(
+    search: &SignProblem,
+    starts: &[Vec<i8>],
+    problem: &Refinement,
+    scales: &[f64],
+    lm: &LmOptions,
+) -> (RefineState, LmReport) {
+    let choice = search.search(starts);
+    let lengths = search.skeleton;
+    let mut start = RefineState::new(
+        PoseState::fit(lengths, &choice.placement.positions),
+        heading(lengths, &world(search.camera, &choice.placement.positions)),
+    );
+    start.scales = scales.to_vec();
+    let (refined, report) = minimise(problem, start.clone(), lm);
+    let finite = |s: &RefineState| {
+        s.positions(lengths)
+            .iter()
+            .all(|p| p.iter().all(|x| x.is_finite()))
+    };
+    if finite(&refined) {
+        (refined, report)
+    } else {
+        let cost = 0.5 * problem.residuals(&start).norm_squared();
+        (start, LmReport { cost, ..report })
+    }
+}
+
+/// The sign vectors the search starts from (those of the `candidates`
+/// nearest library poses, all far and all near) and the directions of
+/// undrawn bones (the nearest pose's, else the rest pose's), for a tree
+/// with the bone lengths of `skeleton`.
+fn starts(
+    input: &LiftInput,
+    skeleton: &LiftSkeleton,
+    candidates: usize,
+) -> (Vec<Vec<i8>>, Vec<Vector3<f64>>) {
+    let camera = input.camera;
+    let n = skeleton.len();
+    let size: f64 = skeleton.lengths().iter().sum();
+    let to_camera = camera.rotation;
     let neighbours = input.prior.map_or_else(Vec::new, |prior| {
-        nearest(prior, size, camera, input.points, options.candidates)
+        nearest(prior, size, camera, input.points, candidates)
     });
     let candidate_dirs: Vec<Vec<Vector3<f64>>> = neighbours
         .iter()
@@ -154,57 +283,7 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
         .collect();
     starts.push(vec![1; n]);
     starts.push(vec![-1; n]);
-
-    let temporal = temporal_directions(skeleton, camera, input.neighbours);
-    let search = SignProblem {
-        skeleton,
-        camera,
-        points: input.points,
-        fallback: &fallback,
-        prior: input.prior,
-        temporal: &temporal,
-        weights: options.signs,
-    };
-    let choice = search.search(&starts);
-
-    let mut weights = options.refine;
-    if options.estimate_noise {
-        weights.reprojection_sigma =
-            weights
-                .reprojection_sigma
-                .max(noise_estimate(skeleton, camera, input.points));
-    }
-    let start = RefineState {
-        pose: PoseState::fit(skeleton, &choice.placement.positions),
-        heading: heading(skeleton, &world(camera, &choice.placement.positions)),
-    };
-    let problem = Refinement::new(
-        skeleton,
-        camera,
-        input.points,
-        input.prior,
-        &temporal,
-        weights,
-    );
-    let (refined, report) = minimise(&problem, start.clone(), &options.lm);
-    let finite = |s: &RefineState| {
-        s.pose
-            .positions(skeleton)
-            .iter()
-            .all(|p| p.iter().all(|x| x.is_finite()))
-    };
-    let state = if finite(&refined) { refined } else { start };
-    let positions = state.pose.positions(skeleton);
-    let rows = 2 * input.points.iter().filter(|p| p.is_some()).count()
-        + input.prior.map_or(0, |p| p.mean.len());
-    Lifted {
-        signs: signs_of(skeleton, &positions),
-        local_rotations: state.pose.locals(skeleton, &camera.rotation),
-        root: state.pose.root,
-        confidence: (-report.cost / rows.max(1) as f64).exp(),
-        clamped: clamped(skeleton, camera, input.points, &positions),
-        positions,
-    }
+    (starts, fallback)
 }
 
 /// The drawn bones whose child's image ray misses the sphere of the bone's
@@ -263,20 +342,30 @@ fn temporal_directions(
 
 /// The drawing's noise (metres, per coordinate) suggested by bones drawn
 /// longer than they are: a bone drawn ℓ long with noise σ on both ends has
-/// E[ℓ²] = ℓ_true² + 4σ², and ℓ_true ≤ L.
+/// E[ℓ²] = ℓ_true² + 4σ², and ℓ_true ≤ L. Under a pinhole ℓ is measured at
+/// the bone's depth (the distance from its parent, placed at the middle of
+/// its two depth solutions, to its child's image ray), so perspective alone
+/// does not look like noise.
 pub fn noise_estimate(
     skeleton: &LiftSkeleton,
     camera: &LiftCamera,
     points: &[Option<Vector2<f64>>],
 ) -> f64 {
-    let metric = camera.metres_per_unit();
     let lengths = skeleton.lengths();
+    let n = skeleton.len();
+    let middle = place(
+        skeleton,
+        camera,
+        points,
+        &vec![Vector3::zeros(); n],
+        &vec![0; n],
+    );
     let mut excess = 0.0;
     let mut count = 0usize;
-    for j in 1..skeleton.len() {
+    for j in 1..n {
         let p = skeleton.parents[j].expect("non-root");
-        if let (Some(a), Some(b)) = (points[j], points[p]) {
-            let l2 = ((a - b) * metric).norm_squared();
+        if let (Some(uv), Some(_)) = (points[j], points[p]) {
+            let l2 = ray_distance2(camera, &middle.positions[p], &uv);
             excess += (l2 - lengths[j].powi(2)).max(0.0);
             count += 1;
         }

@@ -76,19 +76,9 @@ pub fn solutions(
     l: f64,
 ) -> (f64, Option<f64>) {
     // Ray x(t) = o + t·r; solve |x(t) − p|² = l².
-    let (o, r) = match camera.projection {
-        super::camera::Projection::Orthographic { scale } => {
-            (Vector3::new(uv.x / scale, uv.y / scale, 0.0), Vector3::z())
-        }
-        super::camera::Projection::Pinhole { focal, .. } => (
-            Vector3::zeros(),
-            Vector3::new(uv.x / focal, uv.y / focal, 1.0),
-        ),
-    };
+    let (o, r) = ray(camera, uv);
+    let (mid, closest) = closest_on_ray(&o, &r, p);
     let rr = r.norm_squared();
-    let w = p - o;
-    let mid = r.dot(&w) / rr;
-    let closest = (o + r * mid - p).norm_squared();
     let disc = l * l - closest;
     // A bone drawn up to about 1 % too long (rounding, or a parent placed
     // a few millimetres off) is clamped without being reported.
@@ -97,6 +87,35 @@ pub fn solutions(
         mid,
         (disc >= -tolerance).then(|| (disc.max(0.0) / rr).sqrt()),
     )
+}
+
+/// The ray of image point `uv`: origin and direction, the direction's
+/// depth (camera z) component 1.
+fn ray(camera: &LiftCamera, uv: &Vector2<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    match camera.projection {
+        super::camera::Projection::Orthographic { scale } => {
+            (Vector3::new(uv.x / scale, uv.y / scale, 0.0), Vector3::z())
+        }
+        super::camera::Projection::Pinhole { focal, .. } => (
+            Vector3::zeros(),
+            Vector3::new(uv.x / focal, uv.y / focal, 1.0),
+        ),
+    }
+}
+
+/// The ray parameter (depth) of the point of ray `o + t·r` closest to `p`,
+/// and that point's squared distance to `p`.
+fn closest_on_ray(o: &Vector3<f64>, r: &Vector3<f64>, p: &Vector3<f64>) -> (f64, f64) {
+    let t = r.dot(&(p - o)) / r.norm_squared();
+    (t, (o + r * t - p).norm_squared())
+}
+
+/// The squared distance from `p` to the image ray of `uv`: under
+/// orthography the squared drawn length (metres) of a bone from `p` to `uv`;
+/// under a pinhole the same at the bone's depth.
+pub fn ray_distance2(camera: &LiftCamera, p: &Vector3<f64>, uv: &Vector2<f64>) -> f64 {
+    let (o, r) = ray(camera, uv);
+    closest_on_ray(&o, &r, p).1
 }
 
 /// The depth sign of each joint's bone in `positions` (camera frame): +1
