@@ -71,12 +71,21 @@ pub fn nearest(
         let f = |c: f64, sn: f64| {
             c * c * s[0] + sn * sn * s[1] + 2.0 * (c * sn * s[2] + c * s[3] + sn * s[4])
         };
-        let (i, _) = trig
+        let (i, sampled) = trig
             .iter()
             .enumerate()
             .map(|(i, &(c, sn))| (i, f(c, sn)))
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .expect("YAW_STEPS > 0");
+        if best.len() == k {
+            // |df/dα| is at most `slope`, so no yaw within half a step of
+            // the best sample does better than this bound.
+            let slope = (s[1] - s[0]).abs() + 2.0 * (s[2].abs() + s[3].abs() + s[4].abs());
+            let bound = sampled - slope * std::f64::consts::PI / YAW_STEPS as f64;
+            if ((bound + s[5]) / count).max(0.0) >= best[k - 1].cost {
+                continue;
+            }
+        }
         let yaw = refine(&f, i);
         let cost = f(yaw.cos(), yaw.sin());
         let cost = ((cost + s[5]) / count).max(0.0);

@@ -156,7 +156,7 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
         temporal: &temporal,
         weights: options.signs,
     };
-    let (mut state, mut report) = pass(&search, &starts, &problem, &unscaled, &options.lm);
+    let (mut state, mut report) = pass(&search, &starts, &problem, &unscaled, None, &options.lm);
     if weights.length_sigma > 0.0 {
         // The signs were searched with the given lengths; search again with
         // the fitted ones and keep the better fit.
@@ -172,8 +172,16 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
         let problem = Refinement::new(skeleton, camera, input.points, input.prior, &temporal, w2);
         report.cost = 0.5 * problem.residuals(&state).norm_squared();
         search.skeleton = &fitted;
-        starts.insert(0, signs_of(skeleton, &state.positions(skeleton)));
-        let (again, again_report) = pass(&search, &starts, &problem, &state.scales, &options.lm);
+        let signs = signs_of(skeleton, &state.positions(skeleton));
+        starts.insert(0, signs.clone());
+        let (again, again_report) = pass(
+            &search,
+            &starts,
+            &problem,
+            &state.scales,
+            Some((&state, &signs)),
+            &options.lm,
+        );
         if again_report.cost < report.cost {
             (state, report) = (again, again_report);
         }
@@ -194,21 +202,37 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
 
 /// One sign search from `starts` and a refinement from its result, with
 /// log-scales `scales` on the input's lengths; the search places the bones
-/// with its own tree's lengths.
+/// with its own tree's lengths. A `warm` state with its signs is refined
+/// further instead when the search picks the same signs.
 fn pass(
     search: &SignProblem,
     starts: &[Vec<i8>],
     problem: &Refinement,
     scales: &[f64],
+    warm: Option<(&RefineState, &[i8])>,
     lm: &LmOptions,
 ) -> (RefineState, LmReport) {
     let choice = search.search(starts);
     let lengths = search.skeleton;
-    let mut start = RefineState::new(
-        PoseState::fit(lengths, &choice.placement.positions),
-        heading(lengths, &world(search.camera, &choice.placement.positions)),
-    );
-    start.scales = scales.to_vec();
+    let agrees = |signs: &[i8]| {
+        choice
+            .signs
+            .iter()
+            .zip(signs)
+            .all(|(a, b)| *a == 0 || a == b)
+    };
+    let start = match warm {
+        // The search chose the signs the warm state has: go on from there.
+        Some((state, signs)) if agrees(signs) => state.clone(),
+        _ => {
+            let mut start = RefineState::new(
+                PoseState::fit(lengths, &choice.placement.positions),
+                heading(lengths, &world(search.camera, &choice.placement.positions)),
+            );
+            start.scales = scales.to_vec();
+            start
+        }
+    };
     let (refined, report) = minimise(problem, start.clone(), lm);
     let finite = |s: &RefineState| {
         s.positions(lengths)
