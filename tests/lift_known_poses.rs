@@ -198,3 +198,47 @@ fn neighbouring_keys_pull_an_ambiguous_limb_their_way() {
     let out = lift(&input, &LiftOptions::default());
     assert!(mpjpe(&out.positions, &truth) < 0.01);
 }
+
+#[test]
+fn approximate_lengths_are_fitted_to_the_drawing() {
+    // The character's proportions differ from the humanoid's the lifter is
+    // given: shorter collar bones, a longer lower spine, a shorter chest.
+    let given = LiftSkeleton::from_skeleton(ekonte::stdlib::humanoid(), 1.75);
+    let mut lengths = given.lengths();
+    for (name, factor) in [
+        ("upper_arm.l", 0.4),
+        ("upper_arm.r", 0.4),
+        ("spine", 1.6),
+        ("chest", 0.7),
+    ] {
+        let j = given.names.iter().position(|n| n == name).unwrap();
+        lengths[j] *= factor;
+    }
+    let actual = given.with_lengths(&lengths);
+    let prior = prior(&actual);
+    let world = pose(&actual, &stance(0.25), 0.7);
+    let (mut fixed, mut fitted) = (0.0, 0.0);
+    for camera in cameras() {
+        let (truth, points) = view(&world, &camera);
+        let input = LiftInput {
+            skeleton: &given,
+            camera: &camera,
+            points: &points,
+            prior: Some(&prior),
+            neighbours: &[],
+        };
+        fixed += mpjpe(&lift(&input, &LiftOptions::default()).positions, &truth);
+        let out = lift(&input, &LiftOptions::default().with_approximate_lengths());
+        fitted += mpjpe(&out.positions, &truth);
+        let arm = given.names.iter().position(|n| n == "upper_arm.l").unwrap();
+        let twin = given.names.iter().position(|n| n == "upper_arm.r").unwrap();
+        assert!((out.lengths[arm] - out.lengths[twin]).abs() < 1e-9);
+    }
+    let n = cameras().len() as f64;
+    assert!(
+        fitted < 0.8 * fixed && fitted / n < 0.05,
+        "fitted {} m, fixed {} m",
+        fitted / n,
+        fixed / n
+    );
+}
