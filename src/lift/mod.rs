@@ -17,6 +17,7 @@ pub mod board;
 pub mod camera;
 pub mod figure;
 pub mod knn;
+pub mod lengths;
 pub mod lm;
 pub mod pose;
 pub mod prior;
