@@ -11,13 +11,15 @@
 
 use super::displacement::{displace, Base, Ends};
 use super::hermite::segment;
-use super::matching::{theta_of_features, MatchOptions, MotionDatabase, Piece, ROOT_RATES};
-use super::root::{nearest_turn, relative, RootState};
+use super::matching::{
+    theta_of_features, Context, MatchOptions, MotionDatabase, Neighbour, Piece, ROOT_RATES,
+};
+use super::root::{nearest_turn, relative, ChordMap, RootState};
 use super::timewarp::{sample_row, slope, warp, warp_times};
 use crate::diag::{Diagnostic, Warned};
 use crate::mocap::posture::{unwrap, ROOT_PARAMS};
-use nalgebra::Vector3;
-use ndarray::{s, Array1, Array2, ArrayView1};
+use nalgebra::{Vector2, Vector3};
+use ndarray::{s, Array1, Array2, ArrayView1, ArrayView2};
 
 /// A key pose: its θ (the root's rates are ignored), where the root is and
 /// at which output frame.
@@ -44,6 +46,10 @@ pub struct InbetweenOptions {
     pub blend: usize,
     /// Weight of a piece: exp(−(cost − best cost) / temperature).
     pub temperature: f64,
+    /// Shortest root travel (m) of a gap and of its piece for which the
+    /// piece's root path is fitted onto the line between the keys (see
+    /// [`ChordMap`]); 0 never fits it.
+    pub chord: f64,
 }
 
 impl Default for InbetweenOptions {
@@ -53,6 +59,7 @@ impl Default for InbetweenOptions {
             fallback_cost: 60.0,
             blend: 16,
             temperature: 4.0,
+            chord: 0.1,
         }
     }
 }
@@ -94,8 +101,15 @@ fn unwrapped(key: ArrayView1<f64>, near: ArrayView1<f64>) -> Vec<f64> {
     out
 }
 
-/// The time-warped piece of `piece`'s clip, its root placed at key `a`.
-fn piece_segment(db: &MotionDatabase, piece: Piece, a: &Key, gap: usize) -> Segment {
+/// The time-warped piece of `piece`'s clip, its root path moved onto the
+/// keys `a` and `b` (see [`root_placer`]).
+fn piece_segment(
+    db: &MotionDatabase,
+    piece: Piece,
+    (a, b): (&Key, &Key),
+    gap: usize,
+    chord: f64,
+) -> Segment {
     let clip = &db.clips[piece.clip];
     let (ta, tb) = (piece.ta as f64, piece.tb as f64);
     let rate = (tb - ta) / gap as f64;
@@ -107,21 +121,8 @@ fn piece_segment(db: &MotionDatabase, piece: Piece, a: &Key, gap: usize) -> Segm
         end_slope: scale(slope(clip.theta.view(), tb)),
         rows: theta,
     };
-    // The root path turned and shifted so that it starts at key a.
     let rows = clip.root_rows();
-    let start =
-        RootState::from_channels(sample_row(rows.view(), ta).try_into().unwrap_or([0.0; 3]));
-    let turn = a.root.heading - start.heading;
-    let place = |c: &[f64]| -> [f64; 3] {
-        let s = RootState::from_channels([c[0], c[1], c[2]]);
-        let r = relative(&start, &s);
-        let v = crate::mocap::posture::yaw(a.root.heading) * Vector3::new(r[0], 0.0, r[1]);
-        [
-            a.root.position.x + v.x,
-            a.root.position.y + v.z,
-            s.heading + turn,
-        ]
-    };
+    let place = root_placer(rows.view(), (ta, tb), (a, b), chord);
     let mut root = Array2::zeros((times.len(), 3));
     for (i, &t) in times.iter().enumerate() {
         root.row_mut(i)
@@ -153,6 +154,51 @@ fn piece_segment(db: &MotionDatabase, piece: Piece, a: &Key, gap: usize) -> Segm
         root,
         contacts,
         piece: Some(piece),
+    }
+}
+
+/// The map of a clip's root channels (x, z, heading) onto the output floor
+/// for the piece `ta..tb` joining keys `a` and `b`: turned and shifted so
+/// that it starts at key a with a's heading; and where both the piece and
+/// the keys travel at least `chord` metres, its positions instead mapped by
+/// the [`ChordMap`] of the piece's chord onto the keys' (so that it ends at
+/// key b too, its sway relative to the line of travel kept), blended in
+/// between `chord` and twice that.
+fn root_placer<'a>(
+    rows: ArrayView2<'a, f64>,
+    (ta, tb): (f64, f64),
+    (a, b): (&'a Key, &'a Key),
+    chord: f64,
+) -> impl Fn(&[f64]) -> [f64; 3] + 'a {
+    let state =
+        |t: f64| RootState::from_channels(sample_row(rows, t).try_into().unwrap_or([0.0; 3]));
+    let (start, end) = (state(ta), state(tb));
+    let turn = a.root.heading - start.heading;
+    let map = (chord > 0.0)
+        .then(|| {
+            ChordMap::new(
+                (start.position, end.position),
+                (a.root.position, b.root.position),
+                chord,
+            )
+        })
+        .flatten();
+    let shortest = (end.position - start.position)
+        .norm()
+        .min((b.root.position - a.root.position).norm());
+    let weight = map.map_or(0.0, |_| {
+        ((shortest - chord) / chord.max(1e-9)).clamp(0.0, 1.0)
+    });
+    let weight = weight * weight * (3.0 - 2.0 * weight);
+    move |c: &[f64]| -> [f64; 3] {
+        let s = RootState::from_channels([c[0], c[1], c[2]]);
+        let r = relative(&start, &s);
+        let v = crate::mocap::posture::yaw(a.root.heading) * Vector3::new(r[0], 0.0, r[1]);
+        let mut p = a.root.position + Vector2::new(v.x, v.z);
+        if let Some(m) = &map {
+            p = p.lerp(&m.apply(s.position), weight);
+        }
+        [p.x, p.y, s.heading + turn]
     }
 }
 
@@ -290,11 +336,24 @@ pub fn synthesize(
         let (a, b) = (&keys[k], &keys[k + 1]);
         let gap = b.frame.saturating_sub(a.frame).max(1);
         let travel = relative(&a.root, &b.root);
-        let pieces = db.best_pieces(
+        let context = Context {
+            before: k.checked_sub(1).map(|p| Neighbour {
+                y: ys[p].view(),
+                frames: keys[k].frame.saturating_sub(keys[p].frame),
+                travel: relative(&keys[p].root, &a.root),
+            }),
+            after: keys.get(k + 2).map(|n| Neighbour {
+                y: ys[k + 2].view(),
+                frames: n.frame.saturating_sub(b.frame),
+                travel: relative(&b.root, &n.root),
+            }),
+        };
+        let pieces = db.best_pieces_in_context(
             ys[k].view(),
             ys[k + 1].view(),
             travel,
             gap,
+            &context,
             &options.matching,
             options.blend.max(1),
         );
@@ -304,7 +363,7 @@ pub fn synthesize(
                     .iter()
                     .map(|q| {
                         let w = (-(q.cost - p.cost) / options.temperature).exp();
-                        (w, piece_segment(db, *q, a, gap))
+                        (w, piece_segment(db, *q, (a, b), gap, options.chord))
                     })
                     .collect();
                 blend(parts)

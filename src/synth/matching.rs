@@ -104,6 +104,35 @@ pub struct MatchOptions {
     pub mu: f64,
     /// Shortest and longest piece relative to the gap.
     pub stretch: (f64, f64),
+    /// Weight of the neighbouring keys' terms (see [`Context`]); 0 ignores
+    /// them.
+    pub context: f64,
+}
+
+/// A key next to the gap, seen from the gap's nearer key: its sources, how
+/// many frames lie between the two keys and the root travel from the
+/// earlier of the two to the later (see [`relative`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Neighbour<'a> {
+    /// The neighbouring key's sources.
+    pub y: ArrayView1<'a, f64>,
+    /// Frames from the earlier to the later key.
+    pub frames: usize,
+    /// Root travel from the earlier key to the later.
+    pub travel: [f64; 3],
+}
+
+/// The keys around a gap: the one before its first key and the one after
+/// its last, where they exist. A piece is also charged for how far its
+/// clip, continued at the piece's pace, is from them (pose and root
+/// travel), which tells apart pieces that join the two keys equally well
+/// but move differently around them (e.g. the phase of a walk cycle).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Context<'a> {
+    /// The key before the gap.
+    pub before: Option<Neighbour<'a>>,
+    /// The key after the gap.
+    pub after: Option<Neighbour<'a>>,
 }
 
 impl Default for MatchOptions {
@@ -113,6 +142,7 @@ impl Default for MatchOptions {
             lambda: 4.0,
             mu: 20.0,
             stretch: (0.5, 2.0),
+            context: 0.25,
         }
     }
 }
@@ -128,6 +158,42 @@ pub struct Piece {
     pub tb: usize,
     /// Its cost.
     pub cost: f64,
+}
+
+/// Squared distance of two source vectors.
+fn distance2(a: ArrayView1<f64>, b: ArrayView1<f64>) -> f64 {
+    a.iter().zip(b.iter()).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+/// The neighbouring keys' cost of the piece `ta..tb` of `clip` played at
+/// `rate` clip frames per output frame: for each neighbour, the pose
+/// distance of the clip frame where it would fall (clamped to the clip)
+/// plus `mu` times the root-travel error up to it.
+fn context_cost(
+    clip: &DbClip,
+    ta: usize,
+    tb: usize,
+    rate: f64,
+    context: &Context<'_>,
+    mu: f64,
+) -> f64 {
+    let last = clip.y.nrows().saturating_sub(1);
+    let at = |t: f64| (t.round().max(0.0) as usize).min(last);
+    let term = |n: &Neighbour<'_>, from: usize, to: usize, frame: usize| {
+        let r = relative(&clip.root[from], &clip.root[to]);
+        let travel: f64 = r.iter().zip(&n.travel).map(|(a, b)| (a - b).powi(2)).sum();
+        distance2(clip.y.row(frame), n.y) + mu * travel
+    };
+    let mut cost = 0.0;
+    if let Some(n) = &context.before {
+        let t = at(ta as f64 - rate * n.frames as f64);
+        cost += term(n, t, ta, t);
+    }
+    if let Some(n) = &context.after {
+        let t = at(tb as f64 + rate * n.frames as f64);
+        cost += term(n, tb, t, t);
+    }
+    cost
 }
 
 impl MotionDatabase {
@@ -256,6 +322,22 @@ impl MotionDatabase {
         options: &MatchOptions,
         count: usize,
     ) -> Vec<Piece> {
+        self.best_pieces_in_context(ya, yb, travel, gap, &Context::default(), options, count)
+    }
+
+    /// [`best_pieces`](Self::best_pieces) with the neighbouring keys'
+    /// terms of `context` added to the cost.
+    #[allow(clippy::too_many_arguments)]
+    pub fn best_pieces_in_context(
+        &self,
+        ya: ArrayView1<f64>,
+        yb: ArrayView1<f64>,
+        travel: [f64; 3],
+        gap: usize,
+        context: &Context<'_>,
+        options: &MatchOptions,
+        count: usize,
+    ) -> Vec<Piece> {
         let d = gap.max(1) as f64;
         let shortest = ((options.stretch.0 * d).ceil() as usize).max(1);
         let longest = ((options.stretch.1 * d).floor() as usize).max(shortest);
@@ -275,7 +357,14 @@ impl MotionDatabase {
                 let stretch = ((tb - ta) as f64 / d).ln();
                 let r = relative(&clip.root[ta], &clip.root[tb]);
                 let travel_err: f64 = r.iter().zip(&travel).map(|(a, b)| (a - b).powi(2)).sum();
-                let cost = da + db + options.lambda * stretch * stretch + options.mu * travel_err;
+                let around = if options.context > 0.0 {
+                    options.context
+                        * context_cost(clip, ta, tb, (tb - ta) as f64 / d, context, options.mu)
+                } else {
+                    0.0
+                };
+                let cost =
+                    da + db + options.lambda * stretch * stretch + options.mu * travel_err + around;
                 if best.is_none_or(|p| cost < p.cost) {
                     best = Some(Piece {
                         clip: c,

@@ -89,3 +89,52 @@ pub fn relative(from: &RootState, to: &RootState) -> [f64; 3] {
     let v = yaw(-from.heading) * Vector3::new(d.x, 0.0, d.y);
     [v.x, v.z, to.heading - from.heading]
 }
+
+/// A map of the floor that takes a path's chord (the segment from its first
+/// to its last position) onto a target chord: a turn that aligns the two,
+/// then a stretch along the target chord only, so the path ends exactly on
+/// the target while its sideways sway keeps its size.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChordMap {
+    from: Vector2<f64>,
+    to: Vector2<f64>,
+    /// cos and sin of the turn.
+    turn: (f64, f64),
+    /// Unit direction of the target chord.
+    along: Vector2<f64>,
+    /// Stretch along it.
+    stretch: f64,
+}
+
+impl ChordMap {
+    /// The map of chord `from.0 → from.1` onto `to.0 → to.1`, or `None`
+    /// when either is shorter than `shortest` (no direction to align).
+    pub fn new(
+        from: (Vector2<f64>, Vector2<f64>),
+        to: (Vector2<f64>, Vector2<f64>),
+        shortest: f64,
+    ) -> Option<ChordMap> {
+        let (c, k) = (from.1 - from.0, to.1 - to.0);
+        let (lc, lk) = (c.norm(), k.norm());
+        if lc < shortest || lk < shortest {
+            return None;
+        }
+        let (cu, ku) = (c / lc, k / lk);
+        Some(ChordMap {
+            from: from.0,
+            to: to.0,
+            turn: (cu.dot(&ku), cu.x * ku.y - cu.y * ku.x),
+            along: ku,
+            stretch: lk / lc,
+        })
+    }
+
+    /// Where the map takes the point `p`.
+    pub fn apply(&self, p: Vector2<f64>) -> Vector2<f64> {
+        let d = p - self.from;
+        let (c, s) = self.turn;
+        let r = Vector2::new(c * d.x - s * d.y, s * d.x + c * d.y);
+        let a = r.dot(&self.along);
+        self.to + r + self.along * (a * (self.stretch - 1.0))
+    }
+}
