@@ -9,8 +9,6 @@ use nalgebra::{Unit, UnitQuaternion, Vector3};
 pub const CONTACT_HEIGHT: f64 = 0.025;
 /// Fastest horizontal toe speed of a planted toe, m/s.
 pub const CONTACT_SPEED: f64 = 0.3;
-/// Frames over which a correction fades in and out around a contact.
-const FADE: usize = 4;
 
 /// The joints of one leg, hip to toe.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -133,59 +131,148 @@ pub fn reach(clip: &mut Clip, f: usize, leg: &Leg, shift: Vector3<f64>) {
     clip.rotations[f * n + leg.ankle] = knee_global.inverse() * pose.rotations[leg.ankle];
 }
 
+/// Runs of planted frames of toe `s` in `a..=b`, as (first, last) frames,
+/// with breaks of fewer than [`MERGE`] frames closed.
+fn runs(contacts: &[[bool; 2]], s: usize, a: usize, b: usize) -> Vec<(usize, usize)> {
+    let mut out: Vec<(usize, usize)> = Vec::new();
+    for f in a..=b {
+        if !contacts.get(f).is_some_and(|c| c[s]) {
+            continue;
+        }
+        match out.last_mut() {
+            Some(last) if f <= last.1 + MERGE => last.1 = f,
+            _ => out.push((f, f)),
+        }
+    }
+    out
+}
+
+/// How high (m) a toe that must move from one key's plant to the next's
+/// within one contact run is lifted on the way.
+const LIFT: f64 = 0.06;
+
+/// `runs` with every run that spans the whole gap `a..=b` but whose toe
+/// (positions `toes`, from frame `a`) is not at the same place at both
+/// keys split in two: planted at key a's place while the toe is nearer it
+/// than a third of the way, at key b's once it is nearer b's, free in
+/// between (that stretch is pushed to `lifts`: the toe must step there).
+fn split_runs(
+    toes: &[Vector3<f64>],
+    runs: Vec<(usize, usize)>,
+    a: usize,
+    b: usize,
+    lifts: &mut Vec<(usize, usize)>,
+) -> Vec<(usize, usize)> {
+    let flat = |d: Vector3<f64>| (d.x * d.x + d.z * d.z).sqrt();
+    let (pa, pb) = (toes[0], toes[b - a]);
+    let far = flat(pb - pa);
+    let mut out = Vec::with_capacity(runs.len() + 1);
+    for (start, end) in runs {
+        if start != a || end != b || far < 2.0 * STEP {
+            out.push((start, end));
+            continue;
+        }
+        let near_a = (a..=b)
+            .take_while(|&g| flat(toes[g - a] - pa) < far / 3.0)
+            .last();
+        let near_b = (a..=b)
+            .rev()
+            .take_while(|&g| flat(toes[g - a] - pb) < far / 3.0)
+            .last();
+        match (near_a, near_b) {
+            (Some(p), Some(q)) if p + 1 < q => {
+                out.push((a, p));
+                out.push((q, b));
+                lifts.push((p, q));
+            }
+            _ => out.push((start, end)),
+        }
+    }
+    out
+}
+
+/// A toe that moves less than this (m) between two keys may stay planted.
+const STEP: f64 = 0.01;
+
+/// Breaks in a contact run shorter than this many frames are closed.
+const MERGE: usize = 3;
+
 /// Holds every planted toe of `clip` still (horizontally) during its contact
-/// runs between consecutive `keys`, fading the correction in and out; key
-/// frames are never changed. `contacts` has one entry per frame of `clip`.
+/// runs between consecutive `keys`; key frames are never changed.
+/// `contacts` has one entry per frame of `clip`.
+///
+/// Per toe and gap, each run (short breaks closed) gets an anchor: the
+/// toe's position at a key the run touches (keys stay as given; a run
+/// touching both moves from one to the other), else its mean position over
+/// the run. The horizontal shift that brings the toe onto its anchor is
+/// applied in the run and carried smoothly across the free frames between
+/// runs (fading to zero at the keys), so each frame is moved once and the
+/// swing joins the plants without a jump.
 pub fn plant(clip: &mut Clip, legs: &[Leg; 2], contacts: &[[bool; 2]], keys: &[usize]) {
     for w in keys.windows(2) {
         let (a, b) = (w[0], w[1]);
         for (s, leg) in legs.iter().enumerate() {
-            let toe = |clip: &Clip, f: usize| clip.global_pose(f).positions[leg.toe];
-            let mut f = a;
-            while f <= b {
-                if !contacts.get(f).is_some_and(|c| c[s]) {
-                    f += 1;
-                    continue;
-                }
-                let start = f;
-                while f < b && contacts.get(f + 1).is_some_and(|c| c[s]) {
-                    f += 1;
-                }
-                let end = f;
-                f += 1;
-                // Anchor at a key the run touches (keys stay as given),
-                // else where the toe landed.
-                let (pa, pb) = (toe(clip, start), toe(clip, end));
+            let toes: Vec<Vector3<f64>> = (a..=b)
+                .map(|f| clip.global_pose(f).positions[leg.toe])
+                .collect();
+            let toe = |f: usize| toes[f - a];
+            let flat = |d: Vector3<f64>| Vector3::new(d.x, 0.0, d.z);
+            let mut shift: Vec<Option<Vector3<f64>>> = vec![None; b - a + 1];
+            shift[0] = Some(Vector3::zeros());
+            shift[b - a] = Some(Vector3::zeros());
+            let mut lifts: Vec<(usize, usize)> = Vec::new();
+            for (start, end) in split_runs(&toes, runs(contacts, s, a, b), a, b, &mut lifts) {
+                let n = (end - start + 1) as f64;
+                let mean = (start..=end).map(toe).sum::<Vector3<f64>>() / n;
                 let anchor = |g: usize| -> Vector3<f64> {
                     match (start == a, end == b) {
                         (true, true) => {
-                            pa.lerp(&pb, (g - start) as f64 / (end - start).max(1) as f64)
+                            toe(a).lerp(&toe(b), (g - a) as f64 / (b - a).max(1) as f64)
                         }
-                        (true, false) => pa,
-                        (false, true) => pb,
-                        (false, false) => pa,
+                        (true, false) => toe(a),
+                        (false, true) => toe(b),
+                        (false, false) => mean,
                     }
                 };
-                let anchors: Vec<Vector3<f64>> = (start..=end).map(anchor).collect();
-                let shift = |clip: &Clip, g: usize, p: &Vector3<f64>| {
-                    let d = p - toe(clip, g);
-                    Vector3::new(d.x, 0.0, d.z)
-                };
-                let first = shift(clip, start, &anchors[0]);
-                let last = shift(clip, end, &anchors[anchors.len() - 1]);
-                for (i, g) in (start..=end).enumerate() {
-                    if g != a && g != b {
-                        let d = shift(clip, g, &anchors[i]);
-                        reach(clip, g, leg, d);
+                for g in start..=end {
+                    shift[g - a] = Some(flat(anchor(g) - toe(g)));
+                }
+            }
+            // Free frames: a smooth blend of the shifts at their ends.
+            let mut f = a;
+            while f < b {
+                if shift[f + 1 - a].is_some() {
+                    f += 1;
+                    continue;
+                }
+                let from = f;
+                let mut to = f + 1;
+                while shift[to - a].is_none() {
+                    to += 1;
+                }
+                let (p, q) = (
+                    shift[from - a].unwrap_or_default(),
+                    shift[to - a].unwrap_or_default(),
+                );
+                for g in from + 1..to {
+                    let u = (g - from) as f64 / (to - from) as f64;
+                    let u = u * u * (3.0 - 2.0 * u);
+                    shift[g - a] = Some(p.lerp(&q, u));
+                }
+                f = to;
+            }
+            for &(from, to) in &lifts {
+                for g in from + 1..to {
+                    let u = (g - from) as f64 / (to - from) as f64;
+                    if let Some(d) = shift[g - a].as_mut() {
+                        d.y += LIFT * (std::f64::consts::PI * u).sin();
                     }
                 }
-                for k in 1..=FADE {
-                    let wgt = 1.0 - k as f64 / (FADE + 1) as f64;
-                    if start > a + k {
-                        reach(clip, start - k, leg, first * wgt);
-                    }
-                    if end + k < b {
-                        reach(clip, end + k, leg, last * wgt);
+            }
+            for g in a + 1..b {
+                if let Some(d) = shift[g - a] {
+                    if d.norm_squared() > 0.0 {
+                        reach(clip, g, leg, d);
                     }
                 }
             }

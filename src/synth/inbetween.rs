@@ -44,8 +44,11 @@ pub struct InbetweenOptions {
     pub fallback_cost: f64,
     /// How many of the cheapest pieces are averaged (1: the best only).
     pub blend: usize,
-    /// Weight of a piece: exp(−(cost − best cost) / temperature).
+    /// Weight of a piece's root path: exp(−(cost − best cost) / temperature).
     pub temperature: f64,
+    /// The same for its posture (lower: fewer pieces, whose steps are not
+    /// smeared by averaging pieces out of phase).
+    pub pose_temperature: f64,
     /// Shortest root travel (m) of a gap and of its piece for which the
     /// piece's root path is fitted onto the line between the keys (see
     /// [`ChordMap`]); 0 never fits it.
@@ -59,6 +62,7 @@ impl Default for InbetweenOptions {
             fallback_cost: 60.0,
             blend: 16,
             temperature: 4.0,
+            pose_temperature: 4.0,
             chord: 0.1,
         }
     }
@@ -202,10 +206,13 @@ fn root_placer<'a>(
     }
 }
 
-/// The weighted mean of several pieces' curves (their contacts by weighted
-/// vote); the piece reported is the first, the cheapest.
-fn blend(parts: Vec<(f64, Segment)>) -> Segment {
-    let total: f64 = parts.iter().map(|(w, _)| w).sum();
+/// The weighted mean of several pieces' curves, each part with one weight
+/// for its posture (and contacts, by weighted vote) and one for its root
+/// path; the piece reported is the first, the cheapest.
+fn blend(parts: Vec<([f64; 2], Segment)>) -> Segment {
+    let total = parts
+        .iter()
+        .fold([0.0; 2], |t, (w, _)| [t[0] + w[0], t[1] + w[1]]);
     let mut iter = parts.into_iter();
     let Some((w0, mut out)) = iter.next() else {
         unreachable!("blend of no pieces")
@@ -226,22 +233,22 @@ fn blend(parts: Vec<(f64, Segment)>) -> Segment {
             .zip(&o.end_slope)
             .for_each(|(v, x)| *v += w * x);
     };
-    let w0 = w0 / total;
-    scale_base(&mut out.theta, w0);
-    scale_base(&mut out.root, w0);
+    let w0 = [w0[0] / total[0], w0[1] / total[1]];
+    scale_base(&mut out.theta, w0[0]);
+    scale_base(&mut out.root, w0[1]);
     let mut votes: Vec<[f64; 2]> = out
         .contacts
         .iter()
-        .map(|c| c.map(|x| if x { w0 } else { 0.0 }))
+        .map(|c| c.map(|x| if x { w0[0] } else { 0.0 }))
         .collect();
     for (w, seg) in iter {
-        let w = w / total;
-        add_base(&mut out.theta, &seg.theta, w);
-        add_base(&mut out.root, &seg.root, w);
+        let w = [w[0] / total[0], w[1] / total[1]];
+        add_base(&mut out.theta, &seg.theta, w[0]);
+        add_base(&mut out.root, &seg.root, w[1]);
         for (v, c) in votes.iter_mut().zip(&seg.contacts) {
             for s in 0..2 {
                 if c[s] {
-                    v[s] += w;
+                    v[s] += w[0];
                 }
             }
         }
@@ -359,10 +366,11 @@ pub fn synthesize(
         );
         let segment = match pieces.first() {
             Some(p) if p.cost <= options.fallback_cost => {
-                let parts: Vec<(f64, Segment)> = pieces
+                let parts: Vec<([f64; 2], Segment)> = pieces
                     .iter()
                     .map(|q| {
-                        let w = (-(q.cost - p.cost) / options.temperature).exp();
+                        let w = |t: f64| (-(q.cost - p.cost) / t.max(1e-9)).exp();
+                        let w = [w(options.pose_temperature), w(options.temperature)];
                         (w, piece_segment(db, *q, (a, b), gap, options.chord))
                     })
                     .collect();
