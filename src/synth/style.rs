@@ -208,13 +208,15 @@ pub fn dominant_frequency(x: &[f64]) -> f64 {
 /// normal and the tired walk): per component a gain (ratio of std), an
 /// offset (difference of means) and a speed (ratio of dominant
 /// frequencies), each averaged over the pairs (ratios geometrically), so
-/// that differences between contents cancel; changes smaller than
+/// that differences between contents cancel, and shrunk where the pairs
+/// disagree (see [`consistent_mean`]); changes smaller than
 /// `threshold` (relative for gains and speeds, in std units for offsets)
 /// are left out.
 pub fn learn_style(pairs: &[(Array2<f64>, Array2<f64>)], threshold: f64) -> Vec<StyleEdit> {
     let m = pairs.first().map_or(0, |p| p.0.ncols());
-    let mut sums = vec![[0.0; 3]; m];
-    let mut speeds = vec![0usize; m];
+    // Per component, the change of (log std, mean, log frequency) of every
+    // pair where it is defined.
+    let mut changes: Vec<[Vec<f64>; 3]> = vec![Default::default(); m];
     for (from, to) in pairs {
         let (a, b) = (
             component_stats(std::slice::from_ref(from)),
@@ -222,22 +224,20 @@ pub fn learn_style(pairs: &[(Array2<f64>, Array2<f64>)], threshold: f64) -> Vec<
         );
         for i in 0..m.min(a.len()).min(b.len()) {
             if a[i][1] > 1e-9 && b[i][1] > 1e-9 {
-                sums[i][0] += (b[i][1] / a[i][1]).ln();
+                changes[i][0].push((b[i][1] / a[i][1]).ln());
             }
-            sums[i][1] += b[i][0] - a[i][0];
+            changes[i][1].push(b[i][0] - a[i][0]);
             if a[i][2] > 1e-9 && b[i][2] > 1e-9 {
-                sums[i][2] += (b[i][2] / a[i][2]).ln();
-                speeds[i] += 1;
+                changes[i][2].push((b[i][2] / a[i][2]).ln());
             }
         }
     }
-    let n = pairs.len().max(1) as f64;
     let mut edits = Vec::new();
-    for (i, s) in sums.iter().enumerate() {
+    for (i, c) in changes.iter().enumerate() {
         let ic = i + 1;
-        let gain = (s[0] / n).exp();
-        let offset = s[1] / n;
-        let speed = (s[2] / speeds[i].max(1) as f64).exp();
+        let gain = consistent_mean(&c[0]).exp();
+        let offset = consistent_mean(&c[1]);
+        let speed = consistent_mean(&c[2]).exp();
         if (gain - 1.0).abs() > threshold {
             edits.push(StyleEdit::Gain { ic, gain });
         }
@@ -249,6 +249,25 @@ pub fn learn_style(pairs: &[(Array2<f64>, Array2<f64>)], threshold: f64) -> Vec<
         }
     }
     edits
+}
+
+/// The mean of `values` shrunk towards zero by how much the values
+/// disagree: mean · max(0, 1 − se²/mean²), se the standard error of the
+/// mean (James–Stein-like; a change seen in one pair only is kept as is).
+/// A change that the pairs of different contents do not agree on is not
+/// part of the style.
+fn consistent_mean(values: &[f64]) -> f64 {
+    let n = values.len();
+    if n == 0 {
+        return 0.0;
+    }
+    let mean = values.iter().sum::<f64>() / n as f64;
+    if n < 2 || mean == 0.0 {
+        return mean;
+    }
+    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+    let se2 = var / n as f64;
+    mean * (1.0 - se2 / (mean * mean)).max(0.0)
 }
 
 /// A style in the storyboard language: `style NAME { ic 1 gain 0.80 … }`.
