@@ -147,21 +147,22 @@ fn runs(contacts: &[[bool; 2]], s: usize, a: usize, b: usize) -> Vec<(usize, usi
     out
 }
 
-/// How high (m) a toe that must move from one key's plant to the next's
-/// within one contact run is lifted on the way.
-const LIFT: f64 = 0.06;
+/// Least height (m) above the floor, at the middle of its swing, of a toe
+/// that moves from one plant to the next (a sine bump from plant to plant;
+/// a toe already higher is left alone), so that it steps instead of sliding
+/// along the floor. Chosen on a validation split of DEV-TRAIN.
+const LIFT: f64 = 0.03;
 
 /// `runs` with every run that spans the whole gap `a..=b` but whose toe
 /// (positions `toes`, from frame `a`) is not at the same place at both
 /// keys split in two: planted at key a's place while the toe is nearer it
 /// than a third of the way, at key b's once it is nearer b's, free in
-/// between (that stretch is pushed to `lifts`: the toe must step there).
+/// between (the toe steps there).
 fn split_runs(
     toes: &[Vector3<f64>],
     runs: Vec<(usize, usize)>,
     a: usize,
     b: usize,
-    lifts: &mut Vec<(usize, usize)>,
 ) -> Vec<(usize, usize)> {
     let flat = |d: Vector3<f64>| (d.x * d.x + d.z * d.z).sqrt();
     let (pa, pb) = (toes[0], toes[b - a]);
@@ -183,7 +184,6 @@ fn split_runs(
             (Some(p), Some(q)) if p + 1 < q => {
                 out.push((a, p));
                 out.push((q, b));
-                lifts.push((p, q));
             }
             _ => out.push((start, end)),
         }
@@ -207,8 +207,19 @@ const MERGE: usize = 3;
 /// the run. The horizontal shift that brings the toe onto its anchor is
 /// applied in the run and carried smoothly across the free frames between
 /// runs (fading to zero at the keys), so each frame is moved once and the
-/// swing joins the plants without a jump.
+/// swing joins the plants without a jump; a toe that travels between two
+/// plants is lifted to clear the floor (the lowest toe of the keys) by
+/// [`LIFT`] at mid-swing.
 pub fn plant(clip: &mut Clip, legs: &[Leg; 2], contacts: &[[bool; 2]], keys: &[usize]) {
+    // The floor: the lowest toe of the keys.
+    let floor = keys
+        .iter()
+        .filter(|&&f| f < clip.frames())
+        .flat_map(|&f| {
+            let p = clip.global_pose(f);
+            legs.map(|l| p.positions[l.toe].y)
+        })
+        .fold(f64::INFINITY, f64::min);
     for w in keys.windows(2) {
         let (a, b) = (w[0], w[1]);
         for (s, leg) in legs.iter().enumerate() {
@@ -220,8 +231,7 @@ pub fn plant(clip: &mut Clip, legs: &[Leg; 2], contacts: &[[bool; 2]], keys: &[u
             let mut shift: Vec<Option<Vector3<f64>>> = vec![None; b - a + 1];
             shift[0] = Some(Vector3::zeros());
             shift[b - a] = Some(Vector3::zeros());
-            let mut lifts: Vec<(usize, usize)> = Vec::new();
-            for (start, end) in split_runs(&toes, runs(contacts, s, a, b), a, b, &mut lifts) {
+            for (start, end) in split_runs(&toes, runs(contacts, s, a, b), a, b) {
                 let n = (end - start + 1) as f64;
                 let mean = (start..=end).map(toe).sum::<Vector3<f64>>() / n;
                 let anchor = |g: usize| -> Vector3<f64> {
@@ -239,6 +249,7 @@ pub fn plant(clip: &mut Clip, legs: &[Leg; 2], contacts: &[[bool; 2]], keys: &[u
                 }
             }
             // Free frames: a smooth blend of the shifts at their ends.
+            let mut free: Vec<(usize, usize)> = Vec::new();
             let mut f = a;
             while f < b {
                 if shift[f + 1 - a].is_some() {
@@ -259,13 +270,21 @@ pub fn plant(clip: &mut Clip, legs: &[Leg; 2], contacts: &[[bool; 2]], keys: &[u
                     let u = u * u * (3.0 - 2.0 * u);
                     shift[g - a] = Some(p.lerp(&q, u));
                 }
+                free.push((from, to));
                 f = to;
             }
-            for &(from, to) in &lifts {
+            // A toe that travels between two plants steps: it clears the
+            // floor by at least LIFT · sin(πu) on the way.
+            for &(from, to) in &free {
+                let at = |g: usize| toe(g) + shift[g - a].unwrap_or_default();
+                if flat(at(to) - at(from)).norm() < 2.0 * STEP {
+                    continue;
+                }
                 for g in from + 1..to {
                     let u = (g - from) as f64 / (to - from) as f64;
+                    let clear = floor + LIFT * (std::f64::consts::PI * u).sin();
                     if let Some(d) = shift[g - a].as_mut() {
-                        d.y += LIFT * (std::f64::consts::PI * u).sin();
+                        d.y = (clear - toe(g).y).max(0.0);
                     }
                 }
             }
