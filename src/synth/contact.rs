@@ -298,3 +298,4 @@ pub fn plant(clip: &mut Clip, legs: &[Leg; 2], contacts: &[[bool; 2]], keys: &[u
         }
     }
 }
+

@@ -138,7 +138,7 @@ pub struct Context<'a> {
 impl Default for MatchOptions {
     fn default() -> MatchOptions {
         MatchOptions {
-            k: 128,
+            k: 512,
             lambda: 4.0,
             mu: 20.0,
             stretch: (0.5, 2.0),
