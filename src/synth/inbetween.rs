@@ -49,6 +49,9 @@ pub struct InbetweenOptions {
     /// The same for its posture (lower: fewer pieces, whose steps are not
     /// smeared by averaging pieces out of phase).
     pub pose_temperature: f64,
+    /// How far the root's velocity at a key is pulled from the pieces'
+    /// towards the mean velocity between its neighbouring keys (0 to 1).
+    pub key_velocity: f64,
     /// Shortest root travel (m) of a gap and of its piece for which the
     /// piece's root path is fitted onto the line between the keys (see
     /// [`ChordMap`]); 0 never fits it.
@@ -63,6 +66,7 @@ impl Default for InbetweenOptions {
             blend: 16,
             temperature: 4.0,
             pose_temperature: 4.0,
+            key_velocity: 0.3,
             chord: 0.1,
         }
     }
@@ -400,6 +404,21 @@ pub fn synthesize(
             (None, None) => Vec::new(),
         }
     };
+    // The root's velocity at a key: the pieces', blended with the keys' own
+    // (the travel between the neighbouring keys, per frame) by
+    // `options.key_velocity`.
+    let root_velocity = |k: usize| -> Vec<f64> {
+        let mut v = velocity(k, |s| &s.root);
+        let (p, n) = (k.saturating_sub(1), (k + 1).min(keys.len() - 1));
+        let span = keys[n].frame.saturating_sub(keys[p].frame);
+        if options.key_velocity > 0.0 && span > 0 && v.len() >= 2 {
+            let d = (keys[n].root.position - keys[p].root.position) / span as f64;
+            for (c, x) in [d.x, d.y].into_iter().enumerate() {
+                v[c] += options.key_velocity * (x - v[c]);
+            }
+        }
+        v
+    };
     let first = keys.first().map_or(0, |k| k.frame);
     let frames = keys.last().map_or(0, |k| k.frame + 1 - first);
     let dim = db.posture.dim();
@@ -427,7 +446,7 @@ pub fn synthesize(
             &seg.root,
             &Ends {
                 values: (&ra, &rb),
-                velocities: (&velocity(k, |s| &s.root), &velocity(k + 1, |s| &s.root)),
+                velocities: (&root_velocity(k), &root_velocity(k + 1)),
             },
         );
         bent.slice_mut(s![.., ROOT_RATES]).fill(0.0);
