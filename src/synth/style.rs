@@ -251,9 +251,16 @@ pub fn learn_style(pairs: &[(Array2<f64>, Array2<f64>)], threshold: f64) -> Vec<
     edits
 }
 
+/// How strongly a learned change is shrunk by the disagreement of the pairs
+/// (see [`consistent_mean`]): 4 drops a change whose mean is within two
+/// standard errors of zero. Chosen by the held-out checks on `run` and
+/// `bow` (not on `walk`, the check reported).
+const CONSISTENCY: f64 = 4.0;
+
 /// The mean of `values` shrunk towards zero by how much the values
-/// disagree: mean · max(0, 1 − se²/mean²), se the standard error of the
-/// mean (James–Stein-like; a change seen in one pair only is kept as is).
+/// disagree: mean · max(0, 1 − c·se²/mean²), c = [`CONSISTENCY`] and se the
+/// standard error of the mean (James–Stein-like; a change seen in one pair
+/// only is kept as is).
 /// A change that the pairs of different contents do not agree on is not
 /// part of the style.
 fn consistent_mean(values: &[f64]) -> f64 {
@@ -267,7 +274,7 @@ fn consistent_mean(values: &[f64]) -> f64 {
     }
     let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
     let se2 = var / n as f64;
-    mean * (1.0 - se2 / (mean * mean)).max(0.0)
+    mean * (1.0 - CONSISTENCY * se2 / (mean * mean)).max(0.0)
 }
 
 /// A style in the storyboard language: `style NAME { ic 1 gain 0.80 … }`.
