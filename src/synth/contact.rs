@@ -298,4 +298,3 @@ pub fn plant(clip: &mut Clip, legs: &[Leg; 2], contacts: &[[bool; 2]], keys: &[u
         }
     }
 }
-
