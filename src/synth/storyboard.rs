@@ -48,17 +48,12 @@ const MAX_STRETCH: usize = 45;
 /// The in-betweener's settings for storyboards: a piece is refused for the
 /// spline only when it is far off, since the keys taken from a verb's clip
 /// already chose the motion and a bent clip beats a spline.
-const STORYBOARD_OPTIONS: InbetweenOptions = InbetweenOptions {
-    matching: super::matching::MatchOptions {
-        k: 128,
-        lambda: 4.0,
-        mu: 20.0,
-        stretch: (0.5, 2.0),
-    },
-    fallback_cost: 400.0,
-    blend: 16,
-    temperature: 4.0,
-};
+fn storyboard_options() -> InbetweenOptions {
+    InbetweenOptions {
+        fallback_cost: 400.0,
+        ..InbetweenOptions::default()
+    }
+}
 
 /// The animation of `board` with `motions`; characters whose skeleton is not
 /// the library's humanoid are animated by key-pose interpolation (with a
@@ -149,7 +144,7 @@ impl<'a> CharacterMotion<'a> {
         let Warned {
             value: mut synthesis,
             warnings: w,
-        } = inbetween(self.db, &keys, &STORYBOARD_OPTIONS);
+        } = inbetween(self.db, &keys, &storyboard_options());
         warnings.extend(w.into_iter().map(|d| self.locate(d)));
         self.style(&mut synthesis, keys[0].frame);
         let key_frames: Vec<usize> = keys.iter().map(|k| k.frame).collect();
