@@ -4,8 +4,8 @@
 //!
 //! Run with `cargo bench --bench watch_latency`. It prints, per example, the
 //! median and 95th percentile of the save-to-output time and of the compile
-//! time the watcher reports. The floor is the debounce (100 ms, delivered
-//! on a 25 ms tick).
+//! time the watcher reports. The floor is the debounce
+//! ([`ekonte::watch::DEBOUNCE`], delivered on a tick of a quarter of it).
 
 use std::fs;
 use std::io::{BufRead, BufReader};

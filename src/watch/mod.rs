@@ -4,7 +4,8 @@
 //! the directories of every file the compilation read or looked for and did
 //! not find (a missing include or sketch is watched for its creation), and of
 //! the motion library's clips, and recompiles when one of those files is
-//! created, written, renamed over or removed, naming the files that changed. Events are debounced (about 50 ms) and batched;
+//! created, written, renamed over or removed, naming the files that
+//! changed. Events are debounced (about 30 ms) and batched;
 //! writes to the outputs themselves are ignored. A failed compilation leaves
 //! the last good outputs untouched. Nothing here prints: every step is
 //! reported as a [`Status`].

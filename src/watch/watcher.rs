@@ -11,9 +11,9 @@ use std::time::Duration;
 
 /// How long the debouncer holds an event, so that the events of one save
 /// (truncate, write, close; or create, write, rename) arrive in one batch.
-/// It looks every quarter of this, so an event arrives 50–62 ms after it
+/// It looks every quarter of this, so an event arrives 30–38 ms after it
 /// happened, also in the middle of a long burst of saves.
-pub const DEBOUNCE: Duration = Duration::from_millis(50);
+pub const DEBOUNCE: Duration = Duration::from_millis(30);
 
 /// What the watch loop waits for.
 #[derive(Debug)]
