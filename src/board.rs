@@ -99,6 +99,28 @@ pub struct Camera {
     pub span: Span,
 }
 
+impl Camera {
+    /// The camera's axes in stage coordinates: right, up and forward (unit,
+    /// right-handed). Looking straight up or down, up is −Z; a camera whose
+    /// eye is on its target looks along −Z.
+    pub fn axes(&self) -> [nalgebra::Vector3<f64>; 3] {
+        use nalgebra::Vector3;
+        let forward = Vector3::from(self.target) - Vector3::from(self.eye);
+        let forward = if forward.norm() < 1e-9 || !forward.iter().all(|x| x.is_finite()) {
+            -Vector3::z()
+        } else {
+            forward.normalize()
+        };
+        let up = if forward.y.abs() > 0.999 {
+            -Vector3::z()
+        } else {
+            Vector3::y()
+        };
+        let right = forward.cross(&up).normalize();
+        [right, right.cross(&forward), forward]
+    }
+}
+
 /// How a camera projects the stage.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]

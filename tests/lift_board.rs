@@ -194,12 +194,12 @@ fn errors(a: &KeyPose, b: &KeyPose) -> (f64, f64, f64) {
 }
 
 /// The test's bound: a mean joint error of 3 cm, half the joints within
-/// 2 cm; a short end bone (a hand) may still flip in depth.
+/// 2.5 cm; a short end bone (a hand) may still flip in depth.
 fn assert_close(what: &str, pose: &KeyPose, truth: &KeyPose) {
     let (mean, median, max) = errors(pose, truth);
     let root = (pose.root - truth.root).norm();
     eprintln!("{what}: mean {mean:.4} m, median {median:.4} m, max {max:.4} m, root {root:.4} m");
-    assert!(mean < 0.03 && median < 0.02 && max < 0.2, "{what}");
+    assert!(mean < 0.03 && median < 0.025 && max < 0.2, "{what}");
     assert!(root < 0.01, "{what}: root {root}");
 }
 

@@ -67,19 +67,7 @@ pub fn bones(skeleton: &crate::skeleton::Skeleton) -> Vec<(usize, usize)> {
 /// `poses` as the panel camera sees them, in a view of this width/height.
 pub fn through_camera(camera: &Camera, poses: &[Pose], aspect: f64) -> View {
     let eye = Vector3::from(camera.eye);
-    let forward = Vector3::from(camera.target) - eye;
-    let forward = if forward.norm() < 1e-9 {
-        -Vector3::z()
-    } else {
-        forward.normalize()
-    };
-    let up = if forward.y.abs() > 0.999 {
-        -Vector3::z()
-    } else {
-        Vector3::y()
-    };
-    let right = forward.cross(&up).normalize();
-    let up = right.cross(&forward);
+    let [right, up, forward] = camera.axes();
     let project = |p: &[f64; 3]| -> Option<[f64; 2]> {
         let d = Vector3::from(*p) - eye;
         let (x, y, z) = (d.dot(&right), d.dot(&up), d.dot(&forward));

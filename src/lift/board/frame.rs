@@ -57,19 +57,8 @@ impl PanelView {
     /// The view of a panel camera (axes as the sheet's).
     pub fn of(camera: &Camera) -> PanelView {
         let eye = Vector3::from(camera.eye);
-        let forward = Vector3::from(camera.target) - eye;
-        let forward = if forward.norm() < 1e-9 || !forward.iter().all(|x| x.is_finite()) {
-            -Vector3::z()
-        } else {
-            forward.normalize()
-        };
-        let up = if forward.y.abs() > 0.999 {
-            -Vector3::z()
-        } else {
-            Vector3::y()
-        };
-        let right = forward.cross(&up).normalize();
-        let down = forward.cross(&right);
+        let [right, up, forward] = camera.axes();
+        let down = -up;
         PanelView {
             eye,
             rotation: Matrix3::from_rows(&[
