@@ -141,39 +141,23 @@ fn json_codes(stdout: &[u8]) -> Vec<String> {
 }
 
 #[test]
-fn build_prints_one_json_array_when_synthesis_fails_after_check() {
-    let dir = scratch("build_cli_json");
-    let file = too_long(&dir);
-    let glb = dir.join("long.glb");
-    let out = ekonte(&[
-        OsStr::new("build"),
-        file.as_os_str(),
-        OsStr::new("--format"),
-        OsStr::new("json"),
-        OsStr::new("-o"),
-        glb.as_os_str(),
-    ]);
-    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
-    assert_eq!(json_codes(&out.stdout), ["W0101", "E0801"]);
-    assert!(!glb.exists());
-}
-
-#[test]
-fn sheet_prints_one_json_array_too() {
-    let dir = scratch("build_cli_sheet_json");
-    let file = too_long(&dir);
-    let svg = dir.join("long.svg");
-    let out = ekonte(&[
-        OsStr::new("sheet"),
-        file.as_os_str(),
-        OsStr::new("--format"),
-        OsStr::new("json"),
-        OsStr::new("-o"),
-        svg.as_os_str(),
-    ]);
-    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
-    assert_eq!(json_codes(&out.stdout), ["W0101", "E0801"]);
-    assert!(!svg.exists());
+fn build_and_sheet_print_one_json_array_when_synthesis_fails_after_check() {
+    for (command, extension) in [("build", "glb"), ("sheet", "svg")] {
+        let dir = scratch(&format!("build_cli_{command}_json"));
+        let file = too_long(&dir);
+        let output = dir.join(format!("long.{extension}"));
+        let out = ekonte(&[
+            OsStr::new(command),
+            file.as_os_str(),
+            OsStr::new("--format"),
+            OsStr::new("json"),
+            OsStr::new("-o"),
+            output.as_os_str(),
+        ]);
+        assert_eq!(out.status.code(), Some(1), "{command}: {}", stderr(&out));
+        assert_eq!(json_codes(&out.stdout), ["W0101", "E0801"], "{command}");
+        assert!(!output.exists(), "{command}");
+    }
 }
 
 #[test]

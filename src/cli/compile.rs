@@ -147,16 +147,10 @@ pub fn build(args: BuildArgs) -> ExitCode {
         ..
     } = check_file(&args.file);
     let mut reporter = Reporter::new(args.format, main_out == stdout);
-    let board = match &result {
-        Ok(board) => {
-            reporter.add(&sources, &board.warnings);
-            &board.value
-        }
-        Err(errors) => {
-            reporter.add(&sources, errors);
-            return reporter.finish(&sources, ExitCode::from(1));
-        }
+    let Some(board) = reporter.take(&sources, result) else {
+        return reporter.finish(&sources, ExitCode::from(1));
     };
+    let board = &board;
     let mut request = emit::Request {
         gltf: None,
         bvh: args.bvh.clone(),
@@ -183,15 +177,9 @@ pub fn build(args: BuildArgs) -> ExitCode {
     let wants_motion = kind == Emit::Gltf || request != emit::Request::default();
     if wants_motion {
         let mut pipeline = Pipeline::new(if args.no_cache { None } else { default_cache() });
-        let anim = match pipeline.animate(board, &mut sources) {
-            Ok(a) => {
-                reporter.add(&sources, &a.warnings);
-                a.value
-            }
-            Err(diags) => {
-                reporter.add(&sources, &diags);
-                return reporter.finish(&sources, ExitCode::from(1));
-            }
+        let animated = pipeline.animate(board, &mut sources);
+        let Some(anim) = reporter.take(&sources, animated) else {
+            return reporter.finish(&sources, ExitCode::from(1));
         };
         if kind == Emit::Gltf && to_stdout.is_none() && request.gltf.is_none() {
             to_stdout = Some(emit::gltf::document(board, &anim).to_glb());

@@ -6,7 +6,7 @@
 
 use super::compile::report;
 use super::Format;
-use crate::diag::{self, Diagnostic};
+use crate::diag::{self, Diagnostic, Diagnostics, Warned};
 use crate::source::SourceMap;
 use std::process::ExitCode;
 
@@ -35,6 +35,25 @@ impl Reporter {
         match self.format {
             Format::Human => report(sources, diags, Format::Human),
             Format::Json => self.gathered.extend_from_slice(diags),
+        }
+    }
+
+    /// The value of a stage's result, its warnings or errors added; `None`
+    /// when the stage failed.
+    pub(crate) fn take<T>(
+        &mut self,
+        sources: &SourceMap,
+        result: Result<Warned<T>, Diagnostics>,
+    ) -> Option<T> {
+        match result {
+            Ok(w) => {
+                self.add(sources, &w.warnings);
+                Some(w.value)
+            }
+            Err(errors) => {
+                self.add(sources, &errors);
+                None
+            }
         }
     }
 

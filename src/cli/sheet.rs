@@ -37,26 +37,14 @@ pub fn run(args: SheetArgs) -> ExitCode {
     } = check_file(&args.file);
     // One JSON array of every diagnostic, on stderr when stdout has the SVG.
     let mut reporter = Reporter::new(args.format, to_stdout);
-    let board = match &result {
-        Ok(board) => {
-            reporter.add(&sources, &board.warnings);
-            &board.value
-        }
-        Err(errors) => {
-            reporter.add(&sources, errors);
-            return reporter.finish(&sources, ExitCode::from(1));
-        }
+    let Some(board) = reporter.take(&sources, result) else {
+        return reporter.finish(&sources, ExitCode::from(1));
     };
+    let board = &board;
     let mut pipeline = crate::pipeline::Pipeline::new(crate::synth::library::default_cache());
-    let anim = match pipeline.animate(board, &mut sources) {
-        Ok(a) => {
-            reporter.add(&sources, &a.warnings);
-            a.value
-        }
-        Err(diags) => {
-            reporter.add(&sources, &diags);
-            return reporter.finish(&sources, ExitCode::from(1));
-        }
+    let animated = pipeline.animate(board, &mut sources);
+    let Some(anim) = reporter.take(&sources, animated) else {
+        return reporter.finish(&sources, ExitCode::from(1));
     };
     let svg = crate::sheet::sheet(board, &anim);
     if to_stdout {
