@@ -33,6 +33,9 @@ pub struct MotionLibrary {
     pub height: f64,
     /// The frame rate the clips were resampled to.
     pub fps: u32,
+    /// The floor height of the clips: the mean over clips of their lowest
+    /// joint (sampled every fifth frame).
+    pub floor: f64,
 }
 
 /// Where a library came from, with what identifies its version.
@@ -178,6 +181,7 @@ impl MotionLibrary {
             value: all,
             warnings,
         } = MotionDatabase::build_with(library.posture.clone(), &samples, fit)?;
+        let floor = floor_of(&library);
         Ok(Warned {
             value: MotionLibrary {
                 origin,
@@ -186,10 +190,26 @@ impl MotionLibrary {
                 legs,
                 height,
                 fps,
+                floor,
             },
             warnings,
         })
     }
+}
+
+/// The floor height of `library`: the mean over clips of their lowest joint.
+fn floor_of(library: &Library) -> f64 {
+    let clips = &library.clips;
+    if clips.is_empty() {
+        return 0.0;
+    }
+    let lowest = |c: &crate::mocap::Clip| {
+        (0..c.frames())
+            .step_by(5)
+            .flat_map(|f| c.global_pose(f).positions.into_iter().map(|p| p.y))
+            .fold(f64::INFINITY, f64::min)
+    };
+    clips.iter().map(|c| lowest(&c.clip)).sum::<f64>() / clips.len() as f64
 }
 
 /// A feature space fitted on `data`, through `cache` when there is one.

@@ -116,6 +116,7 @@ struct CharacterMotion<'a> {
     joints: Vec<Option<usize>>,
     /// Scale from library metres to the character's.
     scale: f64,
+    /// The library's floor height.
     floor: f64,
 }
 
@@ -133,7 +134,7 @@ impl<'a> CharacterMotion<'a> {
             joints,
             db: &motions.all,
             scale: board.cast[character].height / motions.height,
-            floor: library_floor(motions),
+            floor: motions.floor,
         }
     }
 
@@ -745,20 +746,4 @@ fn clip_speed(root: &[RootState]) -> f64 {
         .map(|w| (w[1].position - w[0].position).norm())
         .sum();
     path / (root.len() - 1) as f64
-}
-
-/// The floor height of the library: the mean over clips of their lowest
-/// joint.
-fn library_floor(motions: &MotionLibrary) -> f64 {
-    let clips = &motions.library.clips;
-    if clips.is_empty() {
-        return 0.0;
-    }
-    let lowest = |c: &Clip| {
-        (0..c.frames())
-            .step_by(5)
-            .flat_map(|f| c.global_pose(f).positions.into_iter().map(|p| p.y))
-            .fold(f64::INFINITY, f64::min)
-    };
-    clips.iter().map(|c| lowest(&c.clip)).sum::<f64>() / clips.len() as f64
 }
