@@ -15,7 +15,7 @@ use crate::eval::inbetween::NamedClip;
 use crate::ica::IcaSettings;
 use crate::mocap::labels::labels_from_name;
 use crate::mocap::normalise::{extent, infer_unit, scale};
-use crate::mocap::posture::{heading, yaw};
+use crate::mocap::posture::heading;
 use crate::mocap::quirks::apply_quirks;
 use crate::mocap::resample::slerp;
 use crate::mocap::{Clip, PostureSpace};
@@ -150,13 +150,7 @@ impl ClipInbetweener {
         let first = keys[0];
         for w in keys.windows(2) {
             for f in w[0] + 1..w[1] {
-                let row = synthesis.theta.row(f - first);
-                let (rotations, height) = self.db.posture.decode_pose(row);
-                let r = synthesis.root[f - first];
-                for (j, q) in rotations.iter().enumerate().take(n) {
-                    out.rotations[f * n + j] = if j == 0 { yaw(r.heading) * q } else { *q };
-                }
-                out.root_translation[f] = Vector3::new(r.position.x, height, r.position.y);
+                synthesis.write_frame(&self.db.posture, f - first, out, f);
                 let u = (f - w[0]) as f64 / (w[1] - w[0]) as f64;
                 if let Some(t) = out.translations.as_mut() {
                     for j in 1..n {

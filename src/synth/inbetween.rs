@@ -17,7 +17,8 @@ use super::matching::{
 use super::root::{nearest_turn, relative, ChordMap, RootState};
 use super::timewarp::{sample_row, slope, warp, warp_times};
 use crate::diag::{Diagnostic, Warned};
-use crate::mocap::posture::{unwrap, ROOT_PARAMS};
+use crate::mocap::posture::{unwrap, yaw, ROOT_PARAMS};
+use crate::mocap::{Clip, PostureSpace};
 use nalgebra::{Vector2, Vector3};
 use ndarray::{s, Array1, Array2, ArrayView1, ArrayView2};
 
@@ -83,6 +84,21 @@ pub struct Synthesis {
     pub contacts: Vec<[bool; 2]>,
     /// The piece used for each gap (`None`: the spline fallback).
     pub pieces: Vec<Option<Piece>>,
+}
+
+impl Synthesis {
+    /// Writes frame `i` of the synthesis (decoded through `posture`) into
+    /// frame `f` of `out`: every joint's rotation, the root's with its
+    /// heading, and the root's position.
+    pub fn write_frame(&self, posture: &PostureSpace, i: usize, out: &mut Clip, f: usize) {
+        let n = out.joint_count();
+        let (rotations, height) = posture.decode_pose(self.theta.row(i));
+        let r = self.root[i];
+        for (j, q) in rotations.iter().enumerate().take(n) {
+            out.rotations[f * n + j] = if j == 0 { yaw(r.heading) * q } else { *q };
+        }
+        out.root_translation[f] = Vector3::new(r.position.x, height, r.position.y);
+    }
 }
 
 /// One gap's curves before the displacement: posture, root and contacts.

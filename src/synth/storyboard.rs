@@ -14,7 +14,7 @@ use super::contact::{detect_above, plant};
 use super::inbetween::{synthesize as inbetween, InbetweenOptions, Key, Synthesis};
 use super::keyframes::{end_of, euler_xyz, relaxed_pose, stage_of};
 use super::library::{missing_content, MotionLibrary};
-use super::matching::{pose_features, MotionDatabase};
+use super::matching::MotionDatabase;
 use super::root::{nearest_turn, RootState};
 use super::style::apply_style;
 use super::timewarp::sample_row;
@@ -24,7 +24,7 @@ use crate::diag::{Diagnostic, Warned};
 use crate::mocap::posture::{heading, yaw, ROOT_PARAMS};
 use crate::mocap::Clip;
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
-use ndarray::{s, Array1, Array2};
+use ndarray::{s, Array1, Array2, Axis};
 
 /// A pose drawn for a character in a panel and lifted to 3D.
 #[derive(Debug, Clone, PartialEq)]
@@ -459,18 +459,18 @@ impl<'a> CharacterMotion<'a> {
             if b <= a + 1 || edits.is_empty() {
                 continue;
             }
-            let rows = synthesis.theta.slice(s![a..b, ..]);
-            let features: Vec<Array1<f64>> = rows.rows().into_iter().map(pose_features).collect();
-            let mut stacked = Array2::zeros((features.len(), features[0].len()));
-            for (mut row, f) in stacked.rows_mut().into_iter().zip(&features) {
-                row.assign(f);
-            }
-            let edited = apply_style(&self.db.features, stacked.view(), edits);
-            for (k, row) in edited.rows().into_iter().enumerate() {
-                let mut out = synthesis.theta.row_mut(a + k);
-                out[0] = row[0];
-                out.slice_mut(s![ROOT_PARAMS..]).assign(&row.slice(s![1..]));
-            }
+            // The pose features (`matching::pose_features`): θ without the root's rates.
+            let mut rows = synthesis.theta.slice_mut(s![a..b, ..]);
+            let features = ndarray::concatenate(
+                Axis(1),
+                &[rows.slice(s![.., ..1]), rows.slice(s![.., ROOT_PARAMS..])],
+            )
+            .expect("the same number of rows");
+            let edited = apply_style(&self.db.features, features.view(), edits);
+            rows.slice_mut(s![.., ..1])
+                .assign(&edited.slice(s![.., ..1]));
+            rows.slice_mut(s![.., ROOT_PARAMS..])
+                .assign(&edited.slice(s![.., 1..]));
         }
     }
 
@@ -479,15 +479,8 @@ impl<'a> CharacterMotion<'a> {
         let skeleton = &self.motions.library.clips[0].clip.skeleton;
         let frames = synthesis.theta.nrows();
         let mut clip = Clip::rest(skeleton.clone(), 1.0 / self.board.fps as f64, frames);
-        let n = clip.joint_count();
-        let posture = &self.motions.library.posture;
         for f in 0..frames {
-            let (rotations, height) = posture.decode_pose(synthesis.theta.row(f));
-            let r = synthesis.root[f];
-            for (j, q) in rotations.iter().enumerate().take(n) {
-                clip.rotations[f * n + j] = if j == 0 { yaw(r.heading) * q } else { *q };
-            }
-            clip.root_translation[f] = Vector3::new(r.position.x, height, r.position.y);
+            synthesis.write_frame(&self.motions.library.posture, f, &mut clip, f);
         }
         if let Some(legs) = &self.motions.legs {
             let first = keys[0];
