@@ -2,6 +2,8 @@
 //! it the preview's resources, published for the server.
 
 use super::state::{Build, Shared};
+use crate::animation::Animation;
+use crate::board::Board;
 use crate::watch::{Compiled, Compiler, Failed};
 use std::path::Path;
 use std::sync::Arc;
@@ -20,7 +22,11 @@ impl<C: Compiler> Compiler for PreviewCompiler<C> {
     fn compile(&mut self, main: &Path) -> Result<Compiled, Failed> {
         match self.inner.compile(main) {
             Ok(compiled) => {
-                match build(main, &mut self.pipeline) {
+                let built = match &compiled.animated {
+                    Some(a) => Ok(resources(main, &a.board, &a.animation)),
+                    None => build(main, &mut self.pipeline),
+                };
+                match built {
                     Ok(b) => self.shared.publish_build(b),
                     Err(text) => self.shared.publish_failure(text),
                 }
@@ -34,7 +40,8 @@ impl<C: Compiler> Compiler for PreviewCompiler<C> {
     }
 }
 
-/// The sheet and the animation data of the storyboard at `main`.
+/// The sheet and the animation data of the storyboard at `main`, compiled
+/// here (for an inner compiler that does not synthesise, like the Board's).
 fn build(main: &Path, pipeline: &mut crate::pipeline::Pipeline) -> Result<Build, String> {
     let crate::check::Checked {
         mut sources,
@@ -49,14 +56,19 @@ fn build(main: &Path, pipeline: &mut crate::pipeline::Pipeline) -> Result<Build,
         .animate(board, &mut sources)
         .map_err(|d| crate::diag::render(&sources, &d, false, 100))?
         .value;
-    Ok(Build {
+    Ok(resources(main, board, &anim))
+}
+
+/// The preview's resources of a storyboard at `main` and its motion.
+fn resources(main: &Path, board: &Board, anim: &Animation) -> Build {
+    Build {
         title: board.title.clone().unwrap_or_else(|| {
             main.file_name()
                 .map_or("storyboard".into(), |n| n.to_string_lossy().into_owned())
         }),
-        sheet: crate::sheet::sheet(board, &anim),
-        animation: super::data::animation_json(board, &anim),
-    })
+        sheet: crate::sheet::sheet(board, anim),
+        animation: super::data::animation_json(board, anim),
+    }
 }
 
 /// `text` without ANSI escape sequences (colours of terminal diagnostics).

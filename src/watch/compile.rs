@@ -4,6 +4,7 @@
 use crate::check::check_file;
 use crate::diag;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// A successful compilation.
 #[derive(Debug, Clone, PartialEq)]
@@ -18,6 +19,18 @@ pub struct Compiled {
     pub outputs: Vec<(PathBuf, Vec<u8>)>,
     /// Warnings, rendered for the terminal (empty when there are none).
     pub warnings: String,
+    /// The checked Board and its animation, when the compiler synthesised
+    /// one (for the preview, which then need not compile again).
+    pub animated: Option<Arc<Animated>>,
+}
+
+/// A checked storyboard with its synthesised motion.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Animated {
+    /// The checked storyboard.
+    pub board: crate::board::Board,
+    /// Its motion.
+    pub animation: crate::animation::Animation,
 }
 
 /// A failed compilation.
@@ -101,6 +114,7 @@ impl Compiler for BoardCompiler {
             folders: c.folders,
             outputs: vec![(self.output.clone(), json.into_bytes())],
             warnings: c.warnings,
+            animated: None,
         })
     }
 }
@@ -151,6 +165,10 @@ impl Compiler for AnimationCompiler {
             folders: c.folders,
             outputs: files.into_iter().map(|f| (f.path, f.bytes)).collect(),
             warnings: c.warnings,
+            animated: Some(Arc::new(Animated {
+                board: c.board,
+                animation: anim,
+            })),
         })
     }
 }

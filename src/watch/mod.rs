@@ -18,7 +18,7 @@ mod inputs;
 mod session;
 mod watcher;
 
-pub use compile::{AnimationCompiler, BoardCompiler, Compiled, Compiler, Failed};
+pub use compile::{Animated, AnimationCompiler, BoardCompiler, Compiled, Compiler, Failed};
 pub use inputs::{normalize, WatchSet};
 pub use session::{Status, Stopper, Watch};
 pub use watcher::DEBOUNCE;

@@ -248,6 +248,7 @@ mod tests {
                 folders: Vec::new(),
                 outputs: vec![(self.output.clone(), b"out".to_vec())],
                 warnings: String::new(),
+                animated: None,
             })
         }
     }
