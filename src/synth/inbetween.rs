@@ -15,6 +15,7 @@ use super::matching::{
     theta_of_features, Context, MatchOptions, MotionDatabase, Neighbour, Piece, ROOT_RATES,
 };
 use super::root::{nearest_turn, relative, ChordMap, RootState};
+use super::root_blend::{deviation_gain, median_weights, scale_deviation, travel_weight};
 use super::timewarp::{sample_row, slope, warp, warp_times};
 use crate::diag::{Diagnostic, Warned};
 use crate::mocap::posture::{unwrap, yaw, ROOT_PARAMS};
@@ -57,6 +58,18 @@ pub struct InbetweenOptions {
     /// piece's root path is fitted onto the line between the keys (see
     /// [`ChordMap`]); 0 never fits it.
     pub chord: f64,
+    /// How strongly a piece's root weight falls with the log ratio of its
+    /// root travel to the keys' (see [`travel_weight`]).
+    pub travel_weight: f64,
+    /// Weiszfeld steps pulling the blended root path towards the pieces'
+    /// geometric median (see [`median_weights`]); 0: the weighted mean.
+    pub median_steps: usize,
+    /// Scale of the blended root path's deviation from the straight line
+    /// between the keys (see [`deviation_gain`]).
+    pub sway_gain: f64,
+    /// Root travel (m) between two keys below which that deviation fades
+    /// out (0: never).
+    pub still_travel: f64,
 }
 
 impl Default for InbetweenOptions {
@@ -64,11 +77,15 @@ impl Default for InbetweenOptions {
         InbetweenOptions {
             matching: MatchOptions::default(),
             fallback_cost: 60.0,
-            blend: 16,
-            temperature: 4.0,
-            pose_temperature: 4.0,
-            key_velocity: 0.3,
+            blend: 64,
+            temperature: 8.0,
+            pose_temperature: 8.0,
+            key_velocity: 0.15,
             chord: 0.1,
+            travel_weight: 3.0,
+            median_steps: 3,
+            sway_gain: 1.15,
+            still_travel: 0.15,
         }
     }
 }
@@ -224,6 +241,24 @@ fn root_placer<'a>(
         }
         [p.x, p.y, s.heading + turn]
     }
+}
+
+/// `parts` with their root weights moved towards the geometric median of
+/// their root paths (see [`median_weights`]).
+fn median_root_weights(
+    mut parts: Vec<([f64; 2], Segment)>,
+    steps: usize,
+) -> Vec<([f64; 2], Segment)> {
+    let prior: Vec<f64> = parts.iter().map(|(w, _)| w[1]).collect();
+    let paths: Vec<ArrayView2<f64>> = parts
+        .iter()
+        .map(|(_, seg)| seg.root.rows.slice(s![.., 0..2]))
+        .collect();
+    let weights = median_weights(&paths, &prior, steps);
+    for ((w, _), x) in parts.iter_mut().zip(weights) {
+        w[1] = x;
+    }
+    parts
 }
 
 /// The weighted mean of several pieces' curves, each part with one weight
@@ -386,15 +421,28 @@ pub fn synthesize(
         );
         let segment = match pieces.first() {
             Some(p) if p.cost <= options.fallback_cost => {
+                let span = (b.root.position - a.root.position).norm();
                 let parts: Vec<([f64; 2], Segment)> = pieces
                     .iter()
                     .map(|q| {
                         let w = |t: f64| (-(q.cost - p.cost) / t.max(1e-9)).exp();
-                        let w = [w(options.pose_temperature), w(options.temperature)];
+                        let clip = &db.clips[q.clip];
+                        let own = (clip.root[q.tb].position - clip.root[q.ta].position).norm();
+                        let w = [
+                            w(options.pose_temperature),
+                            w(options.temperature)
+                                * travel_weight(own, span, options.travel_weight),
+                        ];
                         (w, piece_segment(db, *q, (a, b), gap, options.chord))
                     })
                     .collect();
-                blend(parts)
+                let mut segment = blend(median_root_weights(parts, options.median_steps));
+                let gain = deviation_gain(span, options.still_travel, options.sway_gain);
+                if gain != 1.0 {
+                    let ends = (a.root.position, b.root.position);
+                    scale_deviation(&mut segment.root, ends, gain);
+                }
+                segment
             }
             first => {
                 warnings.push(fallback_warning(db, a, b, first));

@@ -138,9 +138,9 @@ pub struct Context<'a> {
 impl Default for MatchOptions {
     fn default() -> MatchOptions {
         MatchOptions {
-            k: 512,
-            lambda: 4.0,
-            mu: 20.0,
+            k: 1024,
+            lambda: 64.0,
+            mu: 5.0,
             stretch: (0.5, 2.0),
             context: 0.25,
         }

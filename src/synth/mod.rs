@@ -17,6 +17,7 @@ pub mod keyframes;
 pub mod library;
 pub mod matching;
 pub mod root;
+pub mod root_blend;
 pub mod storyboard;
 pub mod style;
 pub mod timewarp;
