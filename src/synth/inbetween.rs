@@ -15,7 +15,9 @@ use super::matching::{
     theta_of_features, Context, MatchOptions, MotionDatabase, Neighbour, Piece, ROOT_RATES,
 };
 use super::root::{nearest_turn, relative, ChordMap, RootState};
-use super::root_blend::{deviation_gain, median_weights, scale_deviation, travel_weight};
+use super::root_blend::{
+    deviation_gain, leg_weight, median_weights, scale_deviation, travel_weight,
+};
 use super::timewarp::{sample_row, slope, warp, warp_times};
 use crate::diag::{Diagnostic, Warned};
 use crate::mocap::posture::{unwrap, yaw, ROOT_PARAMS};
@@ -70,6 +72,10 @@ pub struct InbetweenOptions {
     /// Root travel (m) between two keys below which that deviation fades
     /// out (0: never).
     pub still_travel: f64,
+    /// A piece's root weight also falls as exp(−Δ / leg_temperature) with
+    /// Δ how much further its legs are from the keys' than the closest
+    /// piece's ([`MotionDatabase::leg_distance`]); 0 ignores the legs.
+    pub leg_temperature: f64,
 }
 
 impl Default for InbetweenOptions {
@@ -77,7 +83,7 @@ impl Default for InbetweenOptions {
         InbetweenOptions {
             matching: MatchOptions::default(),
             fallback_cost: 60.0,
-            blend: 64,
+            blend: 128,
             temperature: 8.0,
             pose_temperature: 8.0,
             key_velocity: 0.15,
@@ -86,6 +92,7 @@ impl Default for InbetweenOptions {
             median_steps: 3,
             sway_gain: 1.15,
             still_travel: 0.15,
+            leg_temperature: 0.5,
         }
     }
 }
@@ -422,6 +429,8 @@ pub fn synthesize(
         let segment = match pieces.first() {
             Some(p) if p.cost <= options.fallback_cost => {
                 let span = (b.root.position - a.root.position).norm();
+                let legs = |q: &Piece| db.leg_distance(q, a.theta.view(), b.theta.view());
+                let closest = pieces.iter().map(legs).fold(f64::INFINITY, f64::min);
                 let parts: Vec<([f64; 2], Segment)> = pieces
                     .iter()
                     .map(|q| {
@@ -431,7 +440,8 @@ pub fn synthesize(
                         let w = [
                             w(options.pose_temperature),
                             w(options.temperature)
-                                * travel_weight(own, span, options.travel_weight),
+                                * travel_weight(own, span, options.travel_weight)
+                                * leg_weight(legs(q) - closest, options.leg_temperature),
                         ];
                         (w, piece_segment(db, *q, (a, b), gap, options.chord))
                     })

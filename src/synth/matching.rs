@@ -8,7 +8,8 @@
 //! root's travel (displacement in the heading frame and turn) of the piece
 //! with the one between the keys.
 
-use super::root::{relative, root_path, RootState};
+use super::contact::find_legs;
+use super::root::{root_path, RootState};
 use crate::diag::{Diagnostics, Warned};
 use crate::ica::{FeatureSpace, IcaSettings};
 use crate::mocap::posture::ROOT_PARAMS;
@@ -53,9 +54,21 @@ pub struct DbClip {
     pub root: Vec<RootState>,
     /// Per frame, whether the left and right toe are planted.
     pub contacts: Vec<[bool; 2]>,
+    /// Per frame, the cosine and sine of the root's heading (the search
+    /// compares root travel millions of times).
+    pub heading_cos_sin: Vec<(f64, f64)>,
 }
 
 impl DbClip {
+    /// [`relative`](super::root::relative) of the root states of frames
+    /// `from` and `to`.
+    pub fn relative(&self, from: usize, to: usize) -> [f64; 3] {
+        let (a, b) = (&self.root[from], &self.root[to]);
+        let (c, s) = self.heading_cos_sin[from];
+        let d = b.position - a.position;
+        [c * d.x - s * d.y, s * d.x + c * d.y, b.heading - a.heading]
+    }
+
     /// The root states as a T×3 matrix (x, z, heading), for warping.
     pub fn root_rows(&self) -> Array2<f64> {
         let mut out = Array2::zeros((self.root.len(), 3));
@@ -88,6 +101,9 @@ pub struct MotionDatabase {
     pub features: FeatureSpace,
     /// The clips.
     pub clips: Vec<DbClip>,
+    /// The θ columns of both legs' joints, hip to toe (empty when the
+    /// skeleton has no legs [`find_legs`] recognises).
+    pub legs: Vec<usize>,
     /// Every frame's sources stacked, with (clip, frame) of each row.
     stacked: Array2<f64>,
     owners: Vec<(usize, usize)>,
@@ -111,7 +127,7 @@ pub struct MatchOptions {
 
 /// A key next to the gap, seen from the gap's nearer key: its sources, how
 /// many frames lie between the two keys and the root travel from the
-/// earlier of the two to the later (see [`relative`]).
+/// earlier of the two to the later (see [`relative`](super::root::relative)).
 #[derive(Debug, Clone, Copy)]
 pub struct Neighbour<'a> {
     /// The neighbouring key's sources.
@@ -138,7 +154,7 @@ pub struct Context<'a> {
 impl Default for MatchOptions {
     fn default() -> MatchOptions {
         MatchOptions {
-            k: 1024,
+            k: 2048,
             lambda: 64.0,
             mu: 5.0,
             stretch: (0.5, 2.0),
@@ -180,7 +196,7 @@ fn context_cost(
     let last = clip.y.nrows().saturating_sub(1);
     let at = |t: f64| (t.round().max(0.0) as usize).min(last);
     let term = |n: &Neighbour<'_>, from: usize, to: usize, frame: usize| {
-        let r = relative(&clip.root[from], &clip.root[to]);
+        let r = clip.relative(from, to);
         let travel: f64 = r.iter().zip(&n.travel).map(|(a, b)| (a - b).powi(2)).sum();
         distance2(clip.y.row(frame), n.y) + mu * travel
     };
@@ -230,6 +246,17 @@ impl MotionDatabase {
             warnings,
         } = fit(data.view())?;
         let stacked = features.project_all(data.view());
+        let legs = samples
+            .first()
+            .and_then(|c| find_legs(&c.clip.skeleton))
+            .map(|legs| {
+                legs.iter()
+                    .flat_map(|l| [l.hip, l.knee, l.ankle, l.toe])
+                    .flat_map(|j| (0..3).map(move |c| ROOT_PARAMS + 3 * j + c))
+                    .filter(|&i| i < posture.dim())
+                    .collect()
+            })
+            .unwrap_or_default();
         let mut owners = Vec::with_capacity(rows);
         let mut clips = Vec::with_capacity(samples.len());
         let mut start = 0;
@@ -238,13 +265,19 @@ impl MotionDatabase {
             owners.extend((0..t).map(|f| (c, f)));
             let mut contacts = sample.contacts.to_vec();
             contacts.resize(t, [false; 2]);
+            let root = root_path(sample.clip, &posture.forward);
+            let heading_cos_sin = root
+                .iter()
+                .map(|r| (r.heading.cos(), r.heading.sin()))
+                .collect();
             clips.push(DbClip {
                 name: sample.name.to_string(),
                 content: sample.content.map(str::to_string),
                 y: stacked.slice(s![start..start + t, ..]).to_owned(),
                 theta,
-                root: root_path(sample.clip, &posture.forward),
+                root,
                 contacts,
+                heading_cos_sin,
             });
             start += t;
         }
@@ -253,11 +286,22 @@ impl MotionDatabase {
                 posture,
                 features,
                 clips,
+                legs,
                 stacked,
                 owners,
             },
             warnings,
         })
+    }
+
+    /// The squared distance of the legs' θ of `piece`'s first and last
+    /// frames from those of `a` and `b`.
+    pub fn leg_distance(&self, piece: &Piece, a: ArrayView1<f64>, b: ArrayView1<f64>) -> f64 {
+        let theta = &self.clips[piece.clip].theta;
+        self.legs
+            .iter()
+            .map(|&i| (theta[[piece.ta, i]] - a[i]).powi(2) + (theta[[piece.tb, i]] - b[i]).powi(2))
+            .sum()
     }
 
     /// The sources y of a posture θ (section 3.1).
@@ -295,7 +339,7 @@ impl MotionDatabase {
     }
 
     /// The cheapest piece joining sources `ya` to `yb` over `gap` frames with
-    /// the root travel `travel` (see [`relative`]), or `None` when no clip
+    /// the root travel `travel` (see [`relative`](super::root::relative)), or `None` when no clip
     /// is long enough.
     pub fn best_piece(
         &self,
@@ -341,6 +385,9 @@ impl MotionDatabase {
         let d = gap.max(1) as f64;
         let shortest = ((options.stretch.0 * d).ceil() as usize).max(1);
         let longest = ((options.stretch.1 * d).floor() as usize).max(shortest);
+        let stretch_log: Vec<f64> = (shortest..=longest)
+            .map(|len| (len as f64 / d).ln())
+            .collect();
         let mut found: Vec<Piece> = Vec::new();
         for (da, c, ta) in self.nearest(ya, options.k.max(1)) {
             let clip = &self.clips[c];
@@ -354,8 +401,8 @@ impl MotionDatabase {
                     .zip(yb.iter())
                     .map(|(a, b)| (a - b) * (a - b))
                     .sum();
-                let stretch = ((tb - ta) as f64 / d).ln();
-                let r = relative(&clip.root[ta], &clip.root[tb]);
+                let stretch = stretch_log[tb - ta - shortest];
+                let r = clip.relative(ta, tb);
                 let travel_err: f64 = r.iter().zip(&travel).map(|(a, b)| (a - b).powi(2)).sum();
                 let around = if options.context > 0.0 {
                     options.context
@@ -395,5 +442,40 @@ impl MotionDatabase {
             }
         }
         kept
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synth::root::relative;
+    use nalgebra::Vector2;
+
+    #[test]
+    fn cached_travel_equals_relative() {
+        let root: Vec<RootState> = (0..5)
+            .map(|i| RootState {
+                position: Vector2::new(0.3 * i as f64, -0.1 * (i * i) as f64),
+                heading: 0.7 * i as f64 - 1.0,
+            })
+            .collect();
+        let clip = DbClip {
+            name: "test".into(),
+            content: None,
+            theta: Array2::zeros((5, 1)),
+            y: Array2::zeros((5, 1)),
+            heading_cos_sin: root
+                .iter()
+                .map(|r| (r.heading.cos(), r.heading.sin()))
+                .collect(),
+            root: root.clone(),
+            contacts: vec![[false; 2]; 5],
+        };
+        for (a, b) in [(0, 4), (3, 1), (2, 2)] {
+            let (x, y) = (clip.relative(a, b), relative(&root[a], &root[b]));
+            for k in 0..3 {
+                assert!((x[k] - y[k]).abs() < 1e-12, "{a}->{b}: {x:?} vs {y:?}");
+            }
+        }
     }
 }

@@ -5,7 +5,7 @@
 //! root path misses the true one by about as much as the straight line
 //! between the keys does; what the pieces know is in their consensus. So the
 //! paths are averaged over many pieces, a piece whose own travel differs
-//! from the keys' counts less, the average is pulled towards the paths' geometric
+//! from the keys' or whose legs are further from the keys' counts less, the average is pulled towards the paths' geometric
 //! median (a few pieces far off the rest do not drag it), and the resulting
 //! deviation from the straight line is scaled: kept less between keys that
 //! barely move (a bow's sway is not the sway of this bow), and kept slightly
@@ -22,6 +22,18 @@ use ndarray::{s, Array2, ArrayView2};
 pub fn travel_weight(own: f64, keys: f64, strength: f64) -> f64 {
     let ratio = ((own + 0.05) / (keys + 0.05)).ln();
     (-strength * ratio * ratio).exp()
+}
+
+/// The factor on a piece's root weight for legs `excess` further (squared
+/// θ distance) from the keys' than the closest piece's: exp(−excess /
+/// temperature), 1 for a temperature of 0. The legs decide where the root
+/// goes, and the matching cost weighs them no more than the arms.
+pub fn leg_weight(excess: f64, temperature: f64) -> f64 {
+    if temperature > 0.0 {
+        (-excess.max(0.0) / temperature).exp()
+    } else {
+        1.0
+    }
 }
 
 /// Weights that move the weighted mean of `paths` (each the horizontal
@@ -98,6 +110,13 @@ mod tests {
         assert_eq!(travel_weight(0.6, 0.6, 3.0), 1.0);
         assert!(travel_weight(1.2, 0.6, 3.0) < 0.5);
         assert!(travel_weight(0.0, 0.6, 3.0) < travel_weight(0.3, 0.6, 3.0));
+    }
+
+    #[test]
+    fn closer_legs_weigh_more() {
+        assert_eq!(leg_weight(0.0, 0.5), 1.0);
+        assert!(leg_weight(1.0, 0.5) < leg_weight(0.5, 0.5));
+        assert_eq!(leg_weight(3.0, 0.0), 1.0);
     }
 
     #[test]
