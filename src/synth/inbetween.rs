@@ -61,8 +61,11 @@ pub struct InbetweenOptions {
     /// [`ChordMap`]); 0 never fits it.
     pub chord: f64,
     /// How strongly a piece's root weight falls with the log ratio of its
-    /// root travel to the keys' (see [`travel_weight`]).
+    /// root travel's length to the keys' (see [`travel_weight`]).
     pub travel_weight: f64,
+    /// How strongly it falls with the difference of the two travels
+    /// relative to the keys' (see [`travel_weight`]).
+    pub travel_vector_weight: f64,
     /// Weiszfeld steps pulling the blended root path towards the pieces'
     /// geometric median (see [`median_weights`]); 0: the weighted mean.
     pub median_steps: usize,
@@ -89,6 +92,7 @@ impl Default for InbetweenOptions {
             key_velocity: 0.15,
             chord: 0.1,
             travel_weight: 3.0,
+            travel_vector_weight: 1.0,
             median_steps: 3,
             sway_gain: 1.15,
             still_travel: 0.15,
@@ -436,11 +440,14 @@ pub fn synthesize(
                     .map(|q| {
                         let w = |t: f64| (-(q.cost - p.cost) / t.max(1e-9)).exp();
                         let clip = &db.clips[q.clip];
-                        let own = (clip.root[q.tb].position - clip.root[q.ta].position).norm();
                         let w = [
                             w(options.pose_temperature),
                             w(options.temperature)
-                                * travel_weight(own, span, options.travel_weight)
+                                * travel_weight(
+                                    clip.relative(q.ta, q.tb),
+                                    travel,
+                                    (options.travel_weight, options.travel_vector_weight),
+                                )
                                 * leg_weight(legs(q) - closest, options.leg_temperature),
                         ];
                         (w, piece_segment(db, *q, (a, b), gap, options.chord))

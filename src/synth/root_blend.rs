@@ -15,13 +15,20 @@ use super::displacement::Base;
 use nalgebra::Vector2;
 use ndarray::{s, Array2, ArrayView2};
 
-/// The factor on a piece's root weight for how its root travel `own` (m)
-/// compares with the keys' `keys`: exp(−strength · ln²((own + 5 cm) /
-/// (keys + 5 cm))), so that pieces moving twice or half as far count less
-/// and nearly still pieces are compared on a scale of centimetres.
-pub fn travel_weight(own: f64, keys: f64, strength: f64) -> f64 {
-    let ratio = ((own + 0.05) / (keys + 0.05)).ln();
-    (-strength * ratio * ratio).exp()
+/// The factor on a piece's root weight for how its root travel `own`
+/// compares with the keys' `keys` (each [`relative`](super::root::relative):
+/// x and z in the heading frame, m, and the turn), with strengths
+/// `(length, vector)`: exp(−length · ln²((|own| + 5 cm) / (|keys| + 5 cm)))
+/// so that pieces moving twice or half as far count less and nearly still
+/// pieces are compared on a scale of centimetres, times
+/// exp(−vector · |own − keys|² / (|keys|² + (10 cm)²)) so that a piece
+/// travelling another way (sideways, backwards) counts less.
+pub fn travel_weight(own: [f64; 3], keys: [f64; 3], (length, vector): (f64, f64)) -> f64 {
+    let norm = |v: [f64; 3]| v[0].hypot(v[1]);
+    let ratio = ((norm(own) + 0.05) / (norm(keys) + 0.05)).ln();
+    let miss = (own[0] - keys[0]).powi(2) + (own[1] - keys[1]).powi(2);
+    let scale = norm(keys).powi(2) + 0.01;
+    (-length * ratio * ratio - vector * miss / scale).exp()
 }
 
 /// The factor on a piece's root weight for legs `excess` further (squared
@@ -107,9 +114,13 @@ mod tests {
 
     #[test]
     fn equal_travel_keeps_the_weight() {
-        assert_eq!(travel_weight(0.6, 0.6, 3.0), 1.0);
-        assert!(travel_weight(1.2, 0.6, 3.0) < 0.5);
-        assert!(travel_weight(0.0, 0.6, 3.0) < travel_weight(0.3, 0.6, 3.0));
+        let keys = [0.0, 0.6, 0.1];
+        let s = (3.0, 1.0);
+        assert_eq!(travel_weight(keys, keys, s), 1.0);
+        assert!(travel_weight([0.0, 1.2, 0.0], keys, s) < 0.5);
+        assert!(travel_weight([0.0, 0.0, 0.0], keys, s) < travel_weight([0.0, 0.3, 0.0], keys, s));
+        let sideways = travel_weight([0.6, 0.0, 0.0], keys, s);
+        assert!(sideways < 0.3, "same length, another way: {sideways}");
     }
 
     #[test]
