@@ -14,7 +14,7 @@ use super::contact::{detect_above, plant};
 use super::inbetween::{synthesize as inbetween, InbetweenOptions, Key, Synthesis};
 use super::keyframes::{end_of, euler_xyz, relaxed_pose, stage_of};
 use super::library::{missing_content, MotionLibrary};
-use super::matching::MotionDatabase;
+use super::matching::{MatchOptions, MotionDatabase};
 use super::root::{nearest_turn, RootState};
 use super::style::apply_style;
 use super::timewarp::sample_row;
@@ -49,9 +49,19 @@ const MAX_STRETCH: usize = 45;
 /// spline only when it is far off, since the keys taken from a verb's clip
 /// already chose the motion and a bent clip beats a spline.
 fn storyboard_options() -> InbetweenOptions {
+    let defaults = InbetweenOptions::default();
     InbetweenOptions {
         fallback_cost: 400.0,
-        ..InbetweenOptions::default()
+        // A quarter of the benchmark's search and blend, which cost three
+        // times the build time for a root path a few centimetres closer:
+        // builds and watch rebuilds stay within their time goals (`cargo
+        // bench --bench build`, `--bench watch_latency`).
+        matching: MatchOptions {
+            k: 512,
+            ..defaults.matching
+        },
+        blend: 32,
+        ..defaults
     }
 }
 
