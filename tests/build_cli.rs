@@ -207,3 +207,21 @@ fn a_json_output_needs_emit_board() {
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(json.is_file());
 }
+
+#[test]
+fn watch_refuses_a_json_output_without_emit_board_as_build_does() {
+    let dir = scratch("watch_cli_dot_json");
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/walk.ekonte");
+    let json = dir.join("walk.json");
+    let out = ekonte(&[
+        OsStr::new("watch"),
+        file.as_os_str(),
+        OsStr::new("-o"),
+        json.as_os_str(),
+    ]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("must end in `.glb` or `.gltf`"), "{err}");
+    assert!(err.contains("--emit board"), "{err}");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+}

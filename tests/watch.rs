@@ -59,8 +59,11 @@ impl Watcher {
 
     /// Watching with `-o OUTPUT`, the feature-space cache kept in `dir`.
     fn start_to(dir: &Path, output: &str) -> Watcher {
+        let board = output.ends_with(".json");
+        let emit: &[&str] = if board { &["--emit", "board"] } else { &[] };
         let mut child = Command::new(env!("CARGO_BIN_EXE_ekonte"))
             .args(["watch", "scene.ekonte", "-o", output])
+            .args(emit)
             .current_dir(dir)
             .env("EKONTE_CACHE_DIR", dir.join("cache"))
             .env("NO_COLOR", "1")

@@ -40,6 +40,27 @@ pub(crate) fn fail(message: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(2)
 }
 
+/// Refuses (exit code 2) a glTF output whose name is not `.glb` or
+/// `.gltf`, pointing a `.json` at `--emit board`; any name does for the
+/// Board. Shared by `build` and `watch`.
+pub(crate) fn check_output(kind: Emit, output: &Path) -> Result<(), ExitCode> {
+    if kind == Emit::Board || emit::gltf_form(output).is_some() {
+        return Ok(());
+    }
+    let json = output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    Err(fail(format!(
+        "the output `{}` must end in `.glb` or `.gltf`{}",
+        output.display(),
+        if json {
+            "; add `--emit board` to write the checked storyboard as JSON"
+        } else {
+            ""
+        }
+    )))
+}
+
 /// The codes of the notes that say how many diagnostics were not shown.
 const NOT_SHOWN: [&str; 2] = ["E0099", "W0099"];
 
@@ -127,19 +148,10 @@ pub fn build(args: BuildArgs) -> ExitCode {
         Emit::Gltf => args.file.with_extension("glb"),
         Emit::Board => args.file.with_extension("board.json"),
     });
-    if kind == Emit::Gltf && main_out != stdout && emit::gltf_form(&main_out).is_none() {
-        let json = main_out
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-        return fail(format!(
-            "the output `{}` must end in `.glb` or `.gltf`{}",
-            main_out.display(),
-            if json {
-                "; add `--emit board` to write the checked storyboard as JSON"
-            } else {
-                ""
-            }
-        ));
+    if main_out != stdout {
+        if let Err(code) = check_output(kind, &main_out) {
+            return code;
+        }
     }
     let Checked {
         mut sources,

@@ -1,6 +1,7 @@
 //! `ekonte watch FILE`: recompile on every save until Ctrl-C.
 
-use super::compile::fail;
+use super::compile::{check_output, fail};
+use super::Emit;
 use crate::watch::{AnimationCompiler, BoardCompiler, Compiler, Status, Watch};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -11,8 +12,13 @@ use std::process::ExitCode;
 pub struct WatchArgs {
     /// The storyboard to compile and watch.
     pub file: PathBuf,
-    /// Output file: `.glb`, or `.gltf` (with a `.bin` beside it), or `.json`
-    /// for the checked Board; defaults to the input with `.glb`.
+    /// What to write on every successful compile; glTF unless `--emit
+    /// board`.
+    #[arg(long, value_enum)]
+    pub emit: Option<Emit>,
+    /// Output file: `.glb` or `.gltf` (with a `.bin` beside it) for glTF,
+    /// any name for the Board; defaults to the input with `.glb`
+    /// (`.board.json` for the Board).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Also write each character's motion as BVH.
@@ -31,10 +37,11 @@ pub struct WatchArgs {
 /// Runs `ekonte watch`: exit code 0 when stopped by Ctrl-C, 2 when watching
 /// cannot start.
 pub fn run(args: WatchArgs) -> ExitCode {
-    let output = args
-        .output
-        .clone()
-        .unwrap_or_else(|| args.file.with_extension("glb"));
+    let kind = args.emit.unwrap_or(Emit::Gltf);
+    let output = args.output.clone().unwrap_or_else(|| match kind {
+        Emit::Gltf => args.file.with_extension("glb"),
+        Emit::Board => args.file.with_extension("board.json"),
+    });
     if output == Path::new("-") {
         return fail("`watch` writes files; give an output path instead of `-`");
     }
@@ -43,13 +50,10 @@ pub fn run(args: WatchArgs) -> ExitCode {
         .ok()
         .and_then(|c| c.parse().ok())
         .unwrap_or(100);
-    let board_only = output.extension().is_some_and(|e| e == "json");
-    if !board_only && crate::emit::gltf_form(&output).is_none() {
-        return fail(format!(
-            "`{}`: the output must end in .glb, .gltf or .json",
-            output.display()
-        ));
+    if let Err(code) = check_output(kind, &output) {
+        return code;
     }
+    let board_only = kind == Emit::Board;
     let compiler: Box<dyn Compiler> = if board_only {
         Box::new(BoardCompiler {
             output,
