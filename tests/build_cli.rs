@@ -179,23 +179,33 @@ fn build_json_prints_an_empty_array_on_success() {
     assert!(glb.is_file());
 }
 
-#[test]
-fn a_json_output_needs_emit_board() {
-    let dir = scratch("build_cli_dot_json");
+/// Runs `ekonte COMMAND examples/walk.ekonte -o walk.json` in a fresh
+/// folder named `name` and checks that it is refused (exit code 2, pointing
+/// at `--emit board`) without writing anything; returns the folder and the
+/// storyboard.
+fn refuses_json_without_emit_board(command: &str, name: &str) -> (PathBuf, PathBuf) {
+    let dir = scratch(name);
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/walk.ekonte");
     let json = dir.join("walk.json");
     let out = ekonte(&[
-        OsStr::new("build"),
+        OsStr::new(command),
         file.as_os_str(),
         OsStr::new("-o"),
         json.as_os_str(),
     ]);
     let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(out.status.code(), Some(2), "{command}: {err}");
     assert!(err.contains("must end in `.glb` or `.gltf`"), "{err}");
     assert!(err.contains("--emit board"), "{err}");
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+    (dir, file)
+}
+
+#[test]
+fn a_json_output_needs_emit_board() {
+    let (dir, file) = refuses_json_without_emit_board("build", "build_cli_dot_json");
     // With it, the Board is written.
+    let json = dir.join("walk.json");
     let out = ekonte(&[
         OsStr::new("build"),
         file.as_os_str(),
@@ -210,18 +220,5 @@ fn a_json_output_needs_emit_board() {
 
 #[test]
 fn watch_refuses_a_json_output_without_emit_board_as_build_does() {
-    let dir = scratch("watch_cli_dot_json");
-    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/walk.ekonte");
-    let json = dir.join("walk.json");
-    let out = ekonte(&[
-        OsStr::new("watch"),
-        file.as_os_str(),
-        OsStr::new("-o"),
-        json.as_os_str(),
-    ]);
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("must end in `.glb` or `.gltf`"), "{err}");
-    assert!(err.contains("--emit board"), "{err}");
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+    refuses_json_without_emit_board("watch", "watch_cli_dot_json");
 }
