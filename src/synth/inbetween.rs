@@ -3,9 +3,11 @@
 //!
 //! For each pair of consecutive keys: project both into the feature space,
 //! find the cheapest clip piece ([`MotionDatabase::best_piece`]), time-warp
-//! it to the gap, place its root path at the first key, and bend posture and
-//! root through both keys with a smooth displacement whose slopes give one
-//! velocity at every key, so that consecutive pieces join without a jump.
+//! it to the gap, place its root path at the first key (the root paths of
+//! many pieces combined as [`root_blend`](super::root_blend) describes),
+//! and bend posture and root through both keys with a smooth displacement
+//! whose slopes give one velocity at every key, so that consecutive pieces
+//! join without a jump.
 //! Where no piece is cheap enough, a spline in feature space is used instead
 //! and a warning names the two keys.
 
@@ -16,7 +18,7 @@ use super::matching::{
 };
 use super::root::{nearest_turn, relative, ChordMap, RootState};
 use super::root_blend::{
-    deviation_gain, leg_weight, median_weights, scale_deviation, travel_weight,
+    deviation_gain, from_logs, leg_log_weight, median_weights, scale_deviation, travel_log_weight,
 };
 use super::timewarp::{sample_row, slope, warp, warp_times};
 use crate::diag::{Diagnostic, Warned};
@@ -61,10 +63,10 @@ pub struct InbetweenOptions {
     /// [`ChordMap`]); 0 never fits it.
     pub chord: f64,
     /// How strongly a piece's root weight falls with the log ratio of its
-    /// root travel's length to the keys' (see [`travel_weight`]).
+    /// root travel's length to the keys' (see [`travel_log_weight`]).
     pub travel_weight: f64,
     /// How strongly it falls with the difference of the two travels
-    /// relative to the keys' (see [`travel_weight`]).
+    /// relative to the keys' (see [`travel_log_weight`]).
     pub travel_vector_weight: f64,
     /// Weiszfeld steps pulling the blended root path towards the pieces'
     /// geometric median (see [`median_weights`]); 0: the weighted mean.
@@ -435,22 +437,28 @@ pub fn synthesize(
                 let span = (b.root.position - a.root.position).norm();
                 let legs = |q: &Piece| db.leg_distance(q, a.theta.view(), b.theta.view());
                 let closest = pieces.iter().map(legs).fold(f64::INFINITY, f64::min);
-                let parts: Vec<([f64; 2], Segment)> = pieces
+                // The root's weights in logs: cost, travel and legs.
+                let root_logs: Vec<f64> = pieces
                     .iter()
                     .map(|q| {
-                        let w = |t: f64| (-(q.cost - p.cost) / t.max(1e-9)).exp();
-                        let clip = &db.clips[q.clip];
-                        let w = [
-                            w(options.pose_temperature),
-                            w(options.temperature)
-                                * travel_weight(
-                                    clip.relative(q.ta, q.tb),
-                                    travel,
-                                    (options.travel_weight, options.travel_vector_weight),
-                                )
-                                * leg_weight(legs(q) - closest, options.leg_temperature),
-                        ];
-                        (w, piece_segment(db, *q, (a, b), gap, options.chord))
+                        -(q.cost - p.cost) / options.temperature.max(1e-9)
+                            + travel_log_weight(
+                                db.clips[q.clip].relative(q.ta, q.tb),
+                                travel,
+                                (options.travel_weight, options.travel_vector_weight),
+                            )
+                            + leg_log_weight(legs(q) - closest, options.leg_temperature)
+                    })
+                    .collect();
+                let parts: Vec<([f64; 2], Segment)> = pieces
+                    .iter()
+                    .zip(from_logs(&root_logs))
+                    .map(|(q, root)| {
+                        let pose = (-(q.cost - p.cost) / options.pose_temperature.max(1e-9)).exp();
+                        (
+                            [pose, root],
+                            piece_segment(db, *q, (a, b), gap, options.chord),
+                        )
                     })
                     .collect();
                 let mut segment = blend(median_root_weights(parts, options.median_steps));

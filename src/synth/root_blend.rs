@@ -15,32 +15,41 @@ use super::displacement::Base;
 use nalgebra::Vector2;
 use ndarray::{s, Array2, ArrayView2};
 
-/// The factor on a piece's root weight for how its root travel `own`
-/// compares with the keys' `keys` (each [`relative`](super::root::relative):
-/// x and z in the heading frame, m, and the turn), with strengths
-/// `(length, vector)`: exp(−length · ln²((|own| + 5 cm) / (|keys| + 5 cm)))
-/// so that pieces moving twice or half as far count less and nearly still
-/// pieces are compared on a scale of centimetres, times
-/// exp(−vector · |own − keys|² / (|keys|² + (10 cm)²)) so that a piece
-/// travelling another way (sideways, backwards) counts less.
-pub fn travel_weight(own: [f64; 3], keys: [f64; 3], (length, vector): (f64, f64)) -> f64 {
+/// The log of the factor on a piece's root weight for how its root travel
+/// `own` compares with the keys' `keys` (each
+/// [`relative`](super::root::relative): x and z in the heading frame, m, and
+/// the turn), with strengths `(length, vector)`:
+/// −length · ln²((|own| + 5 cm) / (|keys| + 5 cm)), so that pieces moving
+/// twice or half as far count less and nearly still pieces are compared on
+/// a scale of centimetres, minus vector · |own − keys|² / (|keys|² +
+/// (10 cm)²), so that a piece travelling another way (sideways, backwards)
+/// counts less. Logs, because between still keys a travelling piece's
+/// factor is far below the smallest float.
+pub fn travel_log_weight(own: [f64; 3], keys: [f64; 3], (length, vector): (f64, f64)) -> f64 {
     let norm = |v: [f64; 3]| v[0].hypot(v[1]);
     let ratio = ((norm(own) + 0.05) / (norm(keys) + 0.05)).ln();
     let miss = (own[0] - keys[0]).powi(2) + (own[1] - keys[1]).powi(2);
     let scale = norm(keys).powi(2) + 0.01;
-    (-length * ratio * ratio - vector * miss / scale).exp()
+    -length * ratio * ratio - vector * miss / scale
 }
 
-/// The factor on a piece's root weight for legs `excess` further (squared
-/// θ distance) from the keys' than the closest piece's: exp(−excess /
-/// temperature), 1 for a temperature of 0. The legs decide where the root
-/// goes, and the matching cost weighs them no more than the arms.
-pub fn leg_weight(excess: f64, temperature: f64) -> f64 {
+/// The log of the factor on a piece's root weight for legs `excess`
+/// further (squared θ distance) from the keys' than the closest piece's:
+/// −excess / temperature, 0 for a temperature of 0. The legs decide where
+/// the root goes, and the matching cost weighs them no more than the arms.
+pub fn leg_log_weight(excess: f64, temperature: f64) -> f64 {
     if temperature > 0.0 {
-        (-excess.max(0.0) / temperature).exp()
+        -excess.max(0.0) / temperature
     } else {
-        1.0
+        0.0
     }
+}
+
+/// Weights from log weights, the largest 1 (so that they never all
+/// underflow to 0).
+pub fn from_logs(logs: &[f64]) -> Vec<f64> {
+    let top = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    logs.iter().map(|l| (l - top).exp()).collect()
 }
 
 /// Weights that move the weighted mean of `paths` (each the horizontal
@@ -116,18 +125,31 @@ mod tests {
     fn equal_travel_keeps_the_weight() {
         let keys = [0.0, 0.6, 0.1];
         let s = (3.0, 1.0);
-        assert_eq!(travel_weight(keys, keys, s), 1.0);
-        assert!(travel_weight([0.0, 1.2, 0.0], keys, s) < 0.5);
-        assert!(travel_weight([0.0, 0.0, 0.0], keys, s) < travel_weight([0.0, 0.3, 0.0], keys, s));
-        let sideways = travel_weight([0.6, 0.0, 0.0], keys, s);
-        assert!(sideways < 0.3, "same length, another way: {sideways}");
+        let w = |own| travel_log_weight(own, keys, s).exp();
+        assert_eq!(w(keys), 1.0);
+        assert!(w([0.0, 1.2, 0.0]) < 0.5);
+        assert!(w([0.0, 0.0, 0.0]) < w([0.0, 0.3, 0.0]));
+        assert!(w([0.6, 0.0, 0.0]) < 0.3, "same length, another way");
     }
 
     #[test]
     fn closer_legs_weigh_more() {
-        assert_eq!(leg_weight(0.0, 0.5), 1.0);
-        assert!(leg_weight(1.0, 0.5) < leg_weight(0.5, 0.5));
-        assert_eq!(leg_weight(3.0, 0.0), 1.0);
+        assert_eq!(leg_log_weight(0.0, 0.5), 0.0);
+        assert!(leg_log_weight(1.0, 0.5) < leg_log_weight(0.5, 0.5));
+        assert_eq!(leg_log_weight(3.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn weights_from_logs_never_all_vanish() {
+        // Still keys, pieces that all travel metres: every factor underflows.
+        let still = [0.0, 0.0, 0.0];
+        let logs: Vec<f64> = [3.0, 4.0]
+            .map(|d| travel_log_weight([0.0, d, 0.0], still, (3.0, 1.0)))
+            .to_vec();
+        assert!(logs.iter().all(|l| l.exp() == 0.0), "{logs:?}");
+        let w = from_logs(&logs);
+        assert_eq!(w[0], 1.0);
+        assert!(w[1] >= 0.0 && w[1] < 1.0);
     }
 
     #[test]
