@@ -175,12 +175,18 @@ fn piece_segment(
         end_slope: scale(slope(clip.theta.view(), tb)),
         rows: theta,
     };
-    let rows = clip.root_rows();
+    // The root channels from a frame before the piece to one after it (all
+    // the slopes need), times counted from the first of them.
+    let from = piece.ta.saturating_sub(1);
+    let rows = clip.root_rows(from..=(piece.tb + 1).min(clip.root.len() - 1));
+    let (ta, tb) = (ta - from as f64, tb - from as f64);
     let place = root_placer(rows.view(), (ta, tb), (a, b), chord);
     let mut root = Array2::zeros((times.len(), 3));
     for (i, &t) in times.iter().enumerate() {
-        root.row_mut(i)
-            .assign(&ndarray::arr1(&place(&sample_row(rows.view(), t))));
+        root.row_mut(i).assign(&ndarray::arr1(&place(&sample_row(
+            rows.view(),
+            t - from as f64,
+        ))));
     }
     let placed_slope = |t: f64| -> Vec<f64> {
         let last = (rows.nrows() - 1) as f64;
@@ -435,19 +441,23 @@ pub fn synthesize(
         let segment = match pieces.first() {
             Some(p) if p.cost <= options.fallback_cost => {
                 let span = (b.root.position - a.root.position).norm();
-                let legs = |q: &Piece| db.leg_distance(q, a.theta.view(), b.theta.view());
-                let closest = pieces.iter().map(legs).fold(f64::INFINITY, f64::min);
+                let legs: Vec<f64> = pieces
+                    .iter()
+                    .map(|q| db.leg_distance(q, a.theta.view(), b.theta.view()))
+                    .collect();
+                let closest = legs.iter().copied().fold(f64::INFINITY, f64::min);
                 // The root's weights in logs: cost, travel and legs.
                 let root_logs: Vec<f64> = pieces
                     .iter()
-                    .map(|q| {
+                    .zip(&legs)
+                    .map(|(q, legs)| {
                         -(q.cost - p.cost) / options.temperature.max(1e-9)
                             + travel_log_weight(
                                 db.clips[q.clip].relative(q.ta, q.tb),
                                 travel,
                                 (options.travel_weight, options.travel_vector_weight),
                             )
-                            + leg_log_weight(legs(q) - closest, options.leg_temperature)
+                            + leg_log_weight(legs - closest, options.leg_temperature)
                     })
                     .collect();
                 let parts: Vec<([f64; 2], Segment)> = pieces

@@ -9,7 +9,7 @@
 //! with the one between the keys.
 
 use super::contact::find_legs;
-use super::root::{root_path, RootState};
+use super::root::{relative_turned, root_path, RootState};
 use crate::diag::{Diagnostics, Warned};
 use crate::ica::{FeatureSpace, IcaSettings};
 use crate::mocap::posture::ROOT_PARAMS;
@@ -63,16 +63,15 @@ impl DbClip {
     /// [`relative`](super::root::relative) of the root states of frames
     /// `from` and `to`.
     pub fn relative(&self, from: usize, to: usize) -> [f64; 3] {
-        let (a, b) = (&self.root[from], &self.root[to]);
-        let (c, s) = self.heading_cos_sin[from];
-        let d = b.position - a.position;
-        [c * d.x - s * d.y, s * d.x + c * d.y, b.heading - a.heading]
+        relative_turned(&self.root[from], self.heading_cos_sin[from], &self.root[to])
     }
 
-    /// The root states as a T×3 matrix (x, z, heading), for warping.
-    pub fn root_rows(&self) -> Array2<f64> {
-        let mut out = Array2::zeros((self.root.len(), 3));
-        for (mut row, s) in out.axis_iter_mut(Axis(0)).zip(&self.root) {
+    /// The root states of `frames` as a matrix of rows (x, z, heading), for
+    /// warping.
+    pub fn root_rows(&self, frames: std::ops::RangeInclusive<usize>) -> Array2<f64> {
+        let states = &self.root[frames];
+        let mut out = Array2::zeros((states.len(), 3));
+        for (mut row, s) in out.axis_iter_mut(Axis(0)).zip(states) {
             row.assign(&ndarray::arr1(&s.channels()));
         }
         out

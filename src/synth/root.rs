@@ -85,9 +85,20 @@ pub fn place(path: &[RootState], start: &RootState, turn: f64) -> Vec<RootState>
 /// Where `to` is seen from `from`: the displacement in `from`'s heading
 /// frame (x left, z forward) and the change of heading.
 pub fn relative(from: &RootState, to: &RootState) -> [f64; 3] {
+    let h = from.heading;
+    relative_turned(from, (h.cos(), h.sin()), to)
+}
+
+/// [`relative`] with the cosine and sine of `from`'s heading given (the
+/// piece search caches them per clip frame): the displacement turned by
+/// −heading about +Y.
+pub fn relative_turned(from: &RootState, (cos, sin): (f64, f64), to: &RootState) -> [f64; 3] {
     let d = to.position - from.position;
-    let v = yaw(-from.heading) * Vector3::new(d.x, 0.0, d.y);
-    [v.x, v.z, to.heading - from.heading]
+    [
+        cos * d.x - sin * d.y,
+        sin * d.x + cos * d.y,
+        to.heading - from.heading,
+    ]
 }
 
 /// A map of the floor that takes a path's chord (the segment from its first
