@@ -58,6 +58,10 @@ pub struct Panel {
     pub start_frame: u64,
     pub end_frame: u64,
     pub camera: Camera,
+    /// The size (width, height) in pixels of the picture the panel's
+    /// drawings are drawn in (`canvas`): drawings are then read through the
+    /// camera's own picture. `None`: each drawing is fitted to the stage.
+    pub canvas: Option<[f64; 2]>,
     pub directions: Vec<String>,
     pub dialogue: Vec<Line>,
     /// Where every character on stage stands at the panel's start.

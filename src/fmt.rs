@@ -165,6 +165,11 @@ impl Printer {
         self.out.push(')');
     }
 
+    /// `canvas 480x360`, the sides' numbers as written.
+    fn canvas(&mut self, c: &Canvas) {
+        let _ = write!(self.out, "canvas {}x{}", c.width.raw, c.height.raw);
+    }
+
     fn item(&mut self, item: &Item, d: usize) {
         match item {
             Item::Title(s) => {
@@ -175,6 +180,7 @@ impl Printer {
                 self.word("fps ");
                 self.quantity(q);
             }
+            Item::Canvas(c) => self.canvas(c),
             Item::Library(s) => {
                 self.word("library ");
                 self.string(s);
@@ -283,6 +289,7 @@ impl Printer {
                 self.word("camera ");
                 self.braced(b, d, |p, c, _| p.camera_prop(c));
             }
+            PanelStmt::Canvas(c) => self.canvas(c),
             PanelStmt::Direction(s) => {
                 self.word("direction ");
                 self.string(s);

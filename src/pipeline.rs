@@ -8,7 +8,8 @@ use crate::animation::Animation;
 use crate::board::Board;
 use crate::diag::{Diagnostics, Warned};
 use crate::ica::Cache;
-use crate::lift::{lift_board, prior_from_clips, LiftSkeleton, PosePrior};
+use crate::lift::board::{lift_board_fitted, FittedBoard};
+use crate::lift::{prior_from_clips, BoardLiftOptions, LiftSkeleton, PosePrior};
 use crate::source::SourceMap;
 use crate::synth::library::{LibraryOrigin, MotionLibrary};
 use crate::synth::storyboard::DrawnPose;
@@ -22,6 +23,16 @@ pub struct Pipeline {
     library: Option<Arc<MotionLibrary>>,
     /// The pose prior fitted on the kept library's clips.
     prior: Option<Arc<PosePrior>>,
+}
+
+/// A compiled storyboard: the board the later stages made of the checked
+/// one (the characters' bodies fitted to their drawings) and its motion.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Animated {
+    /// The board to write the outputs from.
+    pub board: Board,
+    /// The motion of its characters.
+    pub animation: Animation,
 }
 
 /// Every how many library frames one goes into the pose prior.
@@ -61,22 +72,38 @@ impl Pipeline {
         Ok(Warned { value, warnings })
     }
 
-    /// The animation of `board`: library, lifted key poses, synthesis.
+    /// The animation of `board` (see [`Pipeline::compile`]), for callers
+    /// that write nothing of the characters' bodies.
     pub fn animate(
         &mut self,
         board: &Board,
         sources: &mut SourceMap,
     ) -> Result<Warned<Animation>, Diagnostics> {
+        let Warned { value, warnings } = self.compile(board, sources)?;
+        Ok(Warned {
+            value: value.animation,
+            warnings,
+        })
+    }
+
+    /// The later stages on `board`: library, lifted key poses (each
+    /// character drawn on a canvas given the body fitted to its drawings),
+    /// synthesis. The outputs are written from the returned board.
+    pub fn compile(
+        &mut self,
+        board: &Board,
+        sources: &mut SourceMap,
+    ) -> Result<Warned<Animated>, Diagnostics> {
         crate::synth::check_size(board)?;
         let Warned {
             value: library,
             mut warnings,
         } = self.library(board, sources)?;
         let prior = self.prior(&library);
-        let lifted = lift_board(board, Some(&prior));
+        let lifted = lift_board_fitted(board, Some(&prior), &BoardLiftOptions::default());
         warnings.extend(lifted.warnings);
-        let drawn: Vec<DrawnPose> = lifted
-            .value
+        let FittedBoard { board, keys } = lifted.value;
+        let drawn: Vec<DrawnPose> = keys
             .into_iter()
             .map(|k| DrawnPose {
                 panel: k.panel,
@@ -84,10 +111,13 @@ impl Pipeline {
                 rotations: k.rotations,
             })
             .collect();
-        let animation = crate::synth::synthesize(board, &library, &drawn)?;
+        let animation = crate::synth::synthesize(&board, &library, &drawn)?;
         warnings.extend(animation.warnings);
         Ok(Warned {
-            value: animation.value,
+            value: Animated {
+                board,
+                animation: animation.value,
+            },
             warnings,
         })
     }

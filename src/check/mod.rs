@@ -6,6 +6,7 @@
 //! Board with its warnings, or every diagnostic found.
 
 mod camera;
+mod canvas;
 mod cast;
 mod defs;
 mod load;
@@ -163,6 +164,7 @@ pub fn stdlib_skeleton(name: &str) -> Option<Skeleton> {
 pub const KEYWORDS: &[&str] = &[
     "title",
     "fps",
+    "canvas",
     "library",
     "include",
     "cast",
@@ -194,6 +196,8 @@ pub(crate) struct Checker<'a> {
     pub(crate) sources: &'a SourceMap,
     pub(crate) diags: Diagnostics,
     pub(crate) fps: f64,
+    /// The file's `canvas` (width, height in pixels), if it sets one.
+    pub(crate) canvas: Option<[f64; 2]>,
     pub(crate) skeletons: HashMap<String, (Skeleton, Span)>,
     pub(crate) shots: HashMap<String, defs::Shot>,
     pub(crate) angles: HashMap<String, defs::Angle>,
@@ -216,6 +220,7 @@ impl<'a> Checker<'a> {
             sources,
             diags,
             fps: 30.0,
+            canvas: None,
             skeletons: HashMap::new(),
             shots: HashMap::new(),
             angles: HashMap::new(),
@@ -300,7 +305,7 @@ impl<'a> Checker<'a> {
         })
     }
 
-    /// `title`, `fps` and `library`, each at most once.
+    /// `title`, `fps`, `canvas` and `library`, each at most once.
     fn settings(&mut self, items: &[SourcedItem], main: FileId) -> Settings {
         let mut title = None;
         let mut library = LibraryRef::Stdlib;
@@ -310,6 +315,7 @@ impl<'a> Checker<'a> {
             let (key, span) = match &it.item {
                 Item::Title(s) => ("title", s.span),
                 Item::Fps(q) => ("fps", q.span),
+                Item::Canvas(c) => ("canvas", c.span),
                 Item::Library(s) => ("library", s.span),
                 _ => continue,
             };
@@ -338,6 +344,7 @@ impl<'a> Checker<'a> {
                         }
                     }
                 }
+                Item::Canvas(c) => self.canvas = self.canvas(c),
                 Item::Library(s) => {
                     let path = load::resolve(self.path_of(it.file), &s.value);
                     if !self.files.exists(&path) {
@@ -386,7 +393,10 @@ impl<'a> Checker<'a> {
             .at(name.span, "not in the cast");
         if let Some(s) = did_you_mean(&name.name, names.iter().copied()) {
             d = d.with_help(format!("did you mean `{s}`?"));
-        } else if let Some(k) = did_you_mean(&name.name, ["camera", "direction", "say", "style"]) {
+        } else if let Some(k) = did_you_mean(
+            &name.name,
+            ["camera", "canvas", "direction", "say", "style"],
+        ) {
             d = d.with_help(format!("did you mean the statement `{k}`?"));
         } else if names.is_empty() {
             d = d

@@ -125,6 +125,7 @@ impl Checker<'_> {
                     preset: None,
                     span,
                 },
+                canvas: self.canvas,
                 directions: Vec::new(),
                 dialogue: Vec::new(),
                 stage: Vec::new(),
@@ -135,6 +136,7 @@ impl Checker<'_> {
             };
             let mut involved: Vec<usize> = Vec::new();
             let mut own_camera: Option<(&CameraSpec, Span)> = None;
+            let mut own_canvas: Option<Span> = None;
             // Placements apply at the panel's start, before anything else.
             for e in &p.body.entries {
                 if let PanelStmt::Place { who, at, facing } = &e.value {
@@ -178,6 +180,19 @@ impl Checker<'_> {
                             );
                         } else {
                             own_camera = Some((spec, e.span));
+                        }
+                    }
+                    PanelStmt::Canvas(c) => {
+                        if let Some(first) = own_canvas {
+                            self.error(
+                                Diagnostic::error("E0413", "the panel has two canvases")
+                                    .at(c.span, "second canvas")
+                                    .at(first, "first canvas")
+                                    .with_help("keep one `canvas` line in the panel"),
+                            );
+                        } else {
+                            own_canvas = Some(c.span);
+                            panel.canvas = self.canvas(c);
                         }
                     }
                     PanelStmt::Direction(s) => panel.directions.push(s.value.clone()),

@@ -5,7 +5,7 @@ use super::{BuildArgs, CheckArgs, Emit, FmtArgs, Format};
 use crate::check::{check_file, Checked};
 use crate::diag::{self, Diagnostic};
 use crate::emit;
-use crate::pipeline::Pipeline;
+use crate::pipeline::{Animated, Pipeline};
 use crate::source::SourceMap;
 use crate::synth::library::default_cache;
 use std::io::{IsTerminal, Write};
@@ -189,14 +189,18 @@ pub fn build(args: BuildArgs) -> ExitCode {
     let wants_motion = kind == Emit::Gltf || request != emit::Request::default();
     if wants_motion {
         let mut pipeline = Pipeline::new(if args.no_cache { None } else { default_cache() });
-        let animated = pipeline.animate(board, &mut sources);
-        let Some(anim) = reporter.take(&sources, animated) else {
+        let compiled = pipeline.compile(board, &mut sources);
+        let Some(Animated {
+            board,
+            animation: anim,
+        }) = reporter.take(&sources, compiled)
+        else {
             return reporter.finish(&sources, ExitCode::from(1));
         };
         if kind == Emit::Gltf && to_stdout.is_none() && request.gltf.is_none() {
-            to_stdout = Some(emit::gltf::document(board, &anim).to_glb());
+            to_stdout = Some(emit::gltf::document(&board, &anim).to_glb());
         }
-        match emit::outputs(board, &anim, &request) {
+        match emit::outputs(&board, &anim, &request) {
             Ok(more) => files.extend(more),
             Err(message) => return reporter.finish(&sources, fail(message)),
         }

@@ -42,11 +42,11 @@ pub fn run(args: SheetArgs) -> ExitCode {
     };
     let board = &board;
     let mut pipeline = crate::pipeline::Pipeline::new(crate::synth::library::default_cache());
-    let animated = pipeline.animate(board, &mut sources);
-    let Some(anim) = reporter.take(&sources, animated) else {
+    let compiled = pipeline.compile(board, &mut sources);
+    let Some(compiled) = reporter.take(&sources, compiled) else {
         return reporter.finish(&sources, ExitCode::from(1));
     };
-    let svg = crate::sheet::sheet(board, &anim);
+    let svg = crate::sheet::sheet(&compiled.board, &compiled.animation);
     if to_stdout {
         print!("{svg}");
         return reporter.finish(&sources, ExitCode::SUCCESS);

@@ -18,18 +18,20 @@
 //! the character's stage position, under orthography on the ray through
 //! the drawn pelvis at that depth.
 
+pub mod body;
 pub mod clips;
 pub mod frame;
 mod job;
 pub mod report;
 
+pub use body::fit_bodies;
 pub use clips::prior_from_clips;
 
 use super::prior::PosePrior;
 use super::skeleton::LiftSkeleton;
 use super::solve::LiftOptions;
 use crate::animation::Track;
-use crate::board::{Board, FigureSource};
+use crate::board::{Board, FigureSource, Panel};
 use crate::diag::Warned;
 use crate::skeleton::Skeleton;
 use frame::DrawingFrame;
@@ -56,6 +58,13 @@ pub struct KeyPose {
     pub drawn: Vec<bool>,
     /// How well the pose explains the drawing and the prior, in (0, 1].
     pub confidence: f64,
+    /// Every joint's bone length as lifted, metres (0 at the root): the
+    /// character's, unless the lengths were fitted to the drawing.
+    pub lengths: Vec<f64>,
+    /// Every joint's bone as drawn, metres at its lifted depth (`None`
+    /// where the joint or its parent has no point): a bone is at least as
+    /// long as it is drawn, and as long where it is drawn across the view.
+    pub drawn_lengths: Vec<Option<f64>>,
 }
 
 impl KeyPose {
@@ -96,6 +105,9 @@ pub struct BoardLiftOptions {
     /// A character's key pose lifted at most this many seconds before a
     /// panel starts is passed to the lifter as a neighbour.
     pub coherence_seconds: f64,
+    /// Fit the bone lengths of figures drawn on a canvas (near the
+    /// character's proportions and stature) instead of holding them.
+    pub fit_lengths: bool,
 }
 
 impl Default for BoardLiftOptions {
@@ -104,6 +116,7 @@ impl Default for BoardLiftOptions {
             frame: DrawingFrame::Fitted,
             lift: LiftOptions::default(),
             coherence_seconds: 4.0,
+            fit_lengths: true,
         }
     }
 }
@@ -111,6 +124,54 @@ impl Default for BoardLiftOptions {
 /// Lifts every drawn figure of `board` with the default settings.
 pub fn lift_board(board: &Board, prior: Option<&PosePrior>) -> Warned<Vec<KeyPose>> {
     lift_board_with(board, prior, &BoardLiftOptions::default())
+}
+
+/// A board whose characters have the bodies fitted to their drawings, and
+/// the key poses lifted with those bodies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FittedBoard {
+    /// The board with the fitted skeletons (the input's where nothing was
+    /// fitted).
+    pub board: Board,
+    /// The key poses, lifted with `board`'s skeletons.
+    pub keys: Vec<KeyPose>,
+}
+
+/// Lifts every drawn figure of `board`, fitting one body per character
+/// drawn on a canvas ([`body`]): a first lift with free lengths, the
+/// lengths pooled over the character's drawings, and a second lift with
+/// the pooled lengths held.
+pub fn lift_board_fitted(
+    board: &Board,
+    prior: Option<&PosePrior>,
+    options: &BoardLiftOptions,
+) -> Warned<FittedBoard> {
+    let first = lift_board_with(board, prior, options);
+    let Some(fitted) = options
+        .fit_lengths
+        .then(|| fit_bodies(board, &first.value))
+        .flatten()
+    else {
+        return Warned {
+            value: FittedBoard {
+                board: board.clone(),
+                keys: first.value,
+            },
+            warnings: first.warnings,
+        };
+    };
+    let held = BoardLiftOptions {
+        fit_lengths: false,
+        ..*options
+    };
+    let second = lift_board_with(&fitted, prior, &held);
+    Warned {
+        value: FittedBoard {
+            board: fitted,
+            keys: second.value,
+        },
+        warnings: second.warnings,
+    }
 }
 
 /// Lifts every drawn figure of `board`, in panel order. The prior is used
@@ -131,6 +192,7 @@ pub fn lift_board_with(
     let mut poses = Vec::new();
     let mut warnings = Vec::new();
     for (index, panel) in board.panels.iter().enumerate() {
+        let options = &panel_options(panel, options);
         for figure in &panel.figures {
             let strokes = match &figure.source {
                 FigureSource::Strokes { strokes } | FigureSource::Sketch { strokes, .. } => strokes,
@@ -180,6 +242,25 @@ pub fn lift_board_with(
     Warned {
         value: poses,
         warnings,
+    }
+}
+
+/// The settings for the figures of `panel`: a panel with a canvas is read
+/// through its camera's picture, where the drawing's size says how tall the
+/// figure is, so the bone lengths are fitted to it (near the character's
+/// proportions and stature) instead of held.
+fn panel_options(panel: &Panel, options: &BoardLiftOptions) -> BoardLiftOptions {
+    match panel.canvas {
+        Some([width, height]) => BoardLiftOptions {
+            frame: DrawingFrame::Panel { width, height },
+            lift: if options.fit_lengths {
+                options.lift.with_approximate_lengths()
+            } else {
+                options.lift
+            },
+            ..*options
+        },
+        None => *options,
     }
 }
 

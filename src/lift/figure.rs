@@ -256,6 +256,7 @@ pub fn joint_points(strokes: &[Stroke], skeleton: &Skeleton) -> Warned<FigurePoi
                             && c.iter().any(|&a| is_ancestor(skeleton, a, first))
                             && distance_to_polyline(start, l) <= ATTACH_TOLERANCE * figure_size
                     });
+            // Not a collar (two joints): its first point is the shoulder itself.
             if on_trunk && chain.len() > 1 {
                 pairs.retain(|(j, _)| *j != first);
                 on_trunk_by[first] = Some(k);

@@ -52,11 +52,11 @@ fn build(main: &Path, pipeline: &mut crate::pipeline::Pipeline) -> Result<Build,
         Ok(b) => &b.value,
         Err(d) => return Err(crate::diag::render(&sources, d, false, 100)),
     };
-    let anim = pipeline
-        .animate(board, &mut sources)
+    let compiled = pipeline
+        .compile(board, &mut sources)
         .map_err(|d| crate::diag::render(&sources, &d, false, 100))?
         .value;
-    Ok(resources(main, board, &anim))
+    Ok(resources(main, &compiled.board, &compiled.animation))
 }
 
 /// The preview's resources of a storyboard at `main` and its motion.

@@ -144,6 +144,7 @@ pub struct Tuple {
 pub enum Item {
     Title(Str),
     Fps(Quantity),
+    Canvas(Canvas),
     Library(Str),
     Include(Str),
     Cast(Block<CastEntry>),
@@ -182,9 +183,20 @@ pub struct Panel {
     pub body: Block<PanelStmt>,
 }
 
+/// `canvas 480x360`: the size in pixels of the pictures drawings are drawn
+/// in (at the top of a file for every panel, or in one panel for itself).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Canvas {
+    /// Width and height as written (pixels; a `px` may follow each).
+    pub width: Quantity,
+    pub height: Quantity,
+    pub span: Span,
+}
+
 /// A statement inside a panel.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PanelStmt {
+    Canvas(Canvas),
     Camera(CameraSpec),
     Direction(Str),
     Say {

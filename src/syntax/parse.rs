@@ -258,6 +258,29 @@ impl<'t> Builder<'t> {
         }
     }
 
+    /// `480x360` (each side a number of pixels, `px` optional).
+    fn canvas(&mut self, pair: Pair<Rule>) -> Canvas {
+        let span = self.span(&pair);
+        let mut sides = pair.into_inner().map(|dim| {
+            let span = self.span(&dim);
+            let text = dim.as_str();
+            let raw = text.strip_suffix("px").unwrap_or(text).to_string();
+            Quantity {
+                value: raw.parse().unwrap_or(f64::INFINITY),
+                unit: Some(Unit::Pixels),
+                raw,
+                span,
+            }
+        });
+        let width = sides.next().expect("grammar guarantees a width");
+        let height = sides.next().expect("grammar guarantees a height");
+        Canvas {
+            width,
+            height,
+            span,
+        }
+    }
+
     fn tuple(&mut self, pair: Pair<Rule>) -> Tuple {
         let span = self.span(&pair);
         let items = pair.into_inner().map(|q| self.quantity(q)).collect();
@@ -272,6 +295,7 @@ impl<'t> Builder<'t> {
         Some(match rule {
             Rule::title => Item::Title(self.string(next())),
             Rule::fps => Item::Fps(self.quantity(next())),
+            Rule::canvas => Item::Canvas(self.canvas(next())),
             Rule::library => Item::Library(self.string(next())),
             Rule::include => Item::Include(self.string(next())),
             Rule::cast => {
@@ -560,6 +584,7 @@ impl<'t> Builder<'t> {
                     }
                 }
             }
+            Rule::canvas => PanelStmt::Canvas(self.canvas(inner.next()?)),
             Rule::direction => PanelStmt::Direction(self.string(inner.next()?)),
             Rule::say => {
                 let speaker = self.ident(inner.next()?);
@@ -652,6 +677,7 @@ pub(super) fn is_keyword(rule: Rule) -> bool {
         Rule::kw_title
             | Rule::kw_fps
             | Rule::kw_library
+            | Rule::kw_canvas
             | Rule::kw_include
             | Rule::kw_cast
             | Rule::kw_panel

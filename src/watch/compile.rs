@@ -24,14 +24,7 @@ pub struct Compiled {
     pub animated: Option<Arc<Animated>>,
 }
 
-/// A checked storyboard with its synthesised motion.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Animated {
-    /// The checked storyboard.
-    pub board: crate::board::Board,
-    /// Its motion.
-    pub animation: crate::animation::Animation,
-}
+pub use crate::pipeline::Animated;
 
 /// A failed compilation.
 #[derive(Debug, Clone, PartialEq)]
@@ -141,7 +134,7 @@ impl Compiler for AnimationCompiler {
         let mut c = check(main, self.color, self.width)?;
         let anim = self
             .pipeline
-            .animate(&c.board, &mut c.sources)
+            .compile(&c.board, &mut c.sources)
             .map_err(|d| Failed {
                 // The library folder too: a broken clip's fix must rebuild.
                 inputs: [c.inputs.clone(), c.folders.clone()].concat(),
@@ -154,21 +147,19 @@ impl Compiler for AnimationCompiler {
             self.width,
         ));
         let anim = anim.value;
-        let files =
-            crate::emit::outputs(&c.board, &anim, &self.request).map_err(|message| Failed {
+        let files = crate::emit::outputs(&anim.board, &anim.animation, &self.request).map_err(
+            |message| Failed {
                 inputs: c.inputs.clone(),
                 diagnostics: format!("error: {message}\n"),
-            })?;
+            },
+        )?;
         Ok(Compiled {
             // The library's folder and clips (a directory stands for its clips).
             inputs: [c.inputs, self.pipeline.inputs()].concat(),
             folders: c.folders,
             outputs: files.into_iter().map(|f| (f.path, f.bytes)).collect(),
             warnings: c.warnings,
-            animated: Some(Arc::new(Animated {
-                board: c.board,
-                animation: anim,
-            })),
+            animated: Some(Arc::new(anim)),
         })
     }
 }

@@ -189,6 +189,7 @@ impl FigureJob<'_> {
             map,
             root,
         };
+        let drawn_lengths = self.drawn_lengths(&points, &lifted, &camera);
         let pose = KeyPose {
             panel: 0,
             character: self.figure.character,
@@ -197,6 +198,8 @@ impl FigureJob<'_> {
             root,
             drawn: figure.drawn,
             confidence: lifted.confidence,
+            drawn_lengths,
+            lengths: lifted.lengths,
         };
         Ok((pose, anchor))
     }
@@ -310,6 +313,22 @@ impl FigureJob<'_> {
         (points, lifted)
     }
 
+    /// Every bone drawn with both its ends, in metres at its lifted depth.
+    fn drawn_lengths(
+        &self,
+        points: &[Option<Vector2<f64>>],
+        lifted: &Lifted,
+        camera: &LiftCamera,
+    ) -> Vec<Option<f64>> {
+        (0..self.skeleton.len())
+            .map(|j| {
+                let p = self.skeleton.parents[j]?;
+                let (a, b) = (points[p]?, points[j]?);
+                Some((b - a).norm() * metres_per_unit(camera, lifted, p, j))
+            })
+            .collect()
+    }
+
     /// W0402 for every stroke with a bone drawn longer than it is (its
     /// worst bone), measured at the lifted depth.
     fn overlong(
@@ -324,13 +343,7 @@ impl FigureJob<'_> {
             let (Some(stroke), Some(p), Some(q)) = (b.stroke, points[b.from], points[b.to]) else {
                 continue;
             };
-            let metres_per_unit = match camera.projection {
-                LiftProjection::Orthographic { scale } => 1.0 / scale,
-                LiftProjection::Pinhole { focal, .. } => {
-                    (lifted.positions[b.from].z + lifted.positions[b.to].z) / 2.0 / focal
-                }
-            };
-            let drawn = (q - p).norm() * metres_per_unit;
+            let drawn = (q - p).norm() * metres_per_unit(camera, lifted, b.from, b.to);
             if drawn <= b.metres * (1.0 + OVERLONG) {
                 continue;
             }
@@ -354,5 +367,15 @@ impl FigureJob<'_> {
                 ))
             })
             .collect()
+    }
+}
+
+/// Metres per lift image unit at the mean lifted depth of joints `a` and `b`.
+fn metres_per_unit(camera: &LiftCamera, lifted: &Lifted, a: usize, b: usize) -> f64 {
+    match camera.projection {
+        LiftProjection::Orthographic { scale } => 1.0 / scale,
+        LiftProjection::Pinhole { focal, .. } => {
+            (lifted.positions[a].z + lifted.positions[b].z) / 2.0 / focal
+        }
     }
 }

@@ -1,0 +1,163 @@
+//! One body per character: the bone lengths fitted jointly over every panel
+//! where the character is drawn on a canvas.
+//!
+//! A drawing read through its camera's picture shows how long each bone
+//! looks, but one drawing leaves a bone's length and its foreshortening
+//! entangled. The same person appears in every panel, foreshortened
+//! differently in each, so the lengths lifted from the separate drawings
+//! (each near the character's declared proportions and stature) are pooled:
+//! each bone takes the median of its length ratios over the drawings that
+//! show both of its ends. The fitted skeleton is the character's from then
+//! on: the figures are lifted again with it, and the motion and the outputs
+//! use it.
+
+use super::KeyPose;
+use crate::board::Board;
+use crate::skeleton::Skeleton;
+
+/// Smallest and largest ratio of a fitted bone to the declared one: wider
+/// than any real body differs from the stdlib's proportions, narrow enough
+/// that a wild drawing cannot make a limb vanish or a giant.
+const RATIO_BOUNDS: (f64, f64) = (0.25, 4.0);
+/// Drawings of a bone needed before its drawn lengths bound the fit.
+const MIN_DRAWINGS_FOR_BOUNDS: usize = 3;
+/// Which of a bone's drawn lengths bounds it: a high quantile rather than
+/// the longest, so that one overlong stroke does not set it.
+const DRAWN_QUANTILE: f64 = 0.9;
+/// How much longer than its bounding drawn length a bone may be fitted.
+const DRAWN_SLACK: f64 = 1.25;
+
+/// The board with every character drawn on a canvas given the body fitted
+/// to its drawings (`keys`, lifted with free lengths); `None` when no
+/// character was.
+pub fn fit_bodies(board: &Board, keys: &[KeyPose]) -> Option<Board> {
+    let mut fitted = board.clone();
+    let mut changed = false;
+    for (c, character) in board.cast.iter().enumerate() {
+        let own: Vec<&KeyPose> = keys
+            .iter()
+            .filter(|k| k.character == c && board.panels[k.panel].canvas.is_some())
+            .collect();
+        if let Some(skeleton) = fit_skeleton(&character.skeleton, character.height, &own) {
+            fitted.cast[c].skeleton = skeleton;
+            changed = true;
+        }
+    }
+    changed.then_some(fitted)
+}
+
+/// `skeleton` with each bone drawn in `keys` scaled by the median ratio of
+/// its lifted length to its declared length (`height` metres tall).
+fn fit_skeleton(skeleton: &Skeleton, height: f64, keys: &[&KeyPose]) -> Option<Skeleton> {
+    if keys.is_empty() {
+        return None;
+    }
+    let mut out = skeleton.clone();
+    for (j, joint) in skeleton.joints.iter().enumerate() {
+        let Some(parent) = joint.parent else { continue };
+        let declared = joint.offset.iter().map(|x| x * x).sum::<f64>().sqrt() * height;
+        if declared <= 1e-9 {
+            continue;
+        }
+        let shown =
+            |k: &&&KeyPose| k.drawn.get(j) == Some(&true) && k.drawn.get(parent) == Some(&true);
+        let ratios = |f: &dyn Fn(&KeyPose) -> Option<f64>| -> Vec<f64> {
+            keys.iter()
+                .filter(shown)
+                .filter_map(|k| f(k))
+                .map(|l| l / declared)
+                .filter(|r| r.is_finite() && *r > 0.0)
+                .collect()
+        };
+        let mut lifted = ratios(&|k| k.lengths.get(j).copied());
+        if lifted.is_empty() {
+            continue;
+        }
+        let mut ratio = median(&mut lifted);
+        // The longest a bone is drawn bounds it from below, and (seen in
+        // several panels) from above.
+        let mut drawn = ratios(&|k| k.drawn_lengths.get(j).copied().flatten());
+        if drawn.len() >= MIN_DRAWINGS_FOR_BOUNDS {
+            let longest = quantile(&mut drawn, DRAWN_QUANTILE);
+            ratio = ratio.clamp(longest, longest * DRAWN_SLACK);
+        }
+        let ratio = ratio.clamp(RATIO_BOUNDS.0, RATIO_BOUNDS.1);
+        for x in out.joints[j].offset.iter_mut() {
+            *x *= ratio;
+        }
+    }
+    Some(out)
+}
+
+/// The `q` quantile of `values` (not empty), the nearest rank.
+fn quantile(values: &mut [f64], q: f64) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let rank = (q * (values.len() - 1) as f64).round() as usize;
+    values[rank.min(values.len() - 1)]
+}
+
+/// The median of `values` (not empty).
+fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        (values[n / 2 - 1] + values[n / 2]) / 2.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    fn key(lengths: Vec<f64>, drawn: Vec<bool>) -> KeyPose {
+        KeyPose {
+            panel: 0,
+            character: 0,
+            frame: 0,
+            rotations: vec![UnitQuaternion::identity(); lengths.len()],
+            root: Vector3::zeros(),
+            drawn,
+            confidence: 1.0,
+            drawn_lengths: vec![None; lengths.len()],
+            lengths,
+        }
+    }
+
+    #[test]
+    fn each_bone_takes_the_median_of_the_drawings_that_show_it() {
+        let skeleton = crate::stdlib::humanoid().clone();
+        let height = 1.5;
+        let n = skeleton.joints.len();
+        let declared: Vec<f64> = skeleton
+            .joints
+            .iter()
+            .map(|j| j.offset.iter().map(|x| x * x).sum::<f64>().sqrt() * height)
+            .collect();
+        let shin = skeleton.joint("shin.l").expect("humanoid has a shin");
+        let scaled = |s: f64| {
+            let mut l = declared.clone();
+            l[shin] *= s;
+            l
+        };
+        let keys = [
+            key(scaled(1.1), vec![true; n]),
+            key(scaled(1.2), vec![true; n]),
+            key(scaled(3.0), vec![true; n]),
+            key(scaled(9.0), {
+                let mut d = vec![true; n];
+                d[shin] = false;
+                d
+            }),
+        ];
+        let refs: Vec<&KeyPose> = keys.iter().collect();
+        let fitted = fit_skeleton(&skeleton, height, &refs).expect("fitted");
+        let length =
+            |s: &Skeleton, j: usize| s.joints[j].offset.iter().map(|x| x * x).sum::<f64>().sqrt();
+        assert!((length(&fitted, shin) / length(&skeleton, shin) - 1.2).abs() < 1e-9);
+        let chest = skeleton.joint("chest").expect("humanoid has a chest");
+        assert!((length(&fitted, chest) / length(&skeleton, chest) - 1.0).abs() < 1e-9);
+    }
+}
