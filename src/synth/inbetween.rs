@@ -11,6 +11,7 @@
 //! Where no piece is cheap enough, a spline in feature space is used instead
 //! and a warning names the two keys.
 
+use super::action::{fade, Action};
 use super::displacement::{displace, Base, Ends};
 use super::hermite::segment;
 use super::matching::{
@@ -404,11 +405,63 @@ fn fallback_warning(db: &MotionDatabase, a: &Key, b: &Key, piece: Option<&Piece>
     .with_help("add a clip with this kind of motion (from the first pose to the second at this pace) to the library")
 }
 
+/// How the piece of one gap between two keys is found.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum Guide {
+    /// The cheapest pieces of every clip (the default).
+    #[default]
+    Search,
+    /// The cheapest pieces of these clips only (database indices).
+    Among(Vec<usize>),
+    /// This section of a clip, faded in and out as [`super::action`]
+    /// describes, and no search.
+    Action(Action),
+}
+
+/// The segment of a gap given by an [`Action`]: its piece time-warped and
+/// placed like a searched one, faded in from the clip's first pose and out
+/// to its last.
+fn action_segment(
+    db: &MotionDatabase,
+    action: &Action,
+    (a, b): (&Key, &Key),
+    gap: usize,
+    options: &InbetweenOptions,
+) -> Segment {
+    let mut segment = piece_segment(db, action.piece, (a, b), gap, options.chord);
+    let theta = &db.clips[action.piece.clip].theta;
+    let (first, last) = action.rest;
+    fade(
+        &mut segment.theta,
+        theta.row(first),
+        theta.row(last),
+        action.fade,
+    );
+    let span = (b.root.position - a.root.position).norm();
+    let gain = deviation_gain(span, options.still_travel, options.sway_gain);
+    if gain != 1.0 {
+        let ends = (a.root.position, b.root.position);
+        scale_deviation(&mut segment.root, ends, gain);
+    }
+    segment
+}
+
 /// Synthesises the motion through `keys` (at least one; frames increasing).
 pub fn synthesize(
     db: &MotionDatabase,
     keys: &[Key],
     options: &InbetweenOptions,
+) -> Warned<Synthesis> {
+    synthesize_guided(db, keys, options, &[])
+}
+
+/// [`synthesize`] with the piece of gap k (from key k to k + 1) found as
+/// `guides[k]` says ([`Guide::Search`] for gaps past the end of `guides`).
+pub fn synthesize_guided(
+    db: &MotionDatabase,
+    keys: &[Key],
+    options: &InbetweenOptions,
+    guides: &[Guide],
 ) -> Warned<Synthesis> {
     let mut warnings = Vec::new();
     let ys: Vec<Array1<f64>> = keys.iter().map(|k| db.project(k.theta.view())).collect();
@@ -429,7 +482,15 @@ pub fn synthesize(
                 travel: relative(&b.root, &n.root),
             }),
         };
-        let pieces = db.best_pieces_in_context(
+        let among = match guides.get(k) {
+            Some(Guide::Action(action)) => {
+                segments.push(action_segment(db, action, (a, b), gap, options));
+                continue;
+            }
+            Some(Guide::Among(clips)) => Some(clips.as_slice()),
+            _ => None,
+        };
+        let pieces = db.best_pieces_among(
             ys[k].view(),
             ys[k + 1].view(),
             travel,
@@ -437,6 +498,7 @@ pub fn synthesize(
             &context,
             &options.matching,
             options.blend.max(1),
+            among,
         );
         let segment = match pieces.first() {
             Some(p) if p.cost <= options.fallback_cost => {

@@ -312,8 +312,22 @@ impl MotionDatabase {
     /// first; exact, by a scan that drops a frame as soon as its partial
     /// distance exceeds the k-th best (ties broken by frame order).
     pub fn nearest(&self, y: ArrayView1<f64>, k: usize) -> Vec<(f64, usize, usize)> {
+        self.nearest_among(y, k, None)
+    }
+
+    /// [`nearest`](Self::nearest) among the frames of `among` (database
+    /// indices of clips) only, or of every clip for `None`.
+    pub fn nearest_among(
+        &self,
+        y: ArrayView1<f64>,
+        k: usize,
+        among: Option<&[usize]>,
+    ) -> Vec<(f64, usize, usize)> {
         let mut best: Vec<(f64, usize)> = Vec::with_capacity(k + 1);
         for (i, row) in self.stacked.rows().into_iter().enumerate() {
+            if among.is_some_and(|a| !a.contains(&self.owners[i].0)) {
+                continue;
+            }
             let bound = if best.len() == k {
                 best[k - 1].0
             } else {
@@ -381,6 +395,23 @@ impl MotionDatabase {
         options: &MatchOptions,
         count: usize,
     ) -> Vec<Piece> {
+        self.best_pieces_among(ya, yb, travel, gap, context, options, count, None)
+    }
+
+    /// [`best_pieces_in_context`](Self::best_pieces_in_context) among the
+    /// clips `among` (database indices) only, or every clip for `None`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn best_pieces_among(
+        &self,
+        ya: ArrayView1<f64>,
+        yb: ArrayView1<f64>,
+        travel: [f64; 3],
+        gap: usize,
+        context: &Context<'_>,
+        options: &MatchOptions,
+        count: usize,
+        among: Option<&[usize]>,
+    ) -> Vec<Piece> {
         let d = gap.max(1) as f64;
         let shortest = ((options.stretch.0 * d).ceil() as usize).max(1);
         let longest = ((options.stretch.1 * d).floor() as usize).max(shortest);
@@ -388,7 +419,7 @@ impl MotionDatabase {
             .map(|len| (len as f64 / d).ln())
             .collect();
         let mut found: Vec<Piece> = Vec::new();
-        for (da, c, ta) in self.nearest(ya, options.k.max(1)) {
+        for (da, c, ta) in self.nearest_among(ya, options.k.max(1), among) {
             let clip = &self.clips[c];
             let last = clip.y.nrows().saturating_sub(1);
             let mut best: Option<Piece> = None;

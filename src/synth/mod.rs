@@ -7,6 +7,7 @@
 //! `ekonte eval inbetween` measures. [`keyframes`] is the plain key-pose
 //! interpolation for characters the library cannot animate.
 
+pub mod action;
 pub mod baseline;
 pub mod clip_adapter;
 pub mod contact;

@@ -10,8 +10,9 @@
 //! a loop back to a similar frame where the clip ends), so that the
 //! in-betweener finds the walk and bends it through the drawn poses.
 
+use super::action::choose as choose_action;
 use super::contact::{detect_above, plant};
-use super::inbetween::{synthesize as inbetween, InbetweenOptions, Key, Synthesis};
+use super::inbetween::{synthesize_guided as inbetween, Guide, InbetweenOptions, Key, Synthesis};
 use super::keyframes::{end_of, euler_xyz, relaxed_pose, stage_of};
 use super::library::{missing_content, MotionLibrary};
 use super::matching::{MatchOptions, MotionDatabase};
@@ -151,11 +152,11 @@ impl<'a> CharacterMotion<'a> {
     fn track(&self, drawn: &[DrawnPose]) -> Warned<Track> {
         let mut warnings = Vec::new();
         let boundaries = self.boundaries(drawn);
-        let keys = self.keys(&boundaries, &mut warnings);
+        let (keys, guides) = self.keys(&boundaries, &mut warnings);
         let Warned {
             value: mut synthesis,
             warnings: w,
-        } = inbetween(self.db, &keys, &storyboard_options());
+        } = inbetween(self.db, &keys, &storyboard_options(), &guides);
         warnings.extend(w.into_iter().map(|d| self.locate(d)));
         self.style(&mut synthesis, keys[0].frame);
         let key_frames: Vec<usize> = keys.iter().map(|k| k.frame).collect();
@@ -275,10 +276,21 @@ impl<'a> CharacterMotion<'a> {
     }
 
     /// The in-betweener's keys: the boundaries, with open poses taken from
-    /// the clips of each panel's verb.
-    fn keys(&self, boundaries: &[Boundary], warnings: &mut Vec<Diagnostic>) -> Vec<Key> {
+    /// the clips of each panel's verb; and per gap between two keys how its
+    /// piece is found. A verb's panel too short for keys from its clip
+    /// ([`Self::follow_clip`]) next to a drawn or named pose gets its piece
+    /// from the verb's clips: a one-shot verb's action ([`choose_action`]),
+    /// a repeating one's best piece among its clips ([`Guide::Among`]).
+    fn keys(
+        &self,
+        boundaries: &[Boundary],
+        warnings: &mut Vec<Diagnostic>,
+    ) -> (Vec<Key>, Vec<Guide>) {
         let c = self.character;
         let mut keys: Vec<Key> = Vec::new();
+        // (first frame, last frame, the verb's clips, whether it repeats) of
+        // the gaps the verb's clips fill.
+        let mut verb_gaps: Vec<(usize, usize, Vec<usize>, bool)> = Vec::new();
         for (i, b) in boundaries.iter().enumerate() {
             let panel = self.panel_at(b.frame);
             let verb = panel.and_then(|p| main_action(&self.board.panels[p], c));
@@ -309,7 +321,11 @@ impl<'a> CharacterMotion<'a> {
             }
             let from = keys.last().expect("pushed above").clone();
             let label = panel.map_or_else(|| b.label.clone(), |p| panel_label(self.board, p));
-            keys.extend(self.follow_clip(&clips, cyclic(verb), &from, next, &label));
+            let follow = self.follow_clip(&clips, cyclic(verb), &from, next, &label);
+            if follow.is_empty() && (b.pose.is_some() || next.pose.is_some()) {
+                verb_gaps.push((from.frame, next.frame, clips, cyclic(verb)));
+            }
+            keys.extend(follow);
         }
         // A drawn pose at the end replaces the clip's pose there.
         keys.dedup_by(|b, a| {
@@ -320,7 +336,28 @@ impl<'a> CharacterMotion<'a> {
                 false
             }
         });
-        keys
+        let mut guides = vec![Guide::Search; keys.len().saturating_sub(1)];
+        for (from, to, clips, repeats) in verb_gaps {
+            let Some(k) = keys
+                .windows(2)
+                .position(|w| w[0].frame == from && w[1].frame == to)
+            else {
+                continue;
+            };
+            guides[k] = if repeats {
+                Guide::Among(clips)
+            } else {
+                let (ya, yb) = (
+                    self.db.project(keys[k].theta.view()),
+                    self.db.project(keys[k + 1].theta.view()),
+                );
+                match choose_action(self.db, &clips, ya.view(), yb.view(), to - from) {
+                    Some(action) => Guide::Action(action),
+                    None => Guide::Among(clips),
+                }
+            };
+        }
+        (keys, guides)
     }
 
     /// Indices (in the database) of the clips of `verb`.
