@@ -312,6 +312,12 @@ impl Printer {
                 let _ = write!(self.out, "{} draws ", who.name);
                 self.braced(strokes, d, |p, s, _| {
                     p.word(&s.limb.name);
+                    if let Some(c) = &s.circle {
+                        p.word(" circle ");
+                        p.tuple(&c.centre);
+                        p.word(" r ");
+                        p.quantity(&c.radius);
+                    }
                     for t in &s.points {
                         p.word(" ");
                         p.tuple(t);
@@ -435,8 +441,13 @@ impl Printer {
                     }
                 }
             }
-            SkeletonStmt::Limb { name, joints } => {
-                let _ = write!(self.out, "limb {}:", name.name);
+            SkeletonStmt::Limb {
+                name,
+                joints,
+                chain,
+            } => {
+                let keyword = if *chain { "chain" } else { "limb" };
+                let _ = write!(self.out, "{keyword} {}:", name.name);
                 for j in joints {
                     let _ = write!(self.out, " {}", j.name);
                 }

@@ -34,11 +34,27 @@ pub struct Joint {
 
 /// A named chain of joints that one drawn stroke traces, e.g. `arm.l` =
 /// upper_arm.l → forearm.l → hand.l.
+///
+/// A limb declared with `chain` (e.g. `whole-arm.l` = chest → shoulder.l →
+/// upper_arm.l → forearm.l → hand.l) is a long run of joints drawn as one
+/// stroke, the way stick figures are drawn: its stroke needs at least
+/// [`Limb::MIN_CHAIN_POINTS`] points, and when it starts on a joint that
+/// another stroke runs through (an arm from the body line's chest) it
+/// branches off that stroke (see `lift::figure`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Limb {
     pub name: String,
     /// Joint indices from the chain's start to its end.
     pub joints: Vec<usize>,
+    /// Declared with `chain` rather than `limb`.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub chain: bool,
+}
+
+impl Limb {
+    /// Fewest points of a stroke under a chain: two points are a straight
+    /// line that says nothing about the joints between its ends.
+    pub const MIN_CHAIN_POINTS: usize = 3;
 }
 
 impl Skeleton {
@@ -47,9 +63,22 @@ impl Skeleton {
         self.joints.iter().position(|j| j.name == name)
     }
 
-    /// The limb with this name.
+    /// The limb (or chain) with this name.
     pub fn limb(&self, name: &str) -> Option<&Limb> {
         self.limbs.iter().find(|l| l.name == name)
+    }
+
+    /// The names of the limbs declared with `limb`, then those declared
+    /// with `chain`, in declaration order.
+    pub fn limb_names(&self) -> (Vec<&str>, Vec<&str>) {
+        let names = |chain: bool| {
+            self.limbs
+                .iter()
+                .filter(|l| l.chain == chain)
+                .map(|l| l.name.as_str())
+                .collect()
+        };
+        (names(false), names(true))
     }
 
     /// Rest positions of every joint in metres for a character of `height`.

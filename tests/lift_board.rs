@@ -642,3 +642,153 @@ mod random_figures {
         }
     }
 }
+
+/// A stick figure drawn the usual way: one body line from the pelvis to the
+/// head, whole arms from the chest, whole legs from the pelvis to the toes,
+/// and the head.
+const CHAINS: [&str; 6] = [
+    "body",
+    "whole-arm.l",
+    "whole-arm.r",
+    "whole-leg.l",
+    "whole-leg.r",
+    "head",
+];
+
+/// The same joints (and the hands' and toes' ends), cut at the joints
+/// into the humanoid's limbs.
+const CUT: [&str; 12] = [
+    "spine", "head", "collar.l", "collar.r", "arm.l", "arm.r", "hand.l", "hand.r", "leg.l",
+    "leg.r", "foot.l", "foot.r",
+];
+
+/// The joints the chains draw.
+const CHAIN_JOINTS: [&str; 22] = [
+    "pelvis",
+    "spine",
+    "chest",
+    "neck",
+    "head",
+    "head_end",
+    "shoulder.l",
+    "upper_arm.l",
+    "forearm.l",
+    "hand.l",
+    "shoulder.r",
+    "upper_arm.r",
+    "forearm.r",
+    "hand.r",
+    "thigh.l",
+    "shin.l",
+    "foot.l",
+    "toe.l",
+    "thigh.r",
+    "shin.r",
+    "foot.r",
+    "toe.r",
+];
+
+/// Mean distance (metres) between the `CHAIN_JOINTS` of two poses.
+fn chain_error(a: &KeyPose, b: &KeyPose) -> f64 {
+    let pa = a.positions(humanoid(), CHARACTER_HEIGHT);
+    let pb = b.positions(humanoid(), CHARACTER_HEIGHT);
+    let joints: Vec<usize> = CHAIN_JOINTS
+        .iter()
+        .map(|n| humanoid().joint(n).expect("a joint"))
+        .collect();
+    joints.iter().map(|&j| (pa[j] - pb[j]).norm()).sum::<f64>() / joints.len() as f64
+}
+
+/// `chain` as `n` points evenly spaced by arc length along its polyline,
+/// both ends included: the joints between are not marked, as in a sketch.
+fn evenly(n: usize) -> impl Fn(&str, &[[f64; 2]]) -> Vec<[f64; 2]> {
+    move |limb, chain| {
+        if limb == "head" {
+            return chain.to_vec();
+        }
+        let mut arc = vec![0.0];
+        for w in chain.windows(2) {
+            let last = arc[arc.len() - 1];
+            arc.push(last + (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]));
+        }
+        let total = arc[arc.len() - 1];
+        (0..n)
+            .map(|i| {
+                let at = total * i as f64 / (n - 1) as f64;
+                let k = arc.partition_point(|&a| a <= at).clamp(1, chain.len() - 1);
+                let piece = (arc[k] - arc[k - 1]).max(f64::MIN_POSITIVE);
+                let t = ((at - arc[k - 1]) / piece).clamp(0.0, 1.0);
+                let (a, b) = (chain[k - 1], chain[k]);
+                [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t]
+            })
+            .collect()
+    }
+}
+
+/// The board of `pose` drawn through `camera` with the strokes `limbs`.
+fn board_with(
+    camera: &str,
+    pose: &KeyPose,
+    limbs: &[&str],
+    points: impl Fn(&str, &[[f64; 2]]) -> Vec<[f64; 2]>,
+) -> Board {
+    let at = [pose.root.x, pose.root.z];
+    let empty = board(&storyboard(camera, at, ""));
+    board(&storyboard(
+        camera,
+        at,
+        &strokes(&empty, pose, limbs, |p| p, points),
+    ))
+}
+
+#[test]
+fn whole_chain_strokes_lift_like_strokes_cut_at_the_joints() {
+    for camera in [PERSPECTIVE, ORTHOGRAPHIC] {
+        let truth = library_pose(TEST_CLIP, 12, 0.5, 0.2, -0.3);
+        let (cut, _) = lift_one(
+            &board_with(camera, &truth, &CUT, one_to_one),
+            DrawingFrame::Fitted,
+        );
+        // One point per joint: the joints are on the points.
+        let marked = board_with(camera, &truth, &CHAINS, one_to_one);
+        let (pose, warnings) = lift_one(&marked, DrawingFrame::Fitted);
+        assert!(warnings.is_empty(), "{warnings:#?}");
+        let (to_cut, to_truth) = (chain_error(&pose, &cut), chain_error(&pose, &truth));
+        eprintln!("marked chains, {camera}: {to_cut:.4} m from the cut strokes, {to_truth:.4} m from the truth");
+        assert!(to_cut < 0.01 && to_truth < 0.03, "{to_cut} {to_truth}");
+        // 8 to 12 unmarked points along each chain, placed by arc length.
+        for n in [8, 10, 12] {
+            let sketch = board_with(camera, &truth, &CHAINS, evenly(n));
+            let (pose, _) = lift_one(&sketch, DrawingFrame::Fitted);
+            let (to_cut, to_truth) = (chain_error(&pose, &cut), chain_error(&pose, &truth));
+            eprintln!("{n} points per chain, {camera}: {to_cut:.4} m from the cut strokes, {to_truth:.4} m from the truth");
+            assert!(to_cut < 0.05 && to_truth < 0.05, "{n}: {to_cut} {to_truth}");
+        }
+    }
+}
+
+#[test]
+fn a_head_drawn_as_a_circle_lifts_with_the_body_line() {
+    let truth = library_pose(TEST_CLIP, 12, 0.5, 0.2, -0.3);
+    let limbs = &CHAINS[..5];
+    let empty = board(&storyboard(PERSPECTIVE, [0.2, -0.3], ""));
+    let mut drawn = strokes(&empty, &truth, limbs, |p| p, one_to_one);
+    // The head's circle over the drawn head bone.
+    let head = strokes(&empty, &truth, &["head"], |p| p, one_to_one);
+    let nums: Vec<f64> = head
+        .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    let (a, b) = ([nums[2], nums[3]], [nums[4], nums[5]]);
+    let centre = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
+    let r = (b[0] - a[0]).hypot(b[1] - a[1]) / 2.0;
+    drawn.push_str(&format!(
+        "    head circle ({:.3}, {:.3}) r {r:.3}px\n",
+        centre[0], centre[1]
+    ));
+    let with_circle = board(&storyboard(PERSPECTIVE, [0.2, -0.3], &drawn));
+    let (pose, _) = lift_one(&with_circle, DrawingFrame::Fitted);
+    let to_truth = chain_error(&pose, &truth);
+    eprintln!("chains and a head circle: {to_truth:.4} m from the truth");
+    assert!(to_truth < 0.05, "{to_truth}");
+}

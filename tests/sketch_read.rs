@@ -318,3 +318,38 @@ fn an_unlabelled_path_is_one_stroke_per_subpath() {
         [[0.0, 100.0], [0.0, 50.0], [0.0, 0.0]]
     );
 }
+
+#[test]
+fn chains_and_a_head_circle_are_read_from_a_sketch() {
+    // A figure drawn the usual way: the body line drawn from the head down,
+    // whole arms from the chest, whole legs from the pelvis, and the head
+    // as a labelled circle; an unlabelled ellipse is decoration.
+    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg"
+        xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" width="400" height="500">
+      <g id="mika">
+        <polyline inkscape:label="body" points="200,140 201,180 202,230 200,300"/>
+        <circle id="head" cx="200" cy="120" r="20"/>
+        <polyline id="whole-arm.l" points="202,190 225,195 240,230 250,270"/>
+        <path data-limb="whole-arm.r" d="M 202,190 L 178,195 L 160,230 L 150,270"/>
+        <polyline class="whole-leg.l" points="200,300 215,380 220,460 240,465"/>
+        <polyline id="whole-leg.r" points="200,300 185,380 180,460 160,465"/>
+        <ellipse cx="50" cy="50" rx="10" ry="5"/>
+      </g>
+    </svg>"#;
+    let s = strokes(svg, Some("mika"));
+    assert_eq!(s.len(), 6, "{s:?}");
+    // The body runs from the pelvis up.
+    let body = limb(&s, "body");
+    assert_eq!(body.points[0], [200.0, 300.0]);
+    assert_eq!(body.joints.len(), 5);
+    // The head is a closed stroke round the circle.
+    let head = limb(&s, "head");
+    assert!(head.points.len() >= 24, "{:?}", head.points);
+    assert_near(head.points[0], *head.points.last().unwrap(), 1e-9, "closed");
+    for p in &head.points {
+        let r = (p[0] - 200.0).hypot(p[1] - 120.0);
+        assert!((r - 20.0).abs() < 1e-6, "{p:?}");
+    }
+    assert_eq!(limb(&s, "whole-arm.l").points[0], [202.0, 190.0]);
+    assert_eq!(limb(&s, "whole-leg.r").points[0], [200.0, 300.0]);
+}

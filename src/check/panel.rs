@@ -11,6 +11,7 @@ use crate::board::{
 };
 use crate::diag::{did_you_mean, Diagnostic};
 use crate::limits::{MAX_FRAMES, MAX_PANELS, MAX_POINTS, MAX_POINTS_PER_STROKE};
+use crate::skeleton::{Limb, Skeleton};
 use crate::source::{FileId, Span};
 use crate::syntax::ast::{self, ActionArg, CameraSpec, Facing, Item, PanelStmt, StyleRef};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -454,13 +455,15 @@ impl Checker<'_> {
                     .at(s.limb.span, format!("not a limb of `{}`", skeleton.name));
                 d = match did_you_mean(&s.limb.name, names.iter().copied()) {
                     Some(x) => d.with_help(format!("did you mean `{x}`?")),
-                    None => d.with_help(format!("the limbs are {}", super::quoted_list(&names))),
+                    None => d.with_help(limbs_and_chains(skeleton)),
                 };
                 self.error(d);
                 ok = false;
                 continue;
             };
             let joints = limb.joints.clone();
+            let is_chain = limb.chain;
+            let chain_joints = limb.joints.len();
             if let Some(first) = out.iter().find(|o| o.limb == s.limb.name) {
                 let first = first.span;
                 self.error(
@@ -468,6 +471,61 @@ impl Checker<'_> {
                         .at(s.limb.span, "second stroke")
                         .at(first, "first stroke")
                         .with_help("draw each limb with one stroke"),
+                );
+                ok = false;
+                continue;
+            }
+            if let Some(c) = &s.circle {
+                let centre = self.tuple(&c.centre, 2, "a circle's centre", Dim::Pixels);
+                let radius = self.quantity(&c.radius, Dim::Pixels);
+                match (centre, radius) {
+                    (Some(v), Some(r))
+                        if v.iter().all(|x| x.abs() <= MAX_PIXELS)
+                            && r > 0.0
+                            && r <= MAX_PIXELS =>
+                    {
+                        let points = circle_points([v[0], v[1]], r);
+                        *total += points.len();
+                        out.push(Stroke {
+                            limb: s.limb.name.clone(),
+                            joints,
+                            points,
+                            span: entry.span,
+                        });
+                    }
+                    (Some(_), Some(_)) => {
+                        self.error(
+                            Diagnostic::error("E0421", "circle out of range")
+                                .at(c.span, "centre too far from the panel, or radius not positive")
+                                .with_help("give a centre within ±10,000,000 px and a radius above 0, e.g. `head circle (212, 130) r 15px`"),
+                        );
+                        ok = false;
+                    }
+                    _ => ok = false,
+                }
+                continue;
+            }
+            if is_chain && s.points.len() >= 2 && s.points.len() < Limb::MIN_CHAIN_POINTS {
+                let min = Limb::MIN_CHAIN_POINTS;
+                self.error(
+                    Diagnostic::error(
+                        "E0424",
+                        format!(
+                            "chain stroke `{}` has {} points; a chain needs at least {min}",
+                            s.limb.name,
+                            s.points.len()
+                        ),
+                    )
+                    .at(
+                        entry.span,
+                        format!(
+                            "`{}` runs through {chain_joints} joints; two points cannot place the ones between",
+                            s.limb.name
+                        ),
+                    )
+                    .with_help(format!(
+                        "draw the stroke through its bends with at least {min} points (one per joint, {chain_joints}, puts the joints on them), or draw its limbs one by one"
+                    )),
                 );
                 ok = false;
                 continue;
@@ -849,4 +907,33 @@ fn wrap_angle(a: f64) -> f64 {
         x -= 2.0 * PI;
     }
     x
+}
+
+/// Points on a circle stroke (`head circle (x, y) r 15px`): a closed
+/// polyline from the bottom of the circle round and back to it.
+pub const CIRCLE_POINTS: usize = 24;
+
+/// The closed polyline of a circle in panel pixels (y down): the first
+/// point, repeated at the end, is the bottom.
+fn circle_points(centre: [f64; 2], radius: f64) -> Vec<[f64; 2]> {
+    (0..=CIRCLE_POINTS)
+        .map(|i| {
+            let a = std::f64::consts::TAU * (i % CIRCLE_POINTS) as f64 / CIRCLE_POINTS as f64;
+            [centre[0] + radius * a.sin(), centre[1] + radius * a.cos()]
+        })
+        .collect()
+}
+
+/// The help of an unknown limb without a near name: the limbs, then the
+/// chains.
+fn limbs_and_chains(skeleton: &Skeleton) -> String {
+    let (limbs, chains) = skeleton.limb_names();
+    let mut help = format!("the limbs are {}", super::quoted_list(&limbs));
+    if !chains.is_empty() {
+        help += &format!(
+            "; the chains (one stroke each) are {}",
+            super::quoted_list(&chains)
+        );
+    }
+    help
 }

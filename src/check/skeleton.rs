@@ -151,6 +151,7 @@ impl Checker<'_> {
                 SkeletonStmt::Limb {
                     name,
                     joints: chain,
+                    chain: is_chain,
                 } => {
                     let mut idx = Vec::new();
                     for (k, id) in chain.iter().enumerate() {
@@ -196,6 +197,7 @@ impl Checker<'_> {
                     limbs.push(Limb {
                         name: name.name.clone(),
                         joints: idx,
+                        chain: *is_chain,
                     });
                 }
             }

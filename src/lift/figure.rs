@@ -152,6 +152,68 @@ fn place_stroke(
         .collect()
 }
 
+/// Nearest (as a fraction of a stroke's length) its first and last points
+/// must be for the stroke to be closed: a circle or an ellipse.
+pub const CLOSED_TOLERANCE: f64 = 0.1;
+
+/// Whether a stroke is closed: at least four points, its ends together.
+fn is_closed(line: &[Vector2<f64>]) -> bool {
+    if line.len() < 4 {
+        return false;
+    }
+    let length: f64 = line.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    length > 0.0 && (line[line.len() - 1] - line[0]).norm() <= CLOSED_TOLERANCE * length
+}
+
+/// The joint whose point says which way is "down" for a circle drawing the
+/// last bone of `chain`: the joint before that bone's start (for `head` =
+/// neck → head → head_end, the neck).
+fn circle_reference(skeleton: &Skeleton, chain: &[usize]) -> Option<usize> {
+    match chain.len() {
+        0 | 1 => None,
+        2 => skeleton.joints.get(chain[0])?.parent,
+        m => Some(chain[m - 3]),
+    }
+}
+
+/// The mean of a joint's placements so far.
+fn mean_of(list: &[(Vector2<f64>, usize)]) -> Option<Vector2<f64>> {
+    (!list.is_empty())
+        .then(|| list.iter().map(|(p, _)| p).sum::<Vector2<f64>>() / list.len() as f64)
+}
+
+/// Where a closed stroke puts the joints of its chain: the last bone is
+/// the circle's (or ellipse's) diameter along the direction from the
+/// centre towards `toward` (the point of the joint before the bone, the
+/// neck for a head), else straight down the panel: the bone's start at the
+/// circle's edge on that side, its end on the opposite edge.
+fn place_circle(
+    line: &[Vector2<f64>],
+    chain: &[usize],
+    toward: Option<Vector2<f64>>,
+) -> Vec<(usize, Vector2<f64>)> {
+    let m = chain.len();
+    if m < 2 || line.len() < 2 {
+        return Vec::new();
+    }
+    // The closing point repeats the first.
+    let ring = &line[..line.len() - 1];
+    let centre = ring.iter().sum::<Vector2<f64>>() / ring.len() as f64;
+    let down = toward
+        .map(|t| t - centre)
+        .filter(|d| d.norm() > 1e-9)
+        .map_or(Vector2::new(0.0, 1.0), |d| d.normalize());
+    let reach = |d: Vector2<f64>| {
+        ring.iter()
+            .map(|p| (p - centre).dot(&d))
+            .fold(0.0, f64::max)
+    };
+    vec![
+        (chain[m - 2], centre + down * reach(down)),
+        (chain[m - 1], centre - down * reach(-down)),
+    ]
+}
+
 /// Running sums starting at 0.
 fn cumulative(steps: impl Iterator<Item = f64>) -> Vec<f64> {
     let mut out = vec![0.0];
@@ -239,9 +301,26 @@ pub fn joint_points(strokes: &[Stroke], skeleton: &Skeleton) -> Warned<FigurePoi
     let mut placed: Vec<Vec<(Vector2<f64>, usize)>> = vec![Vec::new(); n];
     // Joints drawn on the trunk: drawn, but given no point.
     let mut on_trunk_by: Vec<Option<usize>> = vec![None; n];
+    let closed: Vec<bool> = polylines.iter().map(|l| is_closed(l)).collect();
     for (k, (line, chain)) in polylines.iter().zip(&chains).enumerate() {
+        if closed[k] {
+            continue;
+        }
         let mut pairs = place_stroke(line, chain, skeleton);
-        if let (Some(&first), Some(&start)) = (chain.first(), line.first()) {
+        let is_chain = skeleton
+            .limb(&strokes[k].limb)
+            .is_some_and(|l| l.chain && l.joints == strokes[k].joints);
+        if let (true, Some(&first)) = (is_chain, chain.first()) {
+            // A chain that starts on a joint another stroke runs through
+            // (an arm from the body line's chest) branches off it there.
+            let branches = chains.iter().enumerate().any(|(o, c)| {
+                o != k && c.len() > 2 && c[1..c.len() - 1].contains(&first) && !closed[o]
+            });
+            if branches && chain.len() > 1 {
+                pairs.retain(|(j, _)| *j != first);
+                on_trunk_by[first].get_or_insert(k);
+            }
+        } else if let (Some(&first), Some(&start)) = (chain.first(), line.first()) {
             let shared = chains
                 .iter()
                 .enumerate()
@@ -263,6 +342,18 @@ pub fn joint_points(strokes: &[Stroke], skeleton: &Skeleton) -> Warned<FigurePoi
         }
         for (j, p) in pairs {
             placed[j].push((p, k));
+        }
+    }
+
+    // Closed strokes (a head drawn as a circle), once the others are placed.
+    for (k, (line, chain)) in polylines.iter().zip(&chains).enumerate() {
+        if closed[k] {
+            let toward = circle_reference(skeleton, chain)
+                .and_then(|r| mean_of(&placed[r]))
+                .filter(|_| !chain.is_empty());
+            for (j, p) in place_circle(line, chain, toward) {
+                placed[j].push((p, k));
+            }
         }
     }
 
@@ -500,6 +591,162 @@ mod tests {
         };
         let f = joint_points(&[bad, empty], s);
         assert_eq!(f.value.points.len(), s.joints.len());
+    }
+
+    /// The joints of `chain` from `a` along a straight line in direction
+    /// `dir`, at `scale` px per unit of height.
+    fn straight(
+        s: &Skeleton,
+        chain: &[&str],
+        a: [f64; 2],
+        dir: [f64; 2],
+        scale: f64,
+    ) -> Vec<[f64; 2]> {
+        let mut at = 0.0;
+        let mut out = vec![a];
+        for w in chain.windows(2) {
+            at += path_length(s, s.joint(w[0]).unwrap(), s.joint(w[1]).unwrap()) * scale;
+            out.push([a[0] + dir[0] * at, a[1] + dir[1] * at]);
+        }
+        out
+    }
+
+    fn close(a: Option<[f64; 2]>, b: [f64; 2], tol: f64) -> bool {
+        a.is_some_and(|a| (a[0] - b[0]).abs() <= tol && (a[1] - b[1]).abs() <= tol)
+    }
+
+    #[test]
+    fn chains_place_their_joints_by_arc_length_in_proportion_to_bone_lengths() {
+        let s = crate::stdlib::humanoid();
+        let names = ["pelvis", "spine", "chest", "neck", "head"];
+        let want = straight(s, &names, [100.0, 400.0], [0.0, -1.0], 500.0);
+        // 11 unmarked points evenly along the same line, from the pelvis
+        // to the head: each joint lands at its share of the bone lengths.
+        let top = want[4][1];
+        let pts: Vec<[f64; 2]> = (0..=10)
+            .map(|i| [100.0, 400.0 + (top - 400.0) * i as f64 / 10.0])
+            .collect();
+        let f = joint_points(&[stroke(s, "body", &pts)], s);
+        assert!(f.warnings.is_empty(), "{:?}", f.warnings);
+        for (name, w) in names.iter().zip(&want) {
+            assert!(
+                close(at(&f.value, s, name), *w, 1e-9),
+                "{name}: {:?} vs {w:?}",
+                at(&f.value, s, name)
+            );
+        }
+        // Along a bent arm (chest → shoulder → upper arm → forearm → hand)
+        // with 9 points, the elbow is at its share of the arc length.
+        let bent: Vec<[f64; 2]> = (0..9)
+            .map(|i| {
+                let t = i as f64 / 8.0;
+                [300.0 * t, 100.0 * (std::f64::consts::PI * t).sin()]
+            })
+            .collect();
+        let f = joint_points(&[stroke(s, "whole-arm.l", &bent)], s).value;
+        let arc = cumulative(
+            bent.windows(2)
+                .map(|w| (Vector2::from(w[1]) - Vector2::from(w[0])).norm()),
+        );
+        let line: Vec<Vector2<f64>> = bent.iter().map(|p| Vector2::from(*p)).collect();
+        let chest = s.joint("chest").unwrap();
+        let elbow = s.joint("forearm.l").unwrap();
+        let hand = s.joint("hand.l").unwrap();
+        let share = path_length(s, chest, elbow) / path_length(s, chest, hand);
+        let expect = point_at(&line, &arc, share * arc[8]);
+        assert!(close(at(&f, s, "forearm.l"), [expect.x, expect.y], 1e-9));
+        assert_eq!(at(&f, s, "hand.l"), Some([300.0, bent[8][1]]));
+    }
+
+    #[test]
+    fn a_chain_with_one_point_per_joint_puts_the_joints_on_the_points() {
+        let s = crate::stdlib::humanoid();
+        let pts = [
+            [0.0, 0.0],
+            [3.0, 40.0],
+            [-2.0, 90.0],
+            [5.0, 150.0],
+            [20.0, 160.0],
+        ];
+        let f = joint_points(&[stroke(s, "whole-leg.l", &pts)], s).value;
+        for (name, p) in ["pelvis", "thigh.l", "shin.l", "foot.l", "toe.l"]
+            .iter()
+            .zip(pts)
+        {
+            assert_eq!(at(&f, s, name), Some(p), "{name}");
+        }
+    }
+
+    #[test]
+    fn an_arm_chain_branches_off_the_body_line() {
+        let s = crate::stdlib::humanoid();
+        let body = stroke(
+            s,
+            "body",
+            &[
+                [0.0, 300.0],
+                [0.0, 250.0],
+                [0.0, 200.0],
+                [0.0, 150.0],
+                [0.0, 130.0],
+            ],
+        );
+        // Starts 12 px off the body's chest: the body places the chest, the
+        // arm only its own joints, and no joining warning.
+        let arm = stroke(
+            s,
+            "whole-arm.l",
+            &[
+                [12.0, 205.0],
+                [30.0, 200.0],
+                [60.0, 220.0],
+                [90.0, 250.0],
+                [110.0, 280.0],
+            ],
+        );
+        let f = joint_points(&[body, arm], s);
+        assert!(f.warnings.is_empty(), "{:?}", f.warnings);
+        assert_eq!(at(&f.value, s, "chest"), Some([0.0, 200.0]));
+        assert_eq!(at(&f.value, s, "shoulder.l"), Some([30.0, 200.0]));
+        assert_eq!(at(&f.value, s, "hand.l"), Some([110.0, 280.0]));
+    }
+
+    #[test]
+    fn a_closed_head_stroke_is_a_circle_from_the_neck_up() {
+        let s = crate::stdlib::humanoid();
+        let ring: Vec<[f64; 2]> = (0..=16)
+            .map(|i| {
+                let a = std::f64::consts::TAU * (i % 16) as f64 / 16.0;
+                [100.0 + 20.0 * a.sin(), 100.0 + 20.0 * a.cos()]
+            })
+            .collect();
+        // Alone, the head hangs down the panel: head at the bottom, its end
+        // at the top.
+        let f = joint_points(&[stroke(s, "head", &ring)], s).value;
+        assert!(close(at(&f, s, "head"), [100.0, 120.0], 1e-9));
+        assert!(close(at(&f, s, "head_end"), [100.0, 80.0], 1e-9));
+        assert_eq!(at(&f, s, "neck"), None);
+        // With a spine leaning right, "down" is towards the neck.
+        let spine = stroke(
+            s,
+            "spine",
+            &[
+                [160.0, 240.0],
+                [130.0, 160.0],
+                [100.0 + 60.0 * 0.6, 100.0 + 60.0 * 0.8],
+            ],
+        );
+        let f = joint_points(&[spine, stroke(s, "head", &ring)], s).value;
+        assert!(
+            close(at(&f, s, "head"), [112.0, 116.0], 1.0),
+            "{:?}",
+            at(&f, s, "head")
+        );
+        assert!(
+            close(at(&f, s, "head_end"), [88.0, 84.0], 1.0),
+            "{:?}",
+            at(&f, s, "head_end")
+        );
     }
 
     #[test]

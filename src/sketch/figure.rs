@@ -84,6 +84,11 @@ pub fn collect(file: FileId, group: Node, skeleton: &Skeleton) -> Result<Drawn, 
                 stack.extend(kids.into_iter().rev().map(|c| (c, ctm)));
             }
             "path" | "line" | "polyline" | "polygon" => walk.shape(node, &ctm),
+            // A circle or an ellipse is a stroke only when labelled (a head):
+            // unlabelled, it is decoration.
+            "circle" | "ellipse" if label::of(file, node, walk.skeleton) != Label::None => {
+                walk.shape(node, &ctm)
+            }
             _ => {
                 let entry = walk
                     .ignored
@@ -107,7 +112,7 @@ pub fn collect(file: FileId, group: Node, skeleton: &Skeleton) -> Result<Drawn, 
             };
             Diagnostic::warning("W0701", what)
                 .at(span, "ignored")
-                .with_help("draw limbs with `<path>`, `<polyline>` or `<line>`; a head is a short stroke from the neck up")
+                .with_help("draw limbs with `<path>`, `<polyline>` or `<line>`; a head is a short stroke from the neck up, or a `<circle>` labelled `head`")
         })
         .collect();
     Ok(Drawn {

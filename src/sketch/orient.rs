@@ -1,8 +1,8 @@
 //! Which end of a stroke is its root: strokes are stored from the joint
 //! nearer the body to the free end, whatever direction they were drawn in.
 //!
-//! - the spine runs from the pelvis (the end nearer the legs, or the lower
-//!   end when no legs are drawn) to the neck;
+//! - the spine (and the `body` chain) runs from the pelvis (the end nearer
+//!   the legs, or the lower end when no legs are drawn) to the neck (head);
 //! - `hips` runs from the character's right hip (the viewer's left, for a
 //!   figure facing the viewer) to the left one;
 //! - every other stroke starts at the end nearer the rest of the figure.
@@ -40,7 +40,12 @@ pub fn spine_starts_at_base(
     let legs: Vec<&Vec<[f64; 2]>> = labels
         .iter()
         .zip(points)
-        .filter(|(l, _)| matches!(l.as_deref(), Some("leg.l" | "leg.r" | "hips")))
+        .filter(|(l, _)| {
+            matches!(
+                l.as_deref(),
+                Some("leg.l" | "leg.r" | "hips" | "whole-leg.l" | "whole-leg.r")
+            )
+        })
         .map(|(_, p)| p)
         .collect();
     if legs.is_empty() {
@@ -57,7 +62,9 @@ pub fn spine_starts_at_base(
 /// Reverses the strokes that were drawn tip first.
 pub fn orient(all: &mut [Vec<[f64; 2]>], labels: &[Option<String>]) {
     let points: &[Vec<[f64; 2]>] = &all.iter().map(|p| coarse(p, COARSE)).collect::<Vec<_>>();
-    let spine = labels.iter().position(|l| l.as_deref() == Some("spine"));
+    let spine = labels
+        .iter()
+        .position(|l| matches!(l.as_deref(), Some("spine" | "body")));
     let axis = spine.map(|s| {
         let p = &points[s];
         let (a, b) = (p[0], p[p.len() - 1]);
@@ -72,7 +79,7 @@ pub fn orient(all: &mut [Vec<[f64; 2]>], labels: &[Option<String>]) {
         let p = &points[i];
         let (first, last) = (p[0], p[p.len() - 1]);
         let flip = match labels[i].as_deref() {
-            Some("spine") => !spine_starts_at_base(i, points, labels),
+            Some("spine" | "body") => !spine_starts_at_base(i, points, labels),
             Some("hips") => side(last, axis) < side(first, axis),
             _ if points.len() > 1 => ends(i, points).0 != first,
             _ => false,

@@ -8,8 +8,11 @@ use crate::diag::{Diagnostic, Diagnostics};
 use crate::source::FileId;
 use roxmltree::Node;
 
+/// Points a `<circle>` or `<ellipse>` is drawn with.
+const ELLIPSE_POINTS: usize = 24;
+
 /// The segments of a drawing element (`path`, `line`, `polyline`,
-/// `polygon`) in its user units, spending path commands from `budget`;
+/// `polygon`, and a labelled `circle` or `ellipse`) in its user units, spending path commands from `budget`;
 /// `None`, with the problem in `errors`, when they cannot be read.
 pub fn segments(
     file: FileId,
@@ -61,6 +64,39 @@ pub fn segments(
             };
             let (x1, y1, x2, y2) = (coord("x1")?, coord("y1")?, coord("x2")?, coord("y2")?);
             Some(vec![Segment::Move([x1, y1]), Segment::Line([x2, y2])])
+        }
+        "circle" | "ellipse" => {
+            let mut length = |name: &str| -> Option<f64> {
+                let attr = node.attribute_node(name)?;
+                match viewport::length(attr.value()) {
+                    Ok(Some(v)) => Some(v),
+                    Ok(None) => {
+                        let bad =
+                            Bad::new(0, attr.value().len(), "percentages are not supported here");
+                        errors.push(xml::bad_value(file, &attr, &bad, name));
+                        None
+                    }
+                    Err(bad) => {
+                        errors.push(xml::bad_value(file, &attr, &bad, name));
+                        None
+                    }
+                }
+            };
+            let (cx, cy) = (length("cx").unwrap_or(0.0), length("cy").unwrap_or(0.0));
+            let (rx, ry) = if node.tag_name().name() == "circle" {
+                let r = length("r")?;
+                (r, r)
+            } else {
+                (length("rx")?, length("ry")?)
+            };
+            // From the bottom (y down) round and back: a closed stroke.
+            let mut segs = vec![Segment::Move([cx, cy + ry])];
+            for i in 1..ELLIPSE_POINTS {
+                let a = std::f64::consts::TAU * i as f64 / ELLIPSE_POINTS as f64;
+                segs.push(Segment::Line([cx + rx * a.sin(), cy + ry * a.cos()]));
+            }
+            segs.push(Segment::Close);
+            Some(segs)
         }
         closed => {
             let attr = node.attribute_node("points")?;

@@ -259,6 +259,17 @@ pub enum Facing {
 pub struct Stroke {
     pub limb: Ident,
     pub points: Vec<Tuple>,
+    /// `head circle (212, 130) r 15px`: the centre and the radius of a
+    /// closed stroke, instead of points.
+    pub circle: Option<Circle>,
+}
+
+/// The centre and radius of `head circle (212, 130) r 15px`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Circle {
+    pub centre: Tuple,
+    pub radius: Quantity,
+    pub span: Span,
 }
 
 /// A style used in a panel: a named one or edits written in place.
@@ -363,7 +374,12 @@ pub struct SkeletonDef {
 #[derive(Debug, Clone, PartialEq)]
 pub enum SkeletonStmt {
     Joint(JointDef),
-    Limb { name: Ident, joints: Vec<Ident> },
+    /// `limb NAME: JOINT…`, or `chain NAME: JOINT…` (`chain` true).
+    Limb {
+        name: Ident,
+        joints: Vec<Ident>,
+        chain: bool,
+    },
 }
 
 /// `joint shin.l from thigh.l offset (0, -0.245, 0) limits x 0deg..150deg`.

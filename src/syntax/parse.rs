@@ -513,6 +513,10 @@ impl<'t> Builder<'t> {
                 }))
             }
             _ => {
+                let chain = stmt
+                    .clone()
+                    .into_inner()
+                    .any(|p| p.as_rule() == Rule::kw_chain);
                 let mut idents = stmt
                     .into_inner()
                     .filter(|p| p.as_rule() == Rule::ident)
@@ -521,6 +525,7 @@ impl<'t> Builder<'t> {
                 Some(SkeletonStmt::Limb {
                     name,
                     joints: idents.collect(),
+                    chain,
                 })
             }
         }
@@ -599,8 +604,28 @@ impl<'t> Builder<'t> {
                         let strokes = self.block(inner.next()?, Rule::draws_body, |b, p| {
                             let mut i = p.into_inner();
                             let limb = b.ident(i.next()?);
-                            let points = i.map(|t| b.tuple(t)).collect();
-                            Some(Stroke { limb, points })
+                            let mut points = Vec::new();
+                            let mut circle = None;
+                            for t in i {
+                                if t.as_rule() == Rule::circle {
+                                    let span = b.span(&t);
+                                    let mut c = t.into_inner().filter(|p| !is_keyword(p.as_rule()));
+                                    let centre = b.tuple(c.next()?);
+                                    let radius = b.quantity(c.next()?);
+                                    circle = Some(Circle {
+                                        centre,
+                                        radius,
+                                        span,
+                                    });
+                                } else {
+                                    points.push(b.tuple(t));
+                                }
+                            }
+                            Some(Stroke {
+                                limb,
+                                points,
+                                circle,
+                            })
                         });
                         PanelStmt::Draws { who, strokes }
                     }
@@ -693,6 +718,9 @@ pub(super) fn is_keyword(rule: Rule) -> bool {
             | Rule::kw_from
             | Rule::kw_limits
             | Rule::kw_limb
+            | Rule::kw_chain
+            | Rule::kw_circle
+            | Rule::kw_r
             | Rule::kw_retarget
     )
 }
