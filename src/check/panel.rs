@@ -524,7 +524,7 @@ impl Checker<'_> {
                         ),
                     )
                     .with_help(format!(
-                        "draw the stroke through its bends with at least {min} points (one per joint, {chain_joints}, puts the joints on them), or draw its limbs one by one"
+                        "draw the stroke through its bends with at least {min} points ({chain_joints}, one per joint, put the joints on them), or draw its limbs one by one"
                     )),
                 );
                 ok = false;

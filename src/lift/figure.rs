@@ -23,6 +23,21 @@
 //! was not drawn, and putting its end on the trunk would twist the body.
 //! A figure whose pelvis is not drawn but whose two hips are gets the
 //! pelvis between them.
+//!
+//! Chains (limbs declared with `chain`, e.g. the humanoid's `body`,
+//! `whole-arm.l`, `whole-leg.l`) are placed by the same rule, along the
+//! whole stroke; instead of the trunk rule, a chain whose first joint is
+//! an inner joint of another stroke (a whole arm starting at the body
+//! line's chest) branches off that stroke: the other stroke places the
+//! joint, and the chain only the joints after it.
+//!
+//! A closed stroke (at least four points, its ends within
+//! [`CLOSED_TOLERANCE`] of its length: a head drawn as a circle) draws its
+//! limb's last bone as the circle's diameter: the bone's start on the
+//! circle's edge towards the joint before it (the neck, as placed by the
+//! other strokes; straight down the panel without one), its end on the
+//! opposite edge. For `head` = neck → head → head_end that puts `head` at
+//! the bottom of the circle and `head_end` at its top.
 
 use crate::board::Stroke;
 use crate::diag::{Diagnostic, Warned};
