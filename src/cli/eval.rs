@@ -32,6 +32,14 @@ pub enum EvalCommand {
     /// The DEV split: `ekonte eval inbetween --split dev --data
     /// ../shared/mocap/bandai-1`.
     Inbetween(super::eval_inbetween::InbetweenArgs),
+    /// Storyboards end to end: every case of `bench/storyboard-dev` written
+    /// as storyboard text, compiled as `ekonte build` compiles it, and its
+    /// BVH scored against the clip (MPJPE per frame set, pelvis path,
+    /// facing, NPSS, toe skate), beside the SLERP-on-true-keys reference.
+    ///
+    /// `ekonte eval storyboard --cases ../shared/bench/storyboard-dev
+    /// --library DIR`.
+    Storyboard(super::eval_storyboard::StoryboardArgs),
 }
 
 /// Arguments of `ekonte eval lift`.
@@ -67,6 +75,7 @@ pub fn run(args: EvalArgs) -> ExitCode {
     match args.bench {
         EvalCommand::Lift(args) => lift(args),
         EvalCommand::Inbetween(args) => super::eval_inbetween::run_inbetween(args),
+        EvalCommand::Storyboard(args) => super::eval_storyboard::run_storyboard(args),
     }
 }
 

@@ -5,6 +5,7 @@
 mod compile;
 pub mod eval;
 pub mod eval_inbetween;
+pub mod eval_storyboard;
 pub mod ica;
 pub mod learn_style;
 pub mod library;

@@ -8,3 +8,8 @@ pub mod lift_data;
 pub mod lift_report;
 pub mod metrics;
 pub mod rng;
+pub mod storyboard;
+pub mod storyboard_case;
+pub mod storyboard_report;
+pub mod storyboard_score;
+pub mod storyboard_slerp;
