@@ -19,7 +19,10 @@ fn bench() -> Option<PathBuf> {
         return Some(dir.to_path_buf());
     }
     if std::env::var_os("EKONTE_REQUIRE_MOCAP").is_some() {
-        panic!("EKONTE_REQUIRE_MOCAP is set but {} is absent", dir.display());
+        panic!(
+            "EKONTE_REQUIRE_MOCAP is set but {} is absent",
+            dir.display()
+        );
     }
     eprintln!("skipping: storyboard cases not found at {}", dir.display());
     None
@@ -46,7 +49,11 @@ fn slerp_reproduces_the_reference_per_case() {
     )
     .expect("reference.json is JSON");
     let mut results = Vec::new();
-    for f in ["bow_happy_001_N30", "bye_proud_001_N15", "walk_happy_001_N15"] {
+    for f in [
+        "bow_happy_001_N30",
+        "bye_proud_001_N15",
+        "walk_happy_001_N15",
+    ] {
         results.extend(run(&config(dir.join("cases"), f, false)).expect("cases run"));
     }
     assert_eq!(results.len(), 6, "exact and sketch of three clips");

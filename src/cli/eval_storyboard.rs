@@ -68,7 +68,10 @@ pub fn run_storyboard(args: StoryboardArgs) -> ExitCode {
             };
             match serde_json::from_str::<serde_json::Value>(&text) {
                 Ok(v) => {
-                    eprintln!("note: settings `{}` read but not yet applied", path.display());
+                    eprintln!(
+                        "note: settings `{}` read but not yet applied",
+                        path.display()
+                    );
                     Some(v)
                 }
                 Err(e) => return fail(format!("`{}` is not JSON: {e}", path.display())),
@@ -117,7 +120,11 @@ pub fn run_storyboard(args: StoryboardArgs) -> ExitCode {
     }
     let reference = find_cases(&args.cases)
         .ok()
-        .and_then(|f| f.first().and_then(|c| bench_root(&c.path)).map(|r| r.join("reference.json")))
+        .and_then(|f| {
+            f.first()
+                .and_then(|c| bench_root(&c.path))
+                .map(|r| r.join("reference.json"))
+        })
         .and_then(|p| std::fs::read_to_string(p).ok())
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
     let mut check_json = serde_json::Value::Null;

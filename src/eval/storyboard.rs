@@ -157,7 +157,10 @@ fn first_error(diags: &[Diagnostic]) -> String {
         .iter()
         .find(|d| d.is_error())
         .or(diags.first())
-        .map_or_else(|| "failed without a diagnostic".into(), |d| d.message.clone())
+        .map_or_else(
+            || "failed without a diagnostic".into(),
+            |d| d.message.clone(),
+        )
 }
 
 /// Compiles storyboard `text` as if it were the file `path`, exactly as
@@ -332,9 +335,10 @@ fn run_slerp(p: &Prepared, config: &StoryboardEvalConfig) -> MethodResult {
         Ok(t) => t,
         Err(e) => return failure(e),
     };
-    let mocap = config.mocap.clone().or_else(|| {
-        bench_root(&p.file.path).map(|r| r.join("..").join("..").join("mocap"))
-    });
+    let mocap = config
+        .mocap
+        .clone()
+        .or_else(|| bench_root(&p.file.path).map(|r| r.join("..").join("..").join("mocap")));
     let Some(mocap) = mocap else {
         return failure("no mocap folder for the SLERP reference".into());
     };

@@ -147,8 +147,21 @@ fn cell(v: Option<f64>, decimals: usize) -> String {
 pub fn table(groups: &[Group]) -> String {
     let mut out = String::new();
     let head = [
-        "camera", "drawing", "N", "method", "panel", "in-between", "tail", "all", "inb rigid",
-        "pelvis xz", "facing°", "NPSS", "skate out/truth", "failed", "median ms",
+        "camera",
+        "drawing",
+        "N",
+        "method",
+        "panel",
+        "in-between",
+        "tail",
+        "all",
+        "inb rigid",
+        "pelvis xz",
+        "facing°",
+        "NPSS",
+        "skate out/truth",
+        "failed",
+        "median ms",
     ];
     let _ = writeln!(out, "| {} |", head.join(" | "));
     let _ = writeln!(

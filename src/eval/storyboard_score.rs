@@ -442,7 +442,10 @@ pub fn score(pred: &[Vec<Vector3<f64>>], mask: &[bool], truth: &Truth) -> CaseSc
         .iter()
         .map(|f| f.iter().map(|p| r * p + tr).collect())
         .collect();
-    let angle = ((r.trace() - 1.0) / 2.0).clamp(-1.0, 1.0).acos().to_degrees();
+    let angle = ((r.trace() - 1.0) / 2.0)
+        .clamp(-1.0, 1.0)
+        .acos()
+        .to_degrees();
     let toes: Vec<usize> = [(16, 15), (20, 19)]
         .iter()
         .filter_map(|&(toe, foot)| {
@@ -490,7 +493,11 @@ fn aligned(
         Some(1000.0 * sum / (set.len() * joints.len()) as f64)
     };
     let n = t.len() as f64;
-    let root_mm = 1000.0 * (0..t.len()).map(|f| (p[f][0] - t[f][0]).norm()).sum::<f64>() / n;
+    let root_mm = 1000.0
+        * (0..t.len())
+            .map(|f| (p[f][0] - t[f][0]).norm())
+            .sum::<f64>()
+        / n;
     let root_xz_mm = 1000.0
         * (0..t.len())
             .map(|f| {
