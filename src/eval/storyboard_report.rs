@@ -215,7 +215,8 @@ pub struct SlerpCheck {
     pub within: usize,
     /// The relative tolerance.
     pub tolerance: f64,
-    /// The largest relative difference seen, where, and the two numbers.
+    /// The largest relative difference among those above the 0.001 floor,
+    /// where, and the two numbers (ours, the reference).
     pub worst: Option<(f64, String, f64, f64)>,
 }
 
@@ -255,8 +256,10 @@ pub fn check_slerp(results: &[CaseResult], reference: &Value, tol: f64) -> Slerp
         if close(a, b, tol, 1e-3) {
             check.within += 1;
         }
+        // Differences under the floor (the panel MPJPE's BVH rounding) are
+        // not "worst" candidates: their relative size means nothing.
         let rel = (a - b).abs() / b.abs().max(1e-3);
-        if check.worst.as_ref().is_none_or(|w| rel > w.0) {
+        if (a - b).abs() > 1e-3 && check.worst.as_ref().is_none_or(|w| rel > w.0) {
             check.worst = Some((rel, what, a, b));
         }
     };
