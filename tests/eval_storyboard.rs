@@ -51,7 +51,7 @@ fn slerp_reproduces_the_reference_per_case() {
     let mut results = Vec::new();
     for f in [
         "bow_happy_001_N30",
-        "bye_proud_001_N15",
+        "_bye_proud_001_N15",
         "walk_happy_001_N15",
     ] {
         results.extend(run(&config(dir.join("cases"), f, false)).expect("cases run"));
@@ -66,7 +66,7 @@ fn slerp_reproduces_the_reference_per_case() {
 fn ekonte_compiles_cases_with_the_default_library() {
     let Some(dir) = bench() else { return };
     let mut results = run(&config(dir.join("cases"), "bow_happy_001_N30", true)).expect("run");
-    results.extend(run(&config(dir.join("cases"), "bye_proud_001_N30.json", true)).expect("run"));
+    results.extend(run(&config(dir.join("cases"), "_bye_proud_001_N30.json", true)).expect("run"));
     assert_eq!(results.len(), 3, "2 exact + 1 sketch");
     for c in &results {
         let m = c.ekonte.as_ref().expect("ekonte ran");
