@@ -62,6 +62,9 @@ pub const HUMANOID_JOINTS: [&str; 21] = [
 /// floor, cm.
 pub const SKATE_THRESHOLD_CM: f64 = 2.0;
 
+/// Joint positions per frame (frames × joints), metres.
+pub type Positions = Vec<Vec<Vector3<f64>>>;
+
 /// The frame rate everything is compared at.
 const FPS: f64 = 30.0;
 
@@ -161,10 +164,7 @@ pub fn detect_unit(size_out: f64, size_truth: f64) -> f64 {
 /// FK of every frame, joints matched by name, the unit detected, and the
 /// frames compared at 30 fps (last frame held). Unmatched joints are `None`
 /// in the returned mask; their positions are left at zero.
-pub fn output_positions(
-    clip: &Clip,
-    truth: &Truth,
-) -> Result<(Vec<Vec<Vector3<f64>>>, Vec<bool>), String> {
+pub fn output_positions(clip: &Clip, truth: &Truth) -> Result<(Positions, Vec<bool>), String> {
     let matched = match_joints(clip);
     if matched[0].is_none() {
         return Err("the output has no pelvis (Hips) joint".into());
