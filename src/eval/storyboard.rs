@@ -1,7 +1,7 @@
 //! The storyboard benchmark (`ekonte eval storyboard`, brief "Storyboards,
 //! end to end"; protocol in `bench/storyboard-dev/README.md`): every case is
 //! written as storyboard text, compiled exactly as `ekonte build` compiles
-//! it (check, [`Pipeline::animate`], the BVH emitter, in memory), and the BVH
+//! it (check, [`Pipeline::compile`], the BVH emitter, in memory), and the BVH
 //! is scored against the clip; beside it, the SLERP-on-true-keys reference.
 
 use super::storyboard_case::{read_case, storyboard_text, Case, TextOptions};
@@ -164,15 +164,15 @@ fn first_error(diags: &[Diagnostic]) -> String {
 }
 
 /// Compiles storyboard `text` as if it were the file `path`, exactly as
-/// `ekonte build --bvh` does (check, animate, the BVH emitter), and returns
+/// `ekonte build --bvh` does (check, compile, the BVH emitter), and returns
 /// the first character's BVH text; an error is the first diagnostic's
 /// message.
 pub fn compile_to_bvh(pipeline: &mut Pipeline, path: &Path, text: &str) -> Result<String, String> {
     let checked = check_text(path, text);
     let mut sources = checked.sources;
     let board = checked.result.map_err(|d| first_error(&d))?.value;
-    let anim = pipeline
-        .animate(&board, &mut sources)
+    let compiled = pipeline
+        .compile(&board, &mut sources)
         .map_err(|d| first_error(&d))?
         .value;
     let request = emit::Request {
@@ -180,7 +180,7 @@ pub fn compile_to_bvh(pipeline: &mut Pipeline, path: &Path, text: &str) -> Resul
         bvh: Some(path.with_extension("bvh")),
         vtt: None,
     };
-    let files = emit::outputs(&board, &anim, &request)?;
+    let files = emit::outputs(&compiled.board, &compiled.animation, &request)?;
     let first = files
         .into_iter()
         .next()

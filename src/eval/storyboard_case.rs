@@ -276,7 +276,7 @@ fn camera_line(c: &Camera) -> String {
 }
 
 /// The limbs of the humanoid written for a figure: an exact drawing split at
-/// its joints, a sketch's strokes whole.
+/// its joints, a sketch's strokes whole under the chains they trace.
 fn limbs(figure: &Figure) -> Vec<(String, Vec<[f64; 2]>)> {
     let get = |n: &str| figure.strokes.get(n);
     let marked = figure
@@ -285,9 +285,16 @@ fn limbs(figure: &Figure) -> Vec<(String, Vec<[f64; 2]>)> {
         .all(|s| s.joints_marked && s.points.len() == 5);
     let mut out = Vec::new();
     if !marked {
-        for name in ["spine", "arm.l", "arm.r", "leg.l", "leg.r"] {
+        // Whole strokes under the humanoid's chains that span them.
+        for (name, chain) in [
+            ("spine", "body"),
+            ("arm.l", "whole-arm.l"),
+            ("arm.r", "whole-arm.r"),
+            ("leg.l", "whole-leg.l"),
+            ("leg.r", "whole-leg.r"),
+        ] {
             if let Some(s) = get(name) {
-                out.push((name.to_string(), s.points.clone()));
+                out.push((chain.to_string(), s.points.clone()));
             }
         }
         return out;
