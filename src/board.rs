@@ -90,6 +90,10 @@ pub struct StagePose {
     /// Heading in radians: 0 faces the audience (+z), positive turns to the
     /// character's left (counter-clockwise seen from above).
     pub facing: f64,
+    /// Whether the storyboard states the facing (a `facing` clause here or
+    /// earlier, or a verb that turned the character), rather than the
+    /// default: a stated facing is a prior of the drawing's lifted heading.
+    pub facing_stated: bool,
 }
 
 /// A panel camera, fully resolved.

@@ -8,8 +8,8 @@ use ekonte::check::check_text;
 use ekonte::diag::Diagnostic;
 use ekonte::lift::board::frame::DrawingFrame;
 use ekonte::lift::{
-    lift_board, lift_board_with, prior_from_clips, BoardLiftOptions, KeyPose, LiftSkeleton,
-    PosePrior,
+    board::lift_board_fitted, lift_board, lift_board_with, prior_from_clips, BoardLiftOptions,
+    KeyPose, LiftSkeleton, PosePrior,
 };
 use ekonte::mocap::{load_library, Clip, Library, LibraryOptions};
 use ekonte::sheet::project::{bones, through_camera, Pose};
@@ -810,4 +810,50 @@ fn a_head_drawn_as_a_circle_lifts_with_the_body_line() {
     let to_truth = chain_error(&pose, &truth);
     eprintln!("chains and a head circle: {to_truth:.4} m from the truth");
     assert!(to_truth < 0.05, "{to_truth}");
+}
+
+/// The storyboard of `board_text` with `canvas WIDTHxHEIGHT` at the top.
+fn on_canvas(text: &str) -> String {
+    format!("canvas {WIDTH}x{HEIGHT}\n{text}")
+}
+
+#[test]
+fn a_figure_on_a_canvas_is_read_through_the_panel_picture_and_keeps_its_body() {
+    for camera in [PERSPECTIVE, ORTHOGRAPHIC] {
+        let truth = library_pose(TEST_CLIP, 12, 0.5, 0.2, -0.3);
+        let at = [truth.root.x, truth.root.z];
+        let empty = board(&storyboard(camera, at, ""));
+        let text = storyboard(
+            camera,
+            at,
+            &strokes(&empty, &truth, &LIMBS, |p| p, one_to_one),
+        );
+        let plain = board(&text);
+        let canvas = board(&on_canvas(&text));
+        assert_eq!(plain.panels[0].canvas, None);
+        assert_eq!(canvas.panels[0].canvas, Some([WIDTH, HEIGHT]));
+        let options = BoardLiftOptions::default();
+        // Without a canvas nothing is fitted: the board comes back as it was.
+        let unfitted = lift_board_fitted(&plain, Some(prior()), &options).value;
+        assert_eq!(unfitted.board, plain);
+        // On the canvas: the pose comes back, and one drawing (too few to
+        // fit a body by) leaves every bone within 10 % of its declared length.
+        let fitted = lift_board_fitted(&canvas, Some(prior()), &options).value;
+        assert_eq!(fitted.keys.len(), 1);
+        assert_close(&format!("on a canvas, {camera}"), &fitted.keys[0], &truth);
+        let declared = &canvas.cast[0].skeleton;
+        let body = &fitted.board.cast[0].skeleton;
+        let length =
+            |s: &Skeleton, j: usize| s.joints[j].offset.iter().map(|x| x * x).sum::<f64>().sqrt();
+        for (j, joint) in declared.joints.iter().enumerate().skip(1) {
+            let (a, b) = (length(body, j), length(declared, j));
+            if b > 1e-9 {
+                assert!(
+                    (a / b - 1.0).abs() < 0.10,
+                    "{camera}: {} fitted {a:.4} against {b:.4}",
+                    joint.name
+                );
+            }
+        }
+    }
 }

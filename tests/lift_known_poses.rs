@@ -110,6 +110,7 @@ fn known_poses_come_back_within_a_few_centimetres() {
             points: &points,
             prior: Some(&prior),
             neighbours: &[],
+            facing: None,
         };
         let out = lift(&input, &LiftOptions::default());
         let err = mpjpe(&out.positions, &truth);
@@ -149,6 +150,7 @@ fn without_a_prior_the_reprojection_is_still_exact() {
         points: &points,
         prior: None,
         neighbours: &[],
+        facing: None,
     };
     let out = lift(&input, &LiftOptions::default());
     for (p, o) in out.positions.iter().zip(&points) {
@@ -175,6 +177,7 @@ fn bones_drawn_too_long_are_reported() {
         points: &points,
         prior: None,
         neighbours: &[],
+        facing: None,
     };
     let out = lift(&input, &LiftOptions::default());
     assert!(out.clamped.contains(&hand), "{:?}", out.clamped);
@@ -194,6 +197,7 @@ fn neighbouring_keys_pull_an_ambiguous_limb_their_way() {
         points: &points,
         prior: None,
         neighbours: std::slice::from_ref(&world),
+        facing: None,
     };
     let out = lift(&input, &LiftOptions::default());
     assert!(mpjpe(&out.positions, &truth) < 0.01);
@@ -226,6 +230,7 @@ fn approximate_lengths_are_fitted_to_the_drawing() {
             points: &points,
             prior: Some(&prior),
             neighbours: &[],
+            facing: None,
         };
         fixed += mpjpe(&lift(&input, &LiftOptions::default()).positions, &truth);
         let out = lift(&input, &LiftOptions::default().with_approximate_lengths());

@@ -75,6 +75,7 @@ impl Checker<'_> {
                 character: i,
                 position: [(i as f64 - (self.cast.len() as f64 - 1.0) / 2.0) * 1.5, 0.0],
                 facing: 0.0,
+                facing_stated: false,
             })
             .collect();
         let mut out = Vec::with_capacity(panels.len());
@@ -163,6 +164,7 @@ impl Checker<'_> {
                     if let Some(f) = facing {
                         if let Some(h) = self.facing(f, c, &stage) {
                             stage[c].facing = h;
+                            stage[c].facing_stated = true;
                         }
                     }
                 }

@@ -299,6 +299,7 @@ pub fn run(config: &LiftEvalConfig) -> Result<LiftReport, Diagnostics> {
                                 points: &drawn,
                                 prior: Some(prior),
                                 neighbours: &[],
+                                facing: None,
                             };
                             lift(&input, &options).positions
                         });

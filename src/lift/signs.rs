@@ -9,7 +9,7 @@
 //! distance, the anatomical rules and the distance to neighbouring key poses.
 
 use super::camera::LiftCamera;
-use super::prior::PosePrior;
+use super::prior::{facing, PosePrior};
 use super::rules::violations;
 use super::skeleton::{LiftSkeleton, Role};
 use super::taylor::{place, Placement};
@@ -30,6 +30,9 @@ pub struct SignWeights {
     /// Weight of the squared distance of unit bone directions to the
     /// neighbouring key poses'.
     pub temporal: f64,
+    /// Weight of the squared distance of the figure's forward direction to
+    /// the stated facing.
+    pub facing: f64,
 }
 
 /// What the search scores a sign vector with.
@@ -47,6 +50,8 @@ pub struct SignProblem<'a> {
     /// Unit bone directions (camera frame) of the neighbouring key poses,
     /// per joint; empty when there are none.
     pub temporal: &'a [Vector3<f64>],
+    /// The stated facing (camera frame, unit), if any.
+    pub facing: Option<Vector3<f64>>,
     /// Score weights.
     pub weights: SignWeights,
 }
@@ -87,6 +92,11 @@ impl SignProblem<'_> {
                     score +=
                         self.weights.temporal * (d.normalize() - self.temporal[j]).norm_squared();
                 }
+            }
+        }
+        if let Some(stated) = self.facing {
+            if let Some(forward) = facing(self.skeleton, pos, &up) {
+                score += self.weights.facing * (forward - stated).norm_squared();
             }
         }
         (score, placement)

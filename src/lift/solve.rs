@@ -27,6 +27,9 @@ pub struct LiftInput<'a> {
     /// Neighbouring key poses (world positions of every joint), for
     /// temporal coherence; may be empty.
     pub neighbours: &'a [Vec<Vector3<f64>>],
+    /// The direction the figure is known to face (camera frame, unit,
+    /// horizontal), if the storyboard says: a prior of the sign search.
+    pub facing: Option<Vector3<f64>>,
 }
 
 /// Settings of [`lift`].
@@ -54,6 +57,7 @@ impl Default for LiftOptions {
                 rules: 20.0,
                 prior: 1.0,
                 temporal: 5.0,
+                facing: FACING_WEIGHT,
             },
             refine: RefineWeights {
                 reprojection_sigma: 0.002,
@@ -68,6 +72,12 @@ impl Default for LiftOptions {
         }
     }
 }
+
+/// Weight of the stated facing in the sign score, per squared distance of
+/// the unit forward directions (4 for a figure turned about): set by hand
+/// (not tuned) so that turning a figure about costs as much as two broken
+/// anatomical rules, while the ±20° a walk's pelvis swings costs little.
+pub const FACING_WEIGHT: f64 = 10.0;
 
 /// How far (1σ of the log-ratio) the true bone lengths may lie from given
 /// lengths that are only proportions, such as the stdlib humanoid's scaled to
@@ -154,6 +164,7 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
         fallback: &fallback,
         prior: input.prior,
         temporal: &temporal,
+        facing: input.facing,
         weights: options.signs,
     };
     let (mut state, mut report) = pass(&search, &starts, &problem, &unscaled, None, &options.lm);

@@ -19,8 +19,9 @@ use crate::skeleton::Skeleton;
 /// than any real body differs from the stdlib's proportions, narrow enough
 /// that a wild drawing cannot make a limb vanish or a giant.
 const RATIO_BOUNDS: (f64, f64) = (0.25, 4.0);
-/// Drawings of a bone needed before its drawn lengths bound the fit.
-const MIN_DRAWINGS_FOR_BOUNDS: usize = 3;
+/// Drawings of a bone needed before its length is fitted (and bounded by
+/// its drawn lengths).
+const MIN_DRAWINGS: usize = 3;
 /// Which of a bone's drawn lengths bounds it: a high quantile rather than
 /// the longest, so that one overlong stroke does not set it.
 const DRAWN_QUANTILE: f64 = 0.9;
@@ -69,15 +70,17 @@ fn fit_skeleton(skeleton: &Skeleton, height: f64, keys: &[&KeyPose]) -> Option<S
                 .filter(|r| r.is_finite() && *r > 0.0)
                 .collect()
         };
+        // One view leaves a bone's length and foreshortening entangled: a
+        // bone drawn in fewer panels keeps its declared length.
         let mut lifted = ratios(&|k| k.lengths.get(j).copied());
-        if lifted.is_empty() {
+        if lifted.len() < MIN_DRAWINGS {
             continue;
         }
         let mut ratio = median(&mut lifted);
         // The longest a bone is drawn bounds it from below, and (seen in
         // several panels) from above.
         let mut drawn = ratios(&|k| k.drawn_lengths.get(j).copied().flatten());
-        if drawn.len() >= MIN_DRAWINGS_FOR_BOUNDS {
+        if drawn.len() >= MIN_DRAWINGS {
             let longest = quantile(&mut drawn, DRAWN_QUANTILE);
             ratio = ratio.clamp(longest, longest * DRAWN_SLACK);
         }
@@ -144,6 +147,7 @@ mod tests {
         };
         let keys = [
             key(scaled(1.1), vec![true; n]),
+            key(scaled(1.15), vec![true; n]),
             key(scaled(1.2), vec![true; n]),
             key(scaled(3.0), vec![true; n]),
             key(scaled(9.0), {
@@ -156,7 +160,7 @@ mod tests {
         let fitted = fit_skeleton(&skeleton, height, &refs).expect("fitted");
         let length =
             |s: &Skeleton, j: usize| s.joints[j].offset.iter().map(|x| x * x).sum::<f64>().sqrt();
-        assert!((length(&fitted, shin) / length(&skeleton, shin) - 1.2).abs() < 1e-9);
+        assert!((length(&fitted, shin) / length(&skeleton, shin) - 1.175).abs() < 1e-9);
         let chest = skeleton.joint("chest").expect("humanoid has a chest");
         assert!((length(&fitted, chest) / length(&skeleton, chest) - 1.0).abs() < 1e-9);
     }

@@ -8,7 +8,7 @@ use crate::board::{Camera, Figure, Panel, Projection, Stroke};
 use crate::diag::{Diagnostic, Warned};
 use crate::lift::camera::{LiftCamera, Projection as LiftProjection};
 use crate::lift::figure::{joint_points, path_length, FigurePoints};
-use crate::lift::prior::PosePrior;
+use crate::lift::prior::{facing, PosePrior};
 use crate::lift::skeleton::LiftSkeleton;
 use crate::lift::solve::{lift, LiftInput, Lifted};
 use crate::skeleton::Skeleton;
@@ -22,6 +22,9 @@ const SHORTEST_SCALE_BONE: f64 = 0.04;
 const OVERLONG: f64 = 0.10;
 /// Nearest a pelvis may be in front of a pinhole camera, metres.
 const NEAREST_DEPTH: f64 = 0.1;
+/// A lifted figure facing more than this many degrees away from the stated
+/// facing is reported (W0407).
+const FACING_CONTRADICTION: f64 = 60.0;
 /// Largest drawing, as a multiple of a [`DrawingFrame::Panel`]'s size.
 const LARGEST_DRAWING: f64 = 1000.0;
 
@@ -177,6 +180,7 @@ impl FigureJob<'_> {
             ));
         }
         warnings.extend(self.overlong(&bones, &points, &lifted, &camera));
+        warnings.extend(self.contradicted_facing(&lifted, &camera));
         let root = match camera.projection {
             LiftProjection::Orthographic { .. } => {
                 Vector3::new(lifted.root.x, lifted.root.y, pelvis.z)
@@ -257,6 +261,28 @@ impl FigureJob<'_> {
         Vector3::new(position[0], height, position[1])
     }
 
+    /// The stage direction the character faces at the panel's start, when
+    /// the storyboard states it.
+    fn stated_facing(&self) -> Option<Vector3<f64>> {
+        let stage = self
+            .panel
+            .stage
+            .iter()
+            .find(|s| s.character == self.figure.character && s.facing_stated)?;
+        Some(Vector3::new(stage.facing.sin(), 0.0, stage.facing.cos()))
+    }
+
+    /// W0407 when the lifted figure faces more than [`FACING_CONTRADICTION`]
+    /// away from the stated facing.
+    fn contradicted_facing(&self, lifted: &Lifted, camera: &LiftCamera) -> Option<Diagnostic> {
+        let stated = self.stated_facing()?;
+        let world = lifted.world_positions(camera);
+        let forward = facing(self.skeleton, &world, &Vector3::y())?;
+        let angle = forward.dot(&stated).clamp(-1.0, 1.0).acos().to_degrees();
+        (angle > FACING_CONTRADICTION)
+            .then(|| report::facing_contradicted(self.name, self.figure.span, self.panel, angle))
+    }
+
     /// Every drawn joint with its nearest drawn ancestor, where the path
     /// between them is long enough to size the drawing by (not from a
     /// pelvis that was not drawn but placed from the stage).
@@ -308,6 +334,7 @@ impl FigureJob<'_> {
             points: &points,
             prior: self.prior,
             neighbours: self.neighbours,
+            facing: self.stated_facing().map(|f| camera.rotation * f),
         };
         let lifted = lift(&input, &self.options.lift);
         (points, lifted)

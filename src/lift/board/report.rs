@@ -99,3 +99,23 @@ pub fn behind_camera(character: &str, span: Span, camera: Span) -> Diagnostic {
         "turn the camera towards `{character}` or move `{character}` in front of it"
     ))
 }
+
+/// W0407: the figure at `span` faces `angle` degrees away from the facing
+/// the storyboard states for it in `panel`.
+pub fn facing_contradicted(
+    character: &str,
+    span: Span,
+    panel: &crate::board::Panel,
+    angle: f64,
+) -> Diagnostic {
+    let name = panel.name.as_ref().map_or_else(
+        || format!("at {:.2} s", panel.start),
+        |n| format!("\"{n}\""),
+    );
+    Diagnostic::warning(
+        "W0407",
+        format!("the drawing of `{character}` in panel {name} faces {angle:.0}° away from its stated facing"),
+    )
+    .at(span, "this drawing")
+    .with_help("check the `facing` of the panel, or which side of the figure is its left (`arm.l`, `leg.l`): the drawing is lifted as drawn")
+}
