@@ -115,7 +115,8 @@ fn row(out: &mut String, board: &Board, anim: &Animation, i: usize, panel: &Pane
     out.push_str("</g>\n");
 }
 
-/// The drawn strokes of every figure, fitted together into `rect`.
+/// The drawn strokes of every figure, in their canvas or fitted together
+/// into `rect`.
 fn drawing(out: &mut String, board: &Board, panel: &Panel, rect: Rect) {
     rect.frame(out, "drawing");
     let mut strokes: Vec<&[[f64; 2]]> = Vec::new();
@@ -132,7 +133,12 @@ fn drawing(out: &mut String, board: &Board, panel: &Panel, rect: Rect) {
             FigureSource::Pose { name, .. } => poses.push(format!("{who}: pose {name}")),
         }
     }
-    let fit = layout::Fit::new(strokes.iter().flat_map(|s| s.iter().copied()), rect);
+    // On a canvas the drawing is shown where it stands in the panel's
+    // picture; without one the strokes are fitted to the box.
+    let fit = match panel.canvas {
+        Some([w, h]) => layout::Fit::new([[0.0, 0.0], [w, h]], rect),
+        None => layout::Fit::new(strokes.iter().flat_map(|s| s.iter().copied()), rect),
+    };
     rect.open(out);
     for s in &strokes {
         let points: Vec<String> = s
