@@ -857,3 +857,24 @@ fn a_figure_on_a_canvas_is_read_through_the_panel_picture_and_keeps_its_body() {
         }
     }
 }
+
+#[test]
+fn a_drawing_that_contradicts_the_stated_facing_is_reported() {
+    let truth = library_pose(TEST_CLIP, 12, 0.5, 0.2, -0.3);
+    let at = [truth.root.x, truth.root.z];
+    let empty = board(&storyboard(PERSPECTIVE, at, ""));
+    let text = storyboard(
+        PERSPECTIVE,
+        at,
+        &strokes(&empty, &truth, &LIMBS, |p| p, one_to_one),
+    );
+    let codes = |text: &str| -> Vec<&'static str> {
+        let lifted = lift_board_with(&board(text), Some(prior()), &BoardLiftOptions::default());
+        assert_eq!(lifted.value.len(), 1);
+        lifted.warnings.iter().map(|w| w.code).collect()
+    };
+    assert!(!codes(&text).contains(&"W0407"));
+    let turned = text.replace("facing right", "facing left");
+    assert_ne!(turned, text);
+    assert!(codes(&turned).contains(&"W0407"), "{:?}", codes(&turned));
+}
