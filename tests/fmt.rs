@@ -147,3 +147,11 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_canvas_is_written_width_x_height() {
+    let text = "canvas 640 x 480px\n\npanel 1s {\n  canvas 1280×720\n}\n";
+    let once = format(text);
+    assert_eq!(once, "canvas 640x480\n\npanel 1s {\n  canvas 1280x720\n}\n");
+    assert_eq!(format(&once), once);
+}
