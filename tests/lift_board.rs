@@ -166,6 +166,18 @@ fn one_to_one(_: &str, chain: &[[f64; 2]]) -> Vec<[f64; 2]> {
     chain.to_vec()
 }
 
+/// The storyboard text of `pose` drawn through `camera` with every limb.
+fn drawn_text(
+    camera: &str,
+    pose: &KeyPose,
+    pixel: impl Fn([f64; 2]) -> [f64; 2],
+    points: impl Fn(&str, &[[f64; 2]]) -> Vec<[f64; 2]>,
+) -> String {
+    let at = [pose.root.x, pose.root.z];
+    let empty = board(&storyboard(camera, at, ""));
+    storyboard(camera, at, &strokes(&empty, pose, &LIMBS, pixel, points))
+}
+
 /// The board of `pose` drawn through `camera` with every limb.
 fn drawn_board(
     camera: &str,
@@ -173,10 +185,8 @@ fn drawn_board(
     pixel: impl Fn([f64; 2]) -> [f64; 2],
     points: impl Fn(&str, &[[f64; 2]]) -> Vec<[f64; 2]>,
 ) -> Board {
-    let at = [pose.root.x, pose.root.z];
-    let empty = board(&storyboard(camera, at, ""));
-    let text = storyboard(camera, at, &strokes(&empty, pose, &LIMBS, pixel, points));
-    let drawn = board(&text);
+    let drawn = board(&drawn_text(camera, pose, pixel, points));
+    let empty = board(&storyboard(camera, [pose.root.x, pose.root.z], ""));
     assert_eq!(drawn.panels[0].camera.eye, empty.panels[0].camera.eye);
     drawn
 }
@@ -821,13 +831,7 @@ fn on_canvas(text: &str) -> String {
 fn a_figure_on_a_canvas_is_read_through_the_panel_picture_and_keeps_its_body() {
     for camera in [PERSPECTIVE, ORTHOGRAPHIC] {
         let truth = library_pose(TEST_CLIP, 12, 0.5, 0.2, -0.3);
-        let at = [truth.root.x, truth.root.z];
-        let empty = board(&storyboard(camera, at, ""));
-        let text = storyboard(
-            camera,
-            at,
-            &strokes(&empty, &truth, &LIMBS, |p| p, one_to_one),
-        );
+        let text = drawn_text(camera, &truth, |p| p, one_to_one);
         let plain = board(&text);
         let canvas = board(&on_canvas(&text));
         assert_eq!(plain.panels[0].canvas, None);
@@ -842,11 +846,15 @@ fn a_figure_on_a_canvas_is_read_through_the_panel_picture_and_keeps_its_body() {
         assert_eq!(fitted.keys.len(), 1);
         assert_close(&format!("on a canvas, {camera}"), &fitted.keys[0], &truth);
         let declared = &canvas.cast[0].skeleton;
-        let body = &fitted.board.cast[0].skeleton;
-        let length =
-            |s: &Skeleton, j: usize| s.joints[j].offset.iter().map(|x| x * x).sum::<f64>().sqrt();
-        for (j, joint) in declared.joints.iter().enumerate().skip(1) {
-            let (a, b) = (length(body, j), length(declared, j));
+        let body = fitted.board.cast[0].skeleton.bone_lengths(1.0);
+        for (j, (joint, b)) in declared
+            .joints
+            .iter()
+            .zip(declared.bone_lengths(1.0))
+            .enumerate()
+            .skip(1)
+        {
+            let a = body[j];
             if b > 1e-9 {
                 assert!(
                     (a / b - 1.0).abs() < 0.10,
@@ -861,13 +869,7 @@ fn a_figure_on_a_canvas_is_read_through_the_panel_picture_and_keeps_its_body() {
 #[test]
 fn a_drawing_that_contradicts_the_stated_facing_is_reported() {
     let truth = library_pose(TEST_CLIP, 12, 0.5, 0.2, -0.3);
-    let at = [truth.root.x, truth.root.z];
-    let empty = board(&storyboard(PERSPECTIVE, at, ""));
-    let text = storyboard(
-        PERSPECTIVE,
-        at,
-        &strokes(&empty, &truth, &LIMBS, |p| p, one_to_one),
-    );
+    let text = drawn_text(PERSPECTIVE, &truth, |p| p, one_to_one);
     let codes = |text: &str| -> Vec<&'static str> {
         let lifted = lift_board_with(&board(text), Some(prior()), &BoardLiftOptions::default());
         assert_eq!(lifted.value.len(), 1);

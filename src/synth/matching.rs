@@ -379,27 +379,13 @@ impl MotionDatabase {
         options: &MatchOptions,
         count: usize,
     ) -> Vec<Piece> {
-        self.best_pieces_in_context(ya, yb, travel, gap, &Context::default(), options, count)
+        let context = Context::default();
+        self.best_pieces_among(ya, yb, travel, gap, &context, options, count, None)
     }
 
-    /// [`best_pieces`](Self::best_pieces) with the neighbouring keys'
-    /// terms of `context` added to the cost.
-    #[allow(clippy::too_many_arguments)]
-    pub fn best_pieces_in_context(
-        &self,
-        ya: ArrayView1<f64>,
-        yb: ArrayView1<f64>,
-        travel: [f64; 3],
-        gap: usize,
-        context: &Context<'_>,
-        options: &MatchOptions,
-        count: usize,
-    ) -> Vec<Piece> {
-        self.best_pieces_among(ya, yb, travel, gap, context, options, count, None)
-    }
-
-    /// [`best_pieces_in_context`](Self::best_pieces_in_context) among the
-    /// clips `among` (database indices) only, or every clip for `None`.
+    /// [`best_pieces`](Self::best_pieces) with the neighbouring keys' terms
+    /// of `context` added to the cost, among the clips `among` (database
+    /// indices) only, or every clip for `None`.
     #[allow(clippy::too_many_arguments)]
     pub fn best_pieces_among(
         &self,

@@ -32,19 +32,17 @@ const DRAWN_SLACK: f64 = 1.25;
 /// to its drawings (`keys`, lifted with free lengths); `None` when no
 /// character was.
 pub fn fit_bodies(board: &Board, keys: &[KeyPose]) -> Option<Board> {
-    let mut fitted = board.clone();
-    let mut changed = false;
+    let mut fitted: Option<Board> = None;
     for (c, character) in board.cast.iter().enumerate() {
         let own: Vec<&KeyPose> = keys
             .iter()
             .filter(|k| k.character == c && board.panels[k.panel].canvas.is_some())
             .collect();
         if let Some(skeleton) = fit_skeleton(&character.skeleton, character.height, &own) {
-            fitted.cast[c].skeleton = skeleton;
-            changed = true;
+            fitted.get_or_insert_with(|| board.clone()).cast[c].skeleton = skeleton;
         }
     }
-    changed.then_some(fitted)
+    fitted
 }
 
 /// `skeleton` with each bone drawn in `keys` scaled by the median ratio of
@@ -54,9 +52,10 @@ fn fit_skeleton(skeleton: &Skeleton, height: f64, keys: &[&KeyPose]) -> Option<S
         return None;
     }
     let mut out = skeleton.clone();
+    let lengths = skeleton.bone_lengths(height);
     for (j, joint) in skeleton.joints.iter().enumerate() {
         let Some(parent) = joint.parent else { continue };
-        let declared = joint.offset.iter().map(|x| x * x).sum::<f64>().sqrt() * height;
+        let declared = lengths[j];
         if declared <= 1e-9 {
             continue;
         }
@@ -134,11 +133,7 @@ mod tests {
         let skeleton = crate::stdlib::humanoid().clone();
         let height = 1.5;
         let n = skeleton.joints.len();
-        let declared: Vec<f64> = skeleton
-            .joints
-            .iter()
-            .map(|j| j.offset.iter().map(|x| x * x).sum::<f64>().sqrt() * height)
-            .collect();
+        let declared = skeleton.bone_lengths(height);
         let shin = skeleton.joint("shin.l").expect("humanoid has a shin");
         let scaled = |s: f64| {
             let mut l = declared.clone();
@@ -158,10 +153,9 @@ mod tests {
         ];
         let refs: Vec<&KeyPose> = keys.iter().collect();
         let fitted = fit_skeleton(&skeleton, height, &refs).expect("fitted");
-        let length =
-            |s: &Skeleton, j: usize| s.joints[j].offset.iter().map(|x| x * x).sum::<f64>().sqrt();
-        assert!((length(&fitted, shin) / length(&skeleton, shin) - 1.175).abs() < 1e-9);
+        let fitted = fitted.bone_lengths(height);
+        assert!((fitted[shin] / declared[shin] - 1.175).abs() < 1e-9);
         let chest = skeleton.joint("chest").expect("humanoid has a chest");
-        assert!((length(&fitted, chest) / length(&skeleton, chest) - 1.0).abs() < 1e-9);
+        assert!((fitted[chest] / declared[chest] - 1.0).abs() < 1e-9);
     }
 }
