@@ -102,7 +102,10 @@ impl Pipeline {
         let prior = self.prior(&library);
         let lifted = lift_board_fitted(board, Some(&prior), &BoardLiftOptions::default());
         warnings.extend(lifted.warnings);
-        let FittedBoard { board, keys } = lifted.value;
+        let FittedBoard {
+            board: fitted,
+            keys,
+        } = lifted.value;
         let drawn: Vec<DrawnPose> = keys
             .into_iter()
             .map(|k| DrawnPose {
@@ -111,12 +114,14 @@ impl Pipeline {
                 rotations: k.rotations,
             })
             .collect();
-        let animation = crate::synth::synthesize(&board, &library, &drawn)?;
+        let animation = crate::synth::synthesize(&fitted, &library, &drawn)?;
         warnings.extend(animation.warnings);
+        let mut animation = animation.value;
+        stand_on_fitted_legs(&mut animation, board, &fitted);
         Ok(Warned {
             value: Animated {
-                board,
-                animation: animation.value,
+                board: fitted,
+                animation,
             },
             warnings,
         })
@@ -141,6 +146,27 @@ impl Pipeline {
             .as_ref()
             .map(|l| l.origin.inputs())
             .unwrap_or_default()
+    }
+}
+
+/// Raises or lowers each character whose body was fitted by how much longer
+/// its fitted legs are than the declared ones: the motion's pelvis heights
+/// are the library's, made for the declared proportions.
+fn stand_on_fitted_legs(animation: &mut Animation, declared: &Board, fitted: &Board) {
+    for track in &mut animation.tracks {
+        let (Some(before), Some(after)) = (
+            declared.cast.get(track.character),
+            fitted.cast.get(track.character),
+        ) else {
+            continue;
+        };
+        if before.skeleton == after.skeleton {
+            continue;
+        }
+        let ratio = crate::lift::board::body::leg_ratio(&before.skeleton, &after.skeleton);
+        for root in &mut track.root {
+            root[1] *= ratio;
+        }
     }
 }
 

@@ -45,6 +45,23 @@ pub fn fit_bodies(board: &Board, keys: &[KeyPose]) -> Option<Board> {
     fitted
 }
 
+/// How much higher the pelvis stands on `fitted`'s legs than on
+/// `declared`'s: the ratio of the pelvis's rest height above the lowest
+/// joint (1 when either has no height).
+pub fn leg_ratio(declared: &Skeleton, fitted: &Skeleton) -> f64 {
+    let stance = |s: &Skeleton| {
+        let rest = s.rest_positions(1.0);
+        let lowest = rest.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
+        rest.first().map_or(0.0, |p| p[1] - lowest)
+    };
+    let (a, b) = (stance(declared), stance(fitted));
+    if a > 1e-9 && b > 1e-9 && (b / a).is_finite() {
+        b / a
+    } else {
+        1.0
+    }
+}
+
 /// `skeleton` with each bone drawn in `keys` scaled by the median ratio of
 /// its lifted length to its declared length (`height` metres tall).
 fn fit_skeleton(skeleton: &Skeleton, height: f64, keys: &[&KeyPose]) -> Option<Skeleton> {
@@ -126,6 +143,25 @@ mod tests {
             drawn_lengths: vec![None; lengths.len()],
             lengths,
         }
+    }
+
+    #[test]
+    fn longer_legs_raise_the_pelvis_by_their_share() {
+        let declared = crate::stdlib::humanoid().clone();
+        assert!((leg_ratio(&declared, &declared) - 1.0).abs() < 1e-12);
+        let mut longer = declared.clone();
+        let shin = declared.joint("shin.l").expect("shin");
+        let shin_r = declared.joint("shin.r").expect("shin");
+        for j in [shin, shin_r] {
+            for x in longer.joints[j].offset.iter_mut() {
+                *x *= 1.2;
+            }
+        }
+        let extra = 0.2 * declared.bone_lengths(1.0)[shin];
+        let rest = declared.rest_positions(1.0);
+        let lowest = rest.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
+        let stance = rest[0][1] - lowest;
+        assert!((leg_ratio(&declared, &longer) - (stance + extra) / stance).abs() < 1e-9);
     }
 
     #[test]
