@@ -8,7 +8,7 @@ use crate::animation::Animation;
 use crate::board::Board;
 use crate::diag::{Diagnostics, Warned};
 use crate::ica::Cache;
-use crate::lift::board::{lift_board_fitted, FittedBoard};
+use crate::lift::board::{lift_board_fitted, FittedBoard, KeyPose};
 use crate::lift::{prior_from_clips, BoardLiftOptions, LiftSkeleton, PosePrior};
 use crate::source::SourceMap;
 use crate::synth::library::{LibraryOrigin, MotionLibrary};
@@ -33,6 +33,9 @@ pub struct Animated {
     pub board: Board,
     /// The motion of its characters.
     pub animation: Animation,
+    /// The key poses lifted from the drawings (on the fitted bodies), which
+    /// the motion passes through.
+    pub keys: Vec<KeyPose>,
 }
 
 /// Every how many library frames one goes into the pose prior.
@@ -107,11 +110,11 @@ impl Pipeline {
             keys,
         } = lifted.value;
         let drawn: Vec<DrawnPose> = keys
-            .into_iter()
+            .iter()
             .map(|k| DrawnPose {
                 panel: k.panel,
                 character: k.character,
-                rotations: k.rotations,
+                rotations: k.rotations.clone(),
             })
             .collect();
         let animation = crate::synth::synthesize(&fitted, &library, &drawn)?;
@@ -122,6 +125,7 @@ impl Pipeline {
             value: Animated {
                 board: fitted,
                 animation,
+                keys,
             },
             warnings,
         })

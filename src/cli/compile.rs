@@ -193,6 +193,7 @@ pub fn build(args: BuildArgs) -> ExitCode {
         let Some(Animated {
             board,
             animation: anim,
+            ..
         }) = reporter.take(&sources, compiled)
         else {
             return reporter.finish(&sources, ExitCode::from(1));

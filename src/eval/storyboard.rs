@@ -5,12 +5,15 @@
 //! is scored against the clip; beside it, the SLERP-on-true-keys reference.
 
 use super::storyboard_case::{read_case, storyboard_text, Case, TextOptions};
-use super::storyboard_score::{output_positions, read_truth, score, CaseScore};
+use super::storyboard_score::{
+    output_positions, read_truth, score, CaseScore, Truth, HUMANOID_JOINTS,
+};
 use super::storyboard_slerp::{parse_clip, read_clip, slerp_bvh};
 use crate::check::check_text;
 use crate::diag::Diagnostic;
 use crate::emit;
 use crate::pipeline::Pipeline;
+use nalgebra::Vector3;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -64,6 +67,11 @@ pub struct MethodResult {
     pub failed: Option<String>,
     /// Milliseconds to compile (ekonte only).
     pub compile_ms: Option<f64>,
+    /// The lifted key poses' MPJPE against the truth at their panel frames,
+    /// each pose's pelvis on the truth's, mm (ekonte only): the lifter's
+    /// share of the panel error, before synthesis.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub key_pose_mm: Option<f64>,
     /// The scores, when it did.
     #[serde(flatten)]
     pub score: Option<CaseScore>,
@@ -163,11 +171,25 @@ fn first_error(diags: &[Diagnostic]) -> String {
         )
 }
 
+/// What one compile of a case gives: the first character's BVH and its key
+/// poses.
+pub struct CompiledCase {
+    /// The first character's BVH text.
+    pub bvh: String,
+    /// Per key pose of the first character: its frame and the 21 truth
+    /// joints' positions (stage metres; `None` where the skeleton lacks one).
+    pub keys: Vec<(u64, Vec<Option<Vector3<f64>>>)>,
+}
+
 /// Compiles storyboard `text` as if it were the file `path`, exactly as
 /// `ekonte build --bvh` does (check, compile, the BVH emitter), and returns
-/// the first character's BVH text; an error is the first diagnostic's
-/// message.
-pub fn compile_to_bvh(pipeline: &mut Pipeline, path: &Path, text: &str) -> Result<String, String> {
+/// the first character's BVH text and key poses; an error is the first
+/// diagnostic's message.
+pub fn compile_to_bvh(
+    pipeline: &mut Pipeline,
+    path: &Path,
+    text: &str,
+) -> Result<CompiledCase, String> {
     let checked = check_text(path, text);
     let mut sources = checked.sources;
     let board = checked.result.map_err(|d| first_error(&d))?.value;
@@ -185,7 +207,74 @@ pub fn compile_to_bvh(pipeline: &mut Pipeline, path: &Path, text: &str) -> Resul
         .into_iter()
         .next()
         .ok_or("the storyboard produced no BVH")?;
-    String::from_utf8(first.bytes).map_err(|e| e.to_string())
+    let bvh = String::from_utf8(first.bytes).map_err(|e| e.to_string())?;
+    let keys = match compiled.board.cast.first() {
+        Some(actor) => compiled
+            .keys
+            .iter()
+            .filter(|k| k.character == 0)
+            .map(|k| {
+                let world = k.positions(&actor.skeleton, actor.height);
+                let joints = HUMANOID_JOINTS
+                    .iter()
+                    .map(|name| actor.skeleton.joint(name).map(|j| world[j]))
+                    .collect();
+                (k.frame, joints)
+            })
+            .collect(),
+        None => Vec::new(),
+    };
+    Ok(CompiledCase { bvh, keys })
+}
+
+/// The mean distance, mm, between `keys` and the truth at the keys' frames
+/// with each pose's pelvis on the truth's (`None` without a scorable key).
+fn key_pose_mm(keys: &[(u64, Vec<Option<Vector3<f64>>>)], truth: &Truth) -> Option<f64> {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for (frame, joints) in keys {
+        let Some(t) = truth.positions.get(*frame as usize) else {
+            continue;
+        };
+        let Some(root) = joints[0] else { continue };
+        for (j, p) in joints.iter().enumerate() {
+            if let Some(p) = p {
+                sum += ((p - root) - (t[j] - t[0])).norm();
+                n += 1;
+            }
+        }
+    }
+    if std::env::var_os("EKONTE_DEBUG_KEYS").is_some() {
+        let mut per = vec![0.0; 21];
+        let mut cnt = 0.0;
+        let mut depth = vec![0.0; 21];
+        for (frame, joints) in keys {
+            let Some(t) = truth.positions.get(*frame as usize) else { continue };
+            let Some(root) = joints[0] else { continue };
+            cnt += 1.0;
+            for (j, p) in joints.iter().enumerate() {
+                if let Some(p) = p {
+                    let e = (p - root) - (t[j] - t[0]);
+                    per[j] += e.norm();
+                    depth[j] += (e.x * e.x + e.z * e.z).sqrt();
+                }
+            }
+        }
+        let line: Vec<String> = (0..21).map(|j| format!("{:.0}", 1000.0 * per[j] / cnt)).collect();
+        eprintln!("KEYS {}", line.join(" "));
+        let dump: Vec<(u64, Vec<[f64; 3]>, Vec<[f64; 3]>)> = keys
+            .iter()
+            .filter_map(|(f, js)| {
+                let t = truth.positions.get(*f as usize)?;
+                Some((
+                    *f,
+                    js.iter().map(|p| p.map_or([0.0; 3], |p| [p.x, p.y, p.z])).collect(),
+                    t.iter().map(|p| [p.x, p.y, p.z]).collect(),
+                ))
+            })
+            .collect();
+        eprintln!("DUMP {}", serde_json::to_string(&dump).unwrap());
+    }
+    (n > 0).then(|| 1000.0 * sum / n as f64)
 }
 
 /// Scores BVH text against a case's truth.
@@ -197,6 +286,7 @@ fn score_bvh(text: &str, name: &Path, truth: &super::storyboard_score::Truth) ->
         Ok(s) => MethodResult {
             failed: None,
             compile_ms: None,
+            key_pose_mm: None,
             score: Some(s),
         },
         Err(e) => failure(e),
@@ -207,6 +297,7 @@ fn failure(message: String) -> MethodResult {
     MethodResult {
         failed: Some(message),
         compile_ms: None,
+        key_pose_mm: None,
         score: None,
     }
 }
@@ -288,9 +379,14 @@ fn ekonte_case(pipeline: &mut Pipeline, p: &Prepared) -> MethodResult {
     let name = p.file.path.with_extension("ekonte");
     let start = Instant::now();
     let compiled = compile_to_bvh(pipeline, &name, &p.text);
+    if std::env::var_os("EKONTE_DEBUG_KEYS").is_some() { eprintln!("CASE {}", p.file.path.display()); }
     let ms = start.elapsed().as_secs_f64() * 1000.0;
     let mut result = match compiled {
-        Ok(bvh) => score_bvh(&bvh, &name.with_extension("bvh"), &truth),
+        Ok(case) => {
+            let mut result = score_bvh(&case.bvh, &name.with_extension("bvh"), &truth);
+            result.key_pose_mm = key_pose_mm(&case.keys, &truth);
+            result
+        }
         Err(e) => failure(e),
     };
     result.compile_ms = Some(ms);

@@ -373,6 +373,11 @@ pub struct Aligned {
     pub mpjpe_tail_mm: Option<f64>,
     /// MPJPE over all frames, mm.
     pub mpjpe_all_mm: Option<f64>,
+    /// MPJPE over the panel frames with each frame's pelvis moved onto the
+    /// truth's, mm: the key poses' shape alone, without their placement.
+    pub mpjpe_panel_pose_mm: Option<f64>,
+    /// Mean pelvis distance over the panel frames, mm.
+    pub root_panel_mm: Option<f64>,
     /// Mean pelvis distance, mm.
     pub root_mm: f64,
     /// Mean pelvis distance on the floor plane, mm.
@@ -492,6 +497,22 @@ fn aligned(
             .sum();
         Some(1000.0 * sum / (set.len() * joints.len()) as f64)
     };
+    let pose_panel = (!sets.panel.is_empty() && !joints.is_empty()).then(|| {
+        let sum: f64 = sets
+            .panel
+            .iter()
+            .flat_map(|&f| {
+                joints
+                    .iter()
+                    .map(move |&j| ((p[f][j] - p[f][0]) - (t[f][j] - t[f][0])).norm())
+            })
+            .sum();
+        1000.0 * sum / (sets.panel.len() * joints.len()) as f64
+    });
+    let root_panel = (!sets.panel.is_empty()).then(|| {
+        1000.0 * sets.panel.iter().map(|&f| (p[f][0] - t[f][0]).norm()).sum::<f64>()
+            / sets.panel.len() as f64
+    });
     let n = t.len() as f64;
     let root_mm = 1000.0
         * (0..t.len())
@@ -550,6 +571,8 @@ fn aligned(
         mpjpe_inbetween_mm: mpjpe(&sets.inbetween),
         mpjpe_tail_mm: mpjpe(&sets.tail),
         mpjpe_all_mm: mpjpe(&sets.all),
+        mpjpe_panel_pose_mm: pose_panel,
+        root_panel_mm: root_panel,
         root_mm,
         root_xz_mm,
         facing_deg,

@@ -351,7 +351,7 @@ pub fn joint_points(strokes: &[Stroke], skeleton: &Skeleton) -> Warned<FigurePoi
                             && distance_to_polyline(start, l) <= ATTACH_TOLERANCE * figure_size
                     });
             // Not a collar (two joints): its first point is the shoulder itself.
-            if on_trunk && chain.len() > 1 {
+            if on_trunk && chain.len() > 2 {
                 pairs.retain(|(j, _)| *j != first);
                 on_trunk_by[first] = Some(k);
             }
