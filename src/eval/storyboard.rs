@@ -243,37 +243,6 @@ fn key_pose_mm(keys: &[(u64, Vec<Option<Vector3<f64>>>)], truth: &Truth) -> Opti
             }
         }
     }
-    if std::env::var_os("EKONTE_DEBUG_KEYS").is_some() {
-        let mut per = vec![0.0; 21];
-        let mut cnt = 0.0;
-        let mut depth = vec![0.0; 21];
-        for (frame, joints) in keys {
-            let Some(t) = truth.positions.get(*frame as usize) else { continue };
-            let Some(root) = joints[0] else { continue };
-            cnt += 1.0;
-            for (j, p) in joints.iter().enumerate() {
-                if let Some(p) = p {
-                    let e = (p - root) - (t[j] - t[0]);
-                    per[j] += e.norm();
-                    depth[j] += (e.x * e.x + e.z * e.z).sqrt();
-                }
-            }
-        }
-        let line: Vec<String> = (0..21).map(|j| format!("{:.0}", 1000.0 * per[j] / cnt)).collect();
-        eprintln!("KEYS {}", line.join(" "));
-        let dump: Vec<(u64, Vec<[f64; 3]>, Vec<[f64; 3]>)> = keys
-            .iter()
-            .filter_map(|(f, js)| {
-                let t = truth.positions.get(*f as usize)?;
-                Some((
-                    *f,
-                    js.iter().map(|p| p.map_or([0.0; 3], |p| [p.x, p.y, p.z])).collect(),
-                    t.iter().map(|p| [p.x, p.y, p.z]).collect(),
-                ))
-            })
-            .collect();
-        eprintln!("DUMP {}", serde_json::to_string(&dump).unwrap());
-    }
     (n > 0).then(|| 1000.0 * sum / n as f64)
 }
 
@@ -379,7 +348,6 @@ fn ekonte_case(pipeline: &mut Pipeline, p: &Prepared) -> MethodResult {
     let name = p.file.path.with_extension("ekonte");
     let start = Instant::now();
     let compiled = compile_to_bvh(pipeline, &name, &p.text);
-    if std::env::var_os("EKONTE_DEBUG_KEYS").is_some() { eprintln!("CASE {}", p.file.path.display()); }
     let ms = start.elapsed().as_secs_f64() * 1000.0;
     let mut result = match compiled {
         Ok(case) => {
