@@ -164,7 +164,9 @@ pub fn lift_board_fitted(
         fit_lengths: false,
         ..*options
     };
-    let second = lift_board_with(&fitted, prior, &held);
+    // The second pass sees each figure's next key of the first pass beside
+    // its previous one, so a sign is chosen between both neighbours.
+    let second = lift_board_in_context(&fitted, prior, &held, Some(&first.value));
     Warned {
         value: FittedBoard {
             board: fitted,
@@ -180,6 +182,18 @@ pub fn lift_board_with(
     board: &Board,
     prior: Option<&PosePrior>,
     options: &BoardLiftOptions,
+) -> Warned<Vec<KeyPose>> {
+    lift_board_in_context(board, prior, options, None)
+}
+
+/// [`lift_board_with`], each figure also given the first of `context`'s
+/// keys of its character in a later panel (within the coherence window) as
+/// a neighbour.
+fn lift_board_in_context(
+    board: &Board,
+    prior: Option<&PosePrior>,
+    options: &BoardLiftOptions,
+    context: Option<&[KeyPose]>,
 ) -> Warned<Vec<KeyPose>> {
     let skeletons: Vec<LiftSkeleton> = board
         .cast
@@ -203,10 +217,19 @@ pub fn lift_board_with(
             };
             let skeleton = &skeletons[figure.character];
             let prior = prior.filter(|p| prior_fits(p, skeleton));
+            let next = context.and_then(|keys| {
+                keys.iter().find(|k| {
+                    let later = &board.panels[k.panel];
+                    k.character == figure.character
+                        && k.panel > index
+                        && later.start - panel.start <= options.coherence_seconds
+                })
+            });
             let neighbours: Vec<Vec<Vector3<f64>>> = last[figure.character]
                 .iter()
                 .filter(|(start, _)| panel.start - start <= options.coherence_seconds)
                 .map(|(_, p)| p.clone())
+                .chain(next.map(|k| k.positions(&character.skeleton, character.height)))
                 .collect();
             let job = FigureJob {
                 panel,
