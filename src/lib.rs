@@ -16,6 +16,7 @@ pub mod board;
 pub mod check;
 pub mod cli;
 pub mod diag;
+pub mod disk;
 pub mod emit;
 pub mod eval;
 pub mod fmt;

@@ -417,3 +417,59 @@ fn watch_rebuilds_the_animation_when_a_broken_clip_is_fixed() {
     fs::write(motions.join(walk.0), walk.1).unwrap();
     w.wait_for("a rebuild after a clip was saved", || w.compiled() > n);
 }
+
+#[test]
+fn watch_keeps_a_good_output_over_a_transient_empty_save() {
+    let dir = project("truncated");
+    let out = dir.join("out.json");
+    let w = Watcher::start(&dir);
+    expect_output(&w, &out, 0, "\"title\": \"v0\"");
+    // An editor that truncates, then writes 300 ms later.
+    let (n, f) = (w.compiled(), w.failed());
+    fs::write(dir.join("scene.ekonte"), "").unwrap();
+    w.wait_for("the empty save reported", || {
+        w.compiled() > n || w.failed() > f
+    });
+    assert!(read(&out).contains("\"title\": \"v0\""), "{}", w.log());
+    assert!(w.log().contains("W0103"), "{}", w.log());
+    std::thread::sleep(Duration::from_millis(300));
+    fs::write(dir.join("scene.ekonte"), storyboard("v1")).unwrap();
+    expect_output(&w, &out, n, "\"title\": \"v1\"");
+}
+
+#[test]
+fn watch_follows_edits_to_the_target_of_a_symlinked_storyboard() {
+    let dir = project("symlinked");
+    let real = dir.join("real");
+    fs::create_dir_all(&real).unwrap();
+    fs::rename(dir.join("scene.ekonte"), real.join("scene.ekonte")).unwrap();
+    // The include is relative to the link's folder, where it is read from.
+    std::os::unix::fs::symlink(real.join("scene.ekonte"), dir.join("scene.ekonte")).unwrap();
+    let out = dir.join("out.json");
+    let w = Watcher::start(&dir);
+    expect_output(&w, &out, 0, "\"title\": \"v0\"");
+    let n = w.compiled();
+    fs::write(real.join("scene.ekonte"), storyboard("v1")).unwrap();
+    expect_output(&w, &out, n, "\"title\": \"v1\"");
+}
+
+#[test]
+fn watch_compiles_the_new_folder_when_the_one_it_started_in_is_replaced() {
+    let dir = project("replaced");
+    let w = Watcher::start(&dir);
+    expect_output(&w, &dir.join("out.json"), 0, "\"title\": \"v0\"");
+    // A fresh copy renamed over the folder, as a checkout or a sync does.
+    let fresh = project("replaced-fresh");
+    fs::write(fresh.join("scene.ekonte"), storyboard("v1")).unwrap();
+    let old = dir.with_file_name("watch-replaced-old");
+    let _ = fs::remove_dir_all(&old);
+    fs::rename(&dir, &old).unwrap();
+    fs::rename(&fresh, &dir).unwrap();
+    // Touch the new storyboard once the folder is in place, in case the
+    // rename of the folder itself went unseen.
+    std::thread::sleep(Duration::from_millis(300));
+    fs::write(dir.join("scene.ekonte"), storyboard("v2")).unwrap();
+    w.wait_for("the new folder compiled", || {
+        read(&dir.join("out.json")).contains("\"title\": \"v2\"")
+    });
+}

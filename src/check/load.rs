@@ -24,17 +24,9 @@ pub struct Disk;
 
 impl Files for Disk {
     fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
-        let meta = std::fs::metadata(path)?;
-        if meta.is_dir() {
-            return Err(std::io::Error::other("is a folder, not a file"));
-        }
-        // Read at most one byte past the limit: enough to refuse a huge file.
-        use std::io::Read;
-        let mut buf = Vec::new();
-        std::fs::File::open(path)?
-            .take(crate::limits::MAX_FILE_BYTES as u64 + 1)
-            .read_to_end(&mut buf)?;
-        Ok(buf)
+        // Only a regular file: a FIFO would block, a device never end.
+        // At most one byte past the limit: enough to refuse a huge file.
+        crate::disk::read_regular(path, crate::limits::MAX_FILE_BYTES)
     }
     fn exists(&self, path: &Path) -> bool {
         path.exists()
@@ -278,6 +270,11 @@ pub fn resolve(from: &Path, written: &str) -> PathBuf {
             Component::CurDir => {}
             other => out.push(other),
         }
+    }
+    // `library "."` in a file named without a folder (`scene.ekonte`) is the
+    // current folder, not the empty path (which names nothing).
+    if out.as_os_str().is_empty() {
+        out.push(".");
     }
     out
 }

@@ -15,7 +15,7 @@ mod skeleton;
 mod style;
 mod units;
 
-pub use load::{Disk, Files};
+pub use load::{io_reason, Disk, Files};
 
 use crate::board::{Board, LibraryRef};
 use crate::diag::{did_you_mean, has_errors, Diagnostic, Diagnostics, Warned};
@@ -289,6 +289,13 @@ impl<'a> Checker<'a> {
         // the errors kept from being checked.
         if !has_errors(&self.diags) {
             self.unused_characters();
+            if panels.is_empty() {
+                self.diags.push(
+                    Diagnostic::warning("W0103", "the storyboard has no panel")
+                        .at(Span::new(main, 0, 0), "nothing here to animate")
+                        .with_help("add a `panel \"NAME\" DURATION { … }`; an empty file is often a save caught half-way"),
+                );
+            }
         }
         if syntax_failed {
             return None;

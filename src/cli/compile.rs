@@ -8,8 +8,8 @@ use crate::emit;
 use crate::pipeline::{Animated, Pipeline};
 use crate::source::SourceMap;
 use crate::synth::library::default_cache;
-use std::io::{IsTerminal, Write};
-use std::path::Path;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Prints diagnostics to stderr (human) or collects them for stdout (JSON).
@@ -21,9 +21,9 @@ pub(crate) fn report(sources: &SourceMap, diags: &[Diagnostic], format: Format) 
         Format::Human => {
             let color = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
             let width = terminal_width();
-            eprint!("{}", diag::render(sources, diags, color, width));
+            stderr!("{}", diag::render(sources, diags, color, width));
         }
-        Format::Json => println!("{}", diag::to_json(sources, diags)),
+        Format::Json => stdoutln!("{}", diag::to_json(sources, diags)),
     }
 }
 
@@ -36,7 +36,7 @@ fn terminal_width() -> usize {
 
 /// A usage or I/O problem: printed plainly, exit code 2.
 pub(crate) fn fail(message: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {message}");
+    stderrln!("error: {message}");
     ExitCode::from(2)
 }
 
@@ -76,12 +76,16 @@ fn summary(checked: &Checked) -> (usize, usize, bool) {
     (errors, shown.len() - errors, !notes.is_empty())
 }
 
-/// Whether a path can be read at all (otherwise exit code 2, not 1).
-fn readable(path: &Path) -> Result<(), ExitCode> {
-    match std::fs::metadata(path) {
-        Ok(m) if m.is_file() => Ok(()),
-        Ok(_) => Err(fail(format!("`{}` is not a file", path.display()))),
-        Err(e) => Err(fail(format!("cannot read `{}`: {e}", path.display()))),
+/// Whether a path can be read at all, as a regular file (otherwise exit
+/// code 2, not 1). Shared by `check`, `build` and `sheet`.
+pub(crate) fn readable(path: &Path) -> Result<(), ExitCode> {
+    match crate::disk::open_regular(path) {
+        Ok(_) => Ok(()),
+        Err(e) => Err(fail(format!(
+            "cannot read `{}`: {}",
+            path.display(),
+            crate::check::io_reason(&e)
+        ))),
     }
 }
 
@@ -110,12 +114,12 @@ pub fn check(args: CheckArgs) -> ExitCode {
         if args.format == Format::Human {
             let more = if more { ", and more not shown" } else { "" };
             if checked.result.is_err() {
-                eprintln!(
+                stderrln!(
                     "{}: {errors} error(s), {warnings} warning(s){more}",
                     path.display()
                 );
             } else {
-                eprintln!(
+                stderrln!(
                     "{}: ok{}{more}",
                     path.display(),
                     if warnings > 0 {
@@ -128,7 +132,7 @@ pub fn check(args: CheckArgs) -> ExitCode {
         }
     }
     if args.format == Format::Json {
-        println!(
+        stdoutln!(
             "{}",
             serde_json::to_string_pretty(&all_json).unwrap_or_default()
         );
@@ -163,6 +167,10 @@ pub fn build(args: BuildArgs) -> ExitCode {
         return reporter.finish(&sources, ExitCode::from(1));
     };
     let board = &board;
+    // What the outputs must not overwrite: the storyboard, its includes and
+    // sketches, and the library's clips (added once read).
+    let mut inputs = board.inputs.clone();
+    inputs.push(args.file.clone());
     let mut request = emit::Request {
         gltf: None,
         bvh: args.bvh.clone(),
@@ -186,10 +194,19 @@ pub fn build(args: BuildArgs) -> ExitCode {
         Emit::Gltf if main_out != stdout => request.gltf = Some(main_out),
         Emit::Gltf => {}
     }
+    // Refused before the work when the names alone show the problem.
+    let mut planned: Vec<PathBuf> = files.iter().map(|f| f.path.clone()).collect();
+    planned.extend(emit::planned_paths(board, &request));
+    let planned: Vec<&Path> = planned.iter().map(PathBuf::as_path).collect();
+    if let Err(d) = crate::disk::refuse_outputs(&planned, &inputs) {
+        reporter.add(&sources, &[d]);
+        return reporter.finish(&sources, ExitCode::from(2));
+    }
     let wants_motion = kind == Emit::Gltf || request != emit::Request::default();
     if wants_motion {
         let mut pipeline = Pipeline::new(if args.no_cache { None } else { default_cache() });
         let compiled = pipeline.compile(board, &mut sources);
+        inputs.extend(pipeline.inputs());
         let Some(Animated {
             board,
             animation: anim,
@@ -205,18 +222,20 @@ pub fn build(args: BuildArgs) -> ExitCode {
             Err(message) => return reporter.finish(&sources, fail(message)),
         }
     }
-    if let Some(bytes) = to_stdout {
-        let _ = std::io::stdout().write_all(&bytes);
+    let refs: Vec<(&Path, &[u8])> = files
+        .iter()
+        .map(|f| (f.path.as_path(), f.bytes.as_slice()))
+        .collect();
+    if let Err(d) = crate::disk::replace_outputs(&refs, &inputs) {
+        reporter.add(&sources, &[d]);
+        return reporter.finish(&sources, ExitCode::from(2));
     }
-    for f in &files {
-        if let Err(e) = crate::fmt::write_atomically(&f.path, &f.bytes) {
-            return reporter.finish(
-                &sources,
-                fail(format!("cannot write `{}`: {e}", f.path.display())),
-            );
-        }
-        if args.format == Format::Human {
-            eprintln!("wrote {}", f.path.display());
+    if let Some(bytes) = to_stdout {
+        super::stdio::write_stdout(&bytes);
+    }
+    if args.format == Format::Human {
+        for f in &files {
+            stderrln!("wrote {}", f.path.display());
         }
     }
     reporter.finish(&sources, ExitCode::SUCCESS)
@@ -227,9 +246,23 @@ pub fn fmt(args: FmtArgs) -> ExitCode {
     let mut unformatted = Vec::new();
     let mut had_errors = false;
     for path in &args.files {
-        let text = match std::fs::read(path) {
+        let limit = crate::limits::MAX_FILE_BYTES;
+        let text = match crate::disk::read_regular(path, limit) {
+            Ok(b) if b.len() > limit => {
+                return fail(format!(
+                    "cannot read `{}`: it is larger than {} MiB",
+                    path.display(),
+                    limit >> 20
+                ))
+            }
             Ok(b) => b,
-            Err(e) => return fail(format!("cannot read `{}`: {e}", path.display())),
+            Err(e) => {
+                return fail(format!(
+                    "cannot read `{}`: {}",
+                    path.display(),
+                    crate::check::io_reason(&e)
+                ))
+            }
         };
         let mut sources = SourceMap::new();
         match crate::fmt::format_bytes(&mut sources, path, &text) {
@@ -243,14 +276,14 @@ pub fn fmt(args: FmtArgs) -> ExitCode {
                 }
                 if args.check {
                     unformatted.push(path.clone());
-                } else if let Err(e) = crate::fmt::write_atomically(path, formatted.as_bytes()) {
+                } else if let Err(e) = crate::disk::write_file(path, formatted.as_bytes()) {
                     return fail(format!("cannot write `{}`: {e}", path.display()));
                 }
             }
         }
     }
     for p in &unformatted {
-        eprintln!(
+        stderrln!(
             "{}: not formatted (run `ekonte fmt {}`)",
             p.display(),
             p.display()

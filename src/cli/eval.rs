@@ -94,22 +94,22 @@ fn lift(args: LiftArgs) -> ExitCode {
         Ok(r) => r,
         Err(diagnostics) => {
             for d in diagnostics {
-                eprintln!("error[{}]: {}", d.code, d.message);
+                stderrln!("error[{}]: {}", d.code, d.message);
             }
             return ExitCode::from(2);
         }
     };
-    print!("{}", report.table());
+    stdout!("{}", report.table());
     if let Some(path) = args.json {
         let text = match serde_json::to_string_pretty(&report) {
             Ok(t) => t,
             Err(e) => {
-                eprintln!("error: cannot encode the results: {e}");
+                stderrln!("error: cannot encode the results: {e}");
                 return ExitCode::from(2);
             }
         };
         if let Err(e) = std::fs::write(&path, text + "\n") {
-            eprintln!("error: cannot write `{}`: {e}", path.display());
+            stderrln!("error: cannot write `{}`: {e}", path.display());
             return ExitCode::from(2);
         }
     }

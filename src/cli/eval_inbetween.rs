@@ -39,7 +39,7 @@ pub struct InbetweenArgs {
 
 fn fail(sources: &SourceMap, diags: &[Diagnostic], code: u8) -> ExitCode {
     let color = std::io::stderr().is_terminal();
-    eprint!("{}", diag::render(sources, diags, color, 100));
+    stderr!("{}", diag::render(sources, diags, color, 100));
     ExitCode::from(code)
 }
 
@@ -106,23 +106,23 @@ pub fn run_inbetween(args: InbetweenArgs) -> ExitCode {
         Ok(r) => r,
         Err(d) => return fail(&sources, &[d], 1),
     };
-    print!("{}", inbetween::table(&report));
+    stdout!("{}", inbetween::table(&report));
     let frames: usize = test.iter().map(|c| c.clip.frames()).sum();
-    println!(
+    stdoutln!(
         "\n{} test clips, {frames} frames; seconds generating per method:",
         test.len()
     );
     for (name, s) in &report.seconds {
-        println!("  {name}: {s:.2} s");
+        stdoutln!("  {name}: {s:.2} s");
     }
     if let Some(path) = &args.json {
         let text = match serde_json::to_string_pretty(&report) {
             Ok(t) => t,
             Err(e) => return fail(&sources, &[Diagnostic::error("E0844", e.to_string())], 2),
         };
-        if let Err(e) = crate::ica::atomic::write_atomically(path, |w| {
-            std::io::Write::write_all(w, text.as_bytes())
-        }) {
+        if let Err(e) =
+            crate::disk::write_with(path, |w| std::io::Write::write_all(w, text.as_bytes()))
+        {
             let d = Diagnostic::error("E0844", format!("cannot write `{}`: {e}", path.display()));
             return fail(&sources, &[d], 2);
         }

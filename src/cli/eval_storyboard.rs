@@ -53,7 +53,7 @@ pub struct StoryboardArgs {
 }
 
 fn fail(message: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {message}");
+    stderrln!("error: {message}");
     ExitCode::from(2)
 }
 
@@ -68,7 +68,7 @@ pub fn run_storyboard(args: StoryboardArgs) -> ExitCode {
             };
             match serde_json::from_str::<serde_json::Value>(&text) {
                 Ok(v) => {
-                    eprintln!(
+                    stderrln!(
                         "note: settings `{}` read but not yet applied",
                         path.display()
                     );
@@ -109,13 +109,13 @@ pub fn run_storyboard(args: StoryboardArgs) -> ExitCode {
         }
     }
     let groups = groups(&results);
-    print!("{}", table(&groups));
+    stdout!("{}", table(&groups));
     for c in &results {
         if let Some(e) = c.ekonte.as_ref().and_then(|m| m.failed.as_ref()) {
-            println!("failed: {} ({}): {e}", c.case, c.camera);
+            stdoutln!("failed: {} ({}): {e}", c.case, c.camera);
         }
         if let Some(e) = c.slerp.as_ref().and_then(|m| m.failed.as_ref()) {
-            println!("slerp failed: {} ({}): {e}", c.case, c.camera);
+            stdoutln!("slerp failed: {} ({}): {e}", c.case, c.camera);
         }
     }
     let reference = find_cases(&args.cases)
@@ -131,14 +131,14 @@ pub fn run_storyboard(args: StoryboardArgs) -> ExitCode {
     match &reference {
         Some(reference) => {
             let check = check_slerp(&results, reference, 0.02);
-            println!(
+            stdoutln!(
                 "\nSLERP check against reference.json: {} of {} per-case numbers within {} %",
                 check.within,
                 check.compared,
                 check.tolerance * 100.0
             );
             if let Some((rel, what, a, b)) = &check.worst {
-                println!(
+                stdoutln!(
                     "  largest difference: {what}: {a:.6} vs {b:.6} ({:.3} %)",
                     rel * 100.0
                 );
@@ -149,14 +149,14 @@ pub fn run_storyboard(args: StoryboardArgs) -> ExitCode {
                 .filter(|(_, _, a, b)| !close(*a, *b, 0.02, 1e-3))
                 .collect();
             if !means.is_empty() {
-                println!(
+                stdoutln!(
                     "  means of full groups: {} of {} within 2 %",
                     means.len() - off.len(),
                     means.len()
                 );
             }
             for (g, m, a, b) in off {
-                println!("  off: {g} {m}: {a:.4} vs {b:.4}");
+                stdoutln!("  off: {g} {m}: {a:.4} vs {b:.4}");
             }
             check_json = serde_json::json!({
                 "compared": check.compared,
@@ -166,10 +166,10 @@ pub fn run_storyboard(args: StoryboardArgs) -> ExitCode {
                 "means": means,
             });
         }
-        None => println!("\nSLERP check: no reference.json found beside the cases"),
+        None => stdoutln!("\nSLERP check: no reference.json found beside the cases"),
     }
     let seconds = started.elapsed().as_secs_f64();
-    println!("{} cases in {seconds:.1} s", results.len());
+    stdoutln!("{} cases in {seconds:.1} s", results.len());
     if let Some(path) = &args.json {
         let doc = serde_json::json!({
             "format": "ekonte-e2e-eval/1",
@@ -184,7 +184,7 @@ pub fn run_storyboard(args: StoryboardArgs) -> ExitCode {
             "cases": results,
         });
         let text = serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n";
-        if let Err(e) = crate::fmt::write_atomically(path, text.as_bytes()) {
+        if let Err(e) = crate::disk::write_file(path, text.as_bytes()) {
             return fail(format!("cannot write `{}`: {e}", path.display()));
         }
     }

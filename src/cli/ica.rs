@@ -71,7 +71,7 @@ pub fn run(args: IcaArgs) -> ExitCode {
     let sources = space.project_all(data.view());
     let seconds = start.elapsed().as_secs_f64();
     if !fitted.warnings.is_empty() {
-        eprint!("{}", render(&fitted.warnings));
+        stderr!("{}", render(&fitted.warnings));
     }
     if let Some(out) = &args.sources_npy {
         if let Err(d) = npy::write_matrix(out, sources.view()) {
@@ -88,11 +88,11 @@ pub fn run(args: IcaArgs) -> ExitCode {
             "contribution": space.contribution(),
             "seconds_fit": seconds,
         });
-        println!("{summary}");
+        stdoutln!("{summary}");
     } else {
-        println!("frames      {}", space.frames());
-        println!("params      {}", space.params());
-        println!(
+        stdoutln!("frames      {}", space.frames());
+        stdoutln!("params      {}", space.params());
+        stdoutln!(
             "components  {} ({:.1} % of the variance)",
             space.components(),
             100.0 * space.contribution()
@@ -102,8 +102,8 @@ pub fn run(args: IcaArgs) -> ExitCode {
         } else {
             "not converged"
         };
-        println!("iterations  {} ({state})", space.iterations());
-        println!("fit         {seconds:.3} s");
+        stdoutln!("iterations  {} ({state})", space.iterations());
+        stdoutln!("fit         {seconds:.3} s");
     }
     ExitCode::SUCCESS
 }
@@ -118,6 +118,6 @@ fn render(diags: &[Diagnostic]) -> String {
 }
 
 fn report(diags: &[Diagnostic], code: u8) -> ExitCode {
-    eprint!("{}", render(diags));
+    stderr!("{}", render(diags));
     ExitCode::from(code)
 }

@@ -48,7 +48,7 @@ pub struct LearnStyleArgs {
 
 fn fail(sources: &SourceMap, diags: &[Diagnostic], code: u8) -> ExitCode {
     let color = std::io::stderr().is_terminal();
-    eprint!("{}", diag::render(sources, diags, color, 100));
+    stderr!("{}", diag::render(sources, diags, color, 100));
     ExitCode::from(code)
 }
 
@@ -198,7 +198,7 @@ pub fn run(args: LearnStyleArgs) -> ExitCode {
         };
         args.kinds.iter().any(|k| k == kind)
     });
-    print!(
+    stdout!(
         "{}",
         render_style(args.name.as_deref().unwrap_or(&args.to), &edits)
     );
@@ -224,7 +224,7 @@ pub fn run(args: LearnStyleArgs) -> ExitCode {
             aligned_error(&plain, &target),
             aligned_error(&styled, &target),
         );
-        println!(
+        stdoutln!(
             "// {} `{held}`: {} → {}: joint position error after time alignment {:.1} mm unedited, {:.1} mm with the style ({})",
             if args.holdout { "held-out" } else { "learnt-on" },
             lib.clips[a].name,

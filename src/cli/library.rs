@@ -179,10 +179,10 @@ fn build(a: BuildArgs) -> ExitCode {
         Ok(j) => j,
         Err(e) => return fail(format!("cannot encode the library: {e}")),
     };
-    if let Err(e) = crate::fmt::write_atomically(&a.output, &json) {
+    if let Err(e) = crate::disk::write_file(&a.output, &json) {
         return fail(format!("cannot write `{}`: {e}", a.output.display()));
     }
-    eprintln!(
+    stderrln!(
         "{} clips, {} frames, {} parameters, {} components → {}",
         built.clips.len(),
         built.space.frames(),
@@ -236,7 +236,10 @@ fn inspect(a: InspectArgs) -> ExitCode {
             Err(code) => return code,
         }
     } else {
-        let bytes = match std::fs::read(&a.path) {
+        let bytes = match crate::disk::open_regular(&a.path).and_then(|mut f| {
+            let mut bytes = Vec::new();
+            std::io::Read::read_to_end(&mut f, &mut bytes).map(|_| bytes)
+        }) {
             Ok(b) => b,
             Err(e) => return fail(format!("cannot read `{}`: {e}", a.path.display())),
         };
@@ -266,9 +269,9 @@ fn inspect(a: InspectArgs) -> ExitCode {
             "contribution": built.space.contribution(),
             "per_component": summary,
         });
-        println!("{}", serde_json::to_string_pretty(&out).unwrap_or_default());
+        stdoutln!("{}", serde_json::to_string_pretty(&out).unwrap_or_default());
     } else {
-        println!(
+        stdoutln!(
             "{} clips, {} frames, {} parameters, {} components ({:.1} % of the variance)",
             built.clips.len(),
             built.space.frames(),
@@ -276,9 +279,9 @@ fn inspect(a: InspectArgs) -> ExitCode {
             built.space.components(),
             100.0 * built.space.contribution()
         );
-        println!("component  variance  joints it moves most");
+        stdoutln!("component  variance  joints it moves most");
         for c in &summary {
-            println!(
+            stdoutln!(
                 "{:>9}  {:>7.1} %  {}",
                 c.component,
                 100.0 * c.variance,
@@ -302,10 +305,10 @@ fn inspect(a: InspectArgs) -> ExitCode {
             ));
         }
         let svg = super::library_svg::figures(&built, clip, a.component - 1);
-        if let Err(e) = crate::fmt::write_atomically(out, svg.as_bytes()) {
+        if let Err(e) = crate::disk::write_file(out, svg.as_bytes()) {
             return fail(format!("cannot write `{}`: {e}", out.display()));
         }
-        eprintln!("wrote {}", out.display());
+        stderrln!("wrote {}", out.display());
     }
     ExitCode::SUCCESS
 }

@@ -2,6 +2,8 @@
 //! one holds the argument types and turns results into exit codes:
 //! 0 clean (warnings allowed), 1 errors in the sources, 2 usage or I/O problems.
 
+#[macro_use]
+mod stdio;
 mod compile;
 pub mod eval;
 pub mod eval_inbetween;
@@ -172,7 +174,7 @@ pub struct FmtArgs {
 /// Parses the command line and runs the subcommand.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {
+    let code = match cli.command {
         Command::Check(args) => compile::check(args),
         Command::Build(args) => compile::build(args),
         Command::Fmt(args) => compile::fmt(args),
@@ -181,5 +183,6 @@ pub fn main() -> ExitCode {
         Command::Watch(args) => watch::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Sheet(args) => sheet::run(args),
-    }
+    };
+    stdio::finish(code)
 }

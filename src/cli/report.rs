@@ -65,9 +65,9 @@ impl Reporter {
         if self.format == Format::Json {
             let json = diag::to_json(sources, &self.gathered);
             if self.stdout_taken {
-                eprintln!("{json}");
+                stderrln!("{json}");
             } else {
-                println!("{json}");
+                stdoutln!("{json}");
             }
         }
         code

@@ -1,6 +1,5 @@
 //! `ekonte sheet FILE -o OUT.svg`: the storyboard sheet.
 
-use super::compile::fail;
 use super::report::Reporter;
 use super::Format;
 use crate::check::check_file;
@@ -23,8 +22,8 @@ pub struct SheetArgs {
 /// Runs `ekonte sheet`: exit code 0 when written, 1 when the storyboard has
 /// errors, 2 on I/O problems.
 pub fn run(args: SheetArgs) -> ExitCode {
-    if !args.file.is_file() {
-        return fail(format!("cannot read `{}`", args.file.display()));
+    if let Err(code) = super::compile::readable(&args.file) {
+        return code;
     }
     let output = args
         .output
@@ -48,14 +47,17 @@ pub fn run(args: SheetArgs) -> ExitCode {
     };
     let svg = crate::sheet::sheet(&compiled.board, &compiled.animation);
     if to_stdout {
-        print!("{svg}");
+        stdout!("{svg}");
         return reporter.finish(&sources, ExitCode::SUCCESS);
     }
-    match crate::fmt::write_atomically(&output, svg.as_bytes()) {
+    let mut inputs = compiled.board.inputs.clone();
+    inputs.push(args.file.clone());
+    inputs.extend(pipeline.inputs());
+    match crate::disk::replace_outputs(&[(&output, svg.as_bytes())], &inputs) {
         Ok(()) => reporter.finish(&sources, ExitCode::SUCCESS),
-        Err(e) => reporter.finish(
-            &sources,
-            fail(format!("cannot write `{}`: {e}", output.display())),
-        ),
+        Err(d) => {
+            reporter.add(&sources, &[d]);
+            reporter.finish(&sources, ExitCode::from(2))
+        }
     }
 }

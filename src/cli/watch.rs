@@ -76,7 +76,15 @@ pub fn run(args: WatchArgs) -> ExitCode {
         Some(addr) => {
             let shared = crate::preview::Shared::new();
             match crate::preview::serve(addr, shared.clone()) {
-                Ok(local) => eprintln!("preview at http://{local}/"),
+                Ok(local) => {
+                    if !local.ip().is_loopback() {
+                        stderrln!(
+                            "warning[W0901]: the preview is served on {local}, which other machines can reach; \
+                             it shows your storyboard to anyone who connects (use 127.0.0.1 to keep it local)"
+                        );
+                    }
+                    stderrln!("preview at http://{local}/");
+                }
                 Err(e) => return fail(format!("cannot serve the preview on {addr}: {e}")),
             }
             Box::new(crate::preview::PreviewCompiler {
@@ -95,7 +103,7 @@ pub fn run(args: WatchArgs) -> ExitCode {
     if let Err(e) = ctrlc::set_handler(move || stopper.stop()) {
         return fail(format!("cannot handle Ctrl-C: {e}"));
     }
-    eprintln!("watching {} (Ctrl-C to stop)", args.file.display());
+    stderrln!("watching {} (Ctrl-C to stop)", args.file.display());
     watch.run(print);
     ExitCode::SUCCESS
 }
@@ -115,25 +123,25 @@ fn print(status: Status) {
             if rescan {
                 names.push("(events were lost: rebuilding)".into());
             }
-            eprintln!("changed: {}", names.join(", "));
+            stderrln!("changed: {}", names.join(", "));
         }
         Status::Compiled {
             elapsed,
             outputs,
             warnings,
         } => {
-            eprint!("{warnings}");
+            stderr!("{warnings}");
             let names: Vec<String> = outputs.iter().map(|p| p.display().to_string()).collect();
-            eprintln!(
+            stderrln!(
                 "compiled in {} ms → {}",
                 elapsed.as_millis(),
                 names.join(", ")
             );
         }
         Status::Failed { diagnostics } => {
-            eprint!("{diagnostics}");
-            eprintln!("not compiled: the last good output is kept; watching for changes");
+            stderr!("{diagnostics}");
+            stderrln!("not compiled: the last good output is kept; watching for changes");
         }
-        Status::Problem(message) => eprintln!("error: {message}"),
+        Status::Problem(message) => stderrln!("error: {message}"),
     }
 }

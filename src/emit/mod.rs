@@ -74,6 +74,25 @@ pub fn bvh_path(out: &Path, character: &str, several: bool) -> PathBuf {
     out.with_file_name(name)
 }
 
+/// The paths of every file `request` asks for, as [`outputs`] will name
+/// them, known before the animation is synthesised (so that an output that
+/// would overwrite an input is refused before the work).
+pub fn planned_paths(board: &Board, request: &Request) -> Vec<PathBuf> {
+    let mut paths = Vec::new();
+    if let Some(path) = &request.gltf {
+        paths.push(path.clone());
+        if gltf_form(path) == Some(GltfForm::Text) {
+            paths.push(path.with_extension("bin"));
+        }
+    }
+    if let Some(out) = &request.bvh {
+        let several = board.cast.len() > 1;
+        paths.extend(board.cast.iter().map(|c| bvh_path(out, &c.name, several)));
+    }
+    paths.extend(request.vtt.iter().cloned());
+    paths
+}
+
 /// Every file `request` asks for, computed in memory.
 ///
 /// Fails (with a message for the user) when the glTF output's extension is

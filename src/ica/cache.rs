@@ -6,9 +6,9 @@
 //! come back bit for bit. Files are written to a temporary name in the same
 //! folder and renamed, so a reader never sees half an entry.
 
-use super::atomic::write_atomically;
 use super::{FeatureSpace, IcaSettings};
 use crate::diag::{Diagnostic, Diagnostics, Warned};
+use crate::disk::write_with;
 use ndarray::ArrayView2;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
@@ -134,7 +134,7 @@ impl Cache {
             space: space.clone(),
         };
         std::fs::create_dir_all(&self.dir).map_err(|e| warn("W0621", &path, &e))?;
-        write_atomically(&path, |w| {
+        write_with(&path, |w| {
             serde_json::to_writer(&mut *w, &entry)?;
             w.flush()
         })

@@ -11,7 +11,6 @@
 //! FastICA did not converge, W0602 fewer components than asked for,
 //! W0620–W0621 cache entry unreadable or unwritable (the space is fitted anyway).
 
-pub mod atomic;
 pub mod cache;
 pub mod fastica;
 pub mod feature_space;

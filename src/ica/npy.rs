@@ -8,7 +8,7 @@ use ndarray::{Array2, ArrayView2, ShapeBuilder};
 use ndarray_npy::npy::header::Header;
 use ndarray_npy::{ReadableElement, WriteNpyExt};
 use std::fs::File;
-use std::io::{BufReader, BufWriter, Read, Seek, Write};
+use std::io::{BufReader, Read, Seek, Write};
 use std::path::Path;
 
 /// Why a `.npy` file could not be read.
@@ -92,7 +92,7 @@ pub fn write_matrix(path: &Path, matrix: ArrayView2<f64>) -> Result<(), Diagnost
     let fail = |e: &dyn std::fmt::Display| {
         Diagnostic::error("E0625", format!("cannot write {}: {e}", path.display()))
     };
-    super::atomic::write_atomically(path, |w: &mut BufWriter<File>| {
+    crate::disk::write_with(path, |w| {
         matrix
             .as_standard_layout()
             .write_npy(&mut *w)

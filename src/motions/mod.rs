@@ -143,7 +143,7 @@ pub fn write_library(humanoid: &Skeleton, dir: &Path) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     for m in library(humanoid) {
         let text = crate::mocap::bvh_write::write_bvh(&m.clip);
-        crate::fmt::write_atomically(&dir.join(m.file_name()), text.as_bytes())?;
+        crate::disk::write_file(&dir.join(m.file_name()), text.as_bytes())?;
     }
     Ok(())
 }

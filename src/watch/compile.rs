@@ -19,6 +19,9 @@ pub struct Compiled {
     pub outputs: Vec<(PathBuf, Vec<u8>)>,
     /// Warnings, rendered for the terminal (empty when there are none).
     pub warnings: String,
+    /// Whether the storyboard has no panel (nothing to animate): often an
+    /// editor's save caught between truncating and writing the file.
+    pub empty: bool,
     /// The checked Board and its animation, when the compiler synthesised
     /// one (for the preview, which then need not compile again).
     pub animated: Option<Arc<Animated>>,
@@ -103,6 +106,7 @@ impl Compiler for BoardCompiler {
         let mut json = serde_json::to_string_pretty(&c.board).unwrap_or_default();
         json.push('\n');
         Ok(Compiled {
+            empty: c.board.panels.is_empty(),
             inputs: c.inputs,
             folders: c.folders,
             outputs: vec![(self.output.clone(), json.into_bytes())],
@@ -154,6 +158,7 @@ impl Compiler for AnimationCompiler {
             },
         )?;
         Ok(Compiled {
+            empty: anim.board.panels.is_empty(),
             // The library's folder and clips (a directory stands for its clips).
             inputs: [c.inputs, self.pipeline.inputs()].concat(),
             folders: c.folders,

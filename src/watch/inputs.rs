@@ -8,6 +8,10 @@
 //! that the directory's return is seen. A file that does not exist yet (an
 //! include not written yet) is watched the same way, so its creation is seen.
 //!
+//! An input that is a symbolic link is watched under both names: the link
+//! (replaced, or pointed elsewhere) and the file it resolves to (edited in
+//! place, in whatever folder it lives).
+//!
 //! An input folder (a motion library) stands for the clips directly in it:
 //! its `.bvh` files and its `labels.txt`, not its subfolders nor anything
 //! else there (an on-disk cache written during a build must not trigger the
@@ -55,6 +59,12 @@ impl WatchSet {
                 self.folders.insert(normalize(path));
             } else {
                 self.files.insert(normalize(path));
+                // A symbolic link is read through: an edit of its target
+                // (in another folder, maybe) changes the input too.
+                let is_link = std::fs::symlink_metadata(path).is_ok_and(|m| m.is_symlink());
+                if let Some(target) = is_link.then(|| path.canonicalize().ok()).flatten() {
+                    self.files.insert(target);
+                }
             }
         }
     }

@@ -7,7 +7,7 @@ use super::watcher::{FsWatcher, Signal};
 use notify_debouncer_full::notify;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
-use std::sync::mpsc::{channel, Receiver, Sender};
+use std::sync::mpsc::{channel, Receiver, RecvTimeoutError, Sender};
 use std::time::{Duration, Instant, SystemTime};
 
 /// What happened in one step of the loop, for the caller to show.
@@ -62,6 +62,13 @@ pub struct Watch<C: Compiler> {
     watcher: FsWatcher,
     signals: Receiver<Signal>,
     sender: Sender<Signal>,
+    /// The folder the watch started in, by name: entered again before each
+    /// rebuild, so that when it is replaced (a checkout, a copy renamed over
+    /// it) relative paths name the new folder, not the old one.
+    home: Option<PathBuf>,
+    /// Whether outputs with panels were written: an empty storyboard does
+    /// not replace them.
+    wrote_panels: bool,
 }
 
 impl<C: Compiler> Watch<C> {
@@ -79,6 +86,8 @@ impl<C: Compiler> Watch<C> {
             watcher,
             signals,
             sender,
+            home: std::env::current_dir().ok(),
+            wrote_panels: false,
         })
     }
 
@@ -108,7 +117,18 @@ impl<C: Compiler> Watch<C> {
     /// Waits for signals and takes all that are pending: `None` when asked
     /// to stop, otherwise the inputs that changed and whether events were lost.
     fn wait(&mut self, report: &mut impl FnMut(Status)) -> Option<(BTreeSet<PathBuf>, bool)> {
-        let first = self.signals.recv().ok()?;
+        let first = loop {
+            match self.signals.recv_timeout(HOME_CHECK) {
+                Ok(signal) => break signal,
+                Err(RecvTimeoutError::Timeout) if self.home_moved() => {
+                    // The folder was replaced: its watches follow the old one.
+                    self.watcher.forget_all();
+                    return Some((BTreeSet::new(), true));
+                }
+                Err(RecvTimeoutError::Timeout) => {}
+                Err(RecvTimeoutError::Disconnected) => return None,
+            }
+        };
         let mut changed = BTreeSet::new();
         let mut lost = false;
         for signal in std::iter::once(first).chain(self.signals.try_iter()) {
@@ -134,13 +154,29 @@ impl<C: Compiler> Watch<C> {
     fn rebuild(&mut self, report: &mut impl FnMut(Status), look_again: bool) {
         let since = SystemTime::now() - CLOCK_SLACK;
         let start = Instant::now();
+        self.enter_home();
         let status = match self.compiler.compile(&self.main) {
+            Ok(compiled) if compiled.empty && self.wrote_panels => {
+                let outputs: Vec<PathBuf> =
+                    compiled.outputs.iter().map(|(p, _)| p.clone()).collect();
+                self.inputs = WatchSet::new(&compiled.inputs, &compiled.folders, &outputs);
+                self.inputs.add_files([&self.main]);
+                Status::Failed {
+                    diagnostics: format!(
+                        "{}the storyboard has no panel (a save caught half-way?): \
+                         its empty output does not replace the last good one\n",
+                        compiled.warnings
+                    ),
+                }
+            }
             Ok(compiled) => {
                 let outputs: Vec<PathBuf> =
                     compiled.outputs.iter().map(|(p, _)| p.clone()).collect();
                 self.inputs = WatchSet::new(&compiled.inputs, &compiled.folders, &outputs);
                 self.inputs.add_files([&self.main]);
-                match write_all(&compiled.outputs) {
+                self.wrote_panels |= !compiled.empty;
+                let read = [compiled.inputs.as_slice(), std::slice::from_ref(&self.main)].concat();
+                match write_all(&compiled.outputs, &read) {
                     Ok(()) => Status::Compiled {
                         elapsed: start.elapsed(),
                         outputs,
@@ -177,12 +213,46 @@ impl<C: Compiler> Watch<C> {
         report(status);
     }
 
+    /// Whether the process's current folder is no longer the folder the
+    /// watch started in, by name (removed, or renamed away and replaced).
+    fn home_moved(&self) -> bool {
+        let Some(home) = &self.home else { return false };
+        match (std::fs::metadata("."), std::fs::metadata(home)) {
+            (Ok(here), Ok(there)) => !same_file(&here, &there),
+            (Err(_), Ok(_)) => true,
+            _ => false,
+        }
+    }
+
+    /// Enters the folder the watch started in again, by its name, when it
+    /// was replaced.
+    fn enter_home(&self) {
+        if let (true, Some(home)) = (self.home_moved(), &self.home) {
+            let _ = std::env::set_current_dir(home);
+        }
+    }
+
     fn rewatch(&mut self, report: &mut impl FnMut(Status)) {
         for problem in self.watcher.watch_only(&self.inputs.directories()) {
             report(Status::Problem(problem));
         }
     }
 }
+
+#[cfg(unix)]
+fn same_file(a: &std::fs::Metadata, b: &std::fs::Metadata) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    (a.dev(), a.ino()) == (b.dev(), b.ino())
+}
+
+#[cfg(not(unix))]
+fn same_file(_: &std::fs::Metadata, _: &std::fs::Metadata) -> bool {
+    true
+}
+
+/// How often the watch looks whether the folder it started in was replaced
+/// (which sends no event to the watches inside it).
+const HOME_CHECK: Duration = Duration::from_millis(500);
 
 /// How much earlier than the clock a file's modification time may read: the
 /// kernel stamps files with a coarse clock (a tick of up to 10 ms).
@@ -203,16 +273,14 @@ fn changed_since(dirs: &[PathBuf], since: SystemTime, inputs: &WatchSet) -> Vec<
         .collect()
 }
 
-/// Writes every output atomically; stops at the first failure.
-fn write_all(outputs: &[(PathBuf, Vec<u8>)]) -> Result<(), String> {
-    for (path, bytes) in outputs {
-        crate::fmt::write_atomically(path, bytes).map_err(|e| cannot_write(path, &e))?;
-    }
-    Ok(())
-}
-
-fn cannot_write(path: &Path, e: &std::io::Error) -> String {
-    format!("cannot write `{}`: {e}", path.display())
+/// Writes every output, all together, unless one would overwrite an input
+/// or another output (see [`crate::disk::replace_outputs`]).
+fn write_all(outputs: &[(PathBuf, Vec<u8>)], inputs: &[PathBuf]) -> Result<(), String> {
+    let files: Vec<(&Path, &[u8])> = outputs
+        .iter()
+        .map(|(p, b)| (p.as_path(), b.as_slice()))
+        .collect();
+    crate::disk::replace_outputs(&files, inputs).map_err(|d| crate::disk::one_line(&d))
 }
 
 #[cfg(test)]
@@ -248,6 +316,7 @@ mod tests {
                 folders: Vec::new(),
                 outputs: vec![(self.output.clone(), b"out".to_vec())],
                 warnings: String::new(),
+                empty: false,
                 animated: None,
             })
         }

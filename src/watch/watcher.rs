@@ -108,6 +108,15 @@ impl FsWatcher {
         self.watched.contains_key(dir)
     }
 
+    /// Stops watching every directory, so that the next
+    /// [`FsWatcher::watch_only`] watches each afresh (after the folders
+    /// were replaced under the same names).
+    pub fn forget_all(&mut self) {
+        for dir in std::mem::take(&mut self.watched).into_keys() {
+            let _ = self.debouncer.unwatch(&dir);
+        }
+    }
+
     /// Drops the watches of these paths where they are watched directories:
     /// an event about a directory itself means it was removed, replaced or
     /// renamed, and its watch died with it. The next [`FsWatcher::watch_only`]

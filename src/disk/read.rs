@@ -1,0 +1,84 @@
+//! Reading sources: only regular files, never a FIFO (which would block
+//! forever), a device (`/dev/zero` never ends) or a folder.
+
+use std::fs::File;
+use std::io::Read;
+use std::path::Path;
+
+/// Opens `path` for reading if it is a regular file (after following
+/// symbolic links). The file is opened without blocking and checked once
+/// open, so a FIFO put in its place between a check and the open cannot
+/// block the reader.
+pub fn open_regular(path: &Path) -> std::io::Result<File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NONBLOCK);
+    }
+    let file = options.open(path)?;
+    let kind = file.metadata()?.file_type();
+    if !kind.is_file() {
+        return Err(not_a_file(kind));
+    }
+    Ok(file)
+}
+
+/// The bytes of the regular file at `path`, at most `limit + 1` of them (so
+/// that a caller can tell a file over the limit from one at it).
+pub fn read_regular(path: &Path, limit: usize) -> std::io::Result<Vec<u8>> {
+    let mut buf = Vec::new();
+    open_regular(path)?
+        .take(limit as u64 + 1)
+        .read_to_end(&mut buf)?;
+    Ok(buf)
+}
+
+/// The error for something that is not a regular file, naming what it is.
+pub(crate) fn not_a_file(kind: std::fs::FileType) -> std::io::Error {
+    std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        format!("it is {}, not a regular file", describe(kind)),
+    )
+}
+
+/// What a file that is not a regular file is, in words.
+pub(crate) fn describe(kind: std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if kind.is_fifo() {
+            return "a named pipe (FIFO)";
+        }
+        if kind.is_char_device() || kind.is_block_device() {
+            return "a device";
+        }
+        if kind.is_socket() {
+            return "a socket";
+        }
+    }
+    if kind.is_dir() {
+        "a folder"
+    } else {
+        "something else"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn regular_files_are_read_folders_and_devices_are_refused() {
+        let bytes = read_regular(Path::new("Cargo.toml"), 10).unwrap();
+        assert_eq!(bytes.len(), 11, "one byte past the limit");
+        let e = read_regular(Path::new("src"), 10).unwrap_err();
+        assert!(e.to_string().contains("a folder"), "{e}");
+        #[cfg(unix)]
+        {
+            let e = read_regular(Path::new("/dev/zero"), 10).unwrap_err();
+            assert!(e.to_string().contains("a device"), "{e}");
+        }
+    }
+}
