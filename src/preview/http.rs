@@ -2,6 +2,7 @@
 
 use std::io::{self, Read, Write};
 use std::net::TcpStream;
+use std::time::Instant;
 
 /// Most bytes a request head may have.
 const MAX_HEAD: usize = 8 * 1024;
@@ -13,14 +14,22 @@ pub struct Request {
     pub method: String,
     /// The request target as sent, not decoded.
     pub target: String,
+    /// The `Host` header, if there was exactly one.
+    pub host: Option<String>,
 }
 
-/// Reads a request head (up to the blank line) and parses its request line;
-/// `None` when the peer sent garbage, too much, or nothing in time.
-pub fn read_request(stream: &mut TcpStream) -> Option<Request> {
+/// Reads a request head (up to the blank line) and parses its request line
+/// and `Host`; `None` when the peer sent garbage, too much, or did not send
+/// the whole head by `deadline` (however it trickles its bytes).
+pub fn read_request(stream: &mut TcpStream, deadline: Instant) -> Option<Request> {
     let mut head = Vec::new();
     let mut buf = [0u8; 1024];
     while !head.windows(4).any(|w| w == b"\r\n\r\n") && !head.windows(2).any(|w| w == b"\n\n") {
+        let left = deadline.checked_duration_since(Instant::now())?;
+        if left.is_zero() {
+            return None;
+        }
+        stream.set_read_timeout(Some(left)).ok()?;
         let n = stream.read(&mut buf).ok()?;
         if n == 0 || head.len() + n > MAX_HEAD {
             return None;
@@ -28,7 +37,17 @@ pub fn read_request(stream: &mut TcpStream) -> Option<Request> {
         head.extend_from_slice(&buf[..n]);
     }
     let text = std::str::from_utf8(&head).ok()?;
-    parse_request_line(text.lines().next()?)
+    let mut lines = text.lines();
+    let mut request = parse_request_line(lines.next()?)?;
+    let hosts: Vec<&str> = lines
+        .filter_map(|l| l.split_once(':'))
+        .filter(|(name, _)| name.eq_ignore_ascii_case("host"))
+        .map(|(_, value)| value.trim())
+        .collect();
+    if let [host] = hosts.as_slice() {
+        request.host = Some(host.to_string());
+    }
+    Some(request)
 }
 
 /// `METHOD TARGET HTTP/1.x`.
@@ -43,6 +62,7 @@ fn parse_request_line(line: &str) -> Option<Request> {
     Some(Request {
         method: method.to_string(),
         target: target.to_string(),
+        host: None,
     })
 }
 

@@ -8,8 +8,10 @@
 //! it in the [`Shared`] state; `/events` streams the new generation to every
 //! open page (server-sent events) and the page reloads.
 
+pub mod admission;
 mod compiler;
 pub mod data;
+pub mod host;
 mod http;
 pub mod page;
 pub mod server;

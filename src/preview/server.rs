@@ -1,18 +1,26 @@
 //! The preview's HTTP server: one thread accepting, one short-lived thread
 //! per connection, so nothing here ever blocks the watch loop.
+//!
+//! Hostile clients cannot lock others out: a request head must arrive
+//! whole within [`REQUEST_DEADLINE`], the connections waiting for theirs
+//! and the held `/events` streams are bounded overall and per client, the
+//! oldest giving way to a new one ([`super::admission`]), and a request
+//! whose `Host` is not the preview's own is refused ([`super::host`]).
 
+use super::admission::Admission;
 use super::http::{read_request, respond};
 use super::state::Shared;
 use std::io::{self, Write};
 use std::net::{SocketAddr, TcpListener, TcpStream};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-/// Most connections served at once; more are turned away with a 503.
-const MAX_CONNECTIONS: usize = 64;
-/// How long a client may take to send its request.
-const READ_TIMEOUT: Duration = Duration::from_secs(10);
+/// How long a client may take to send its whole request head.
+pub const REQUEST_DEADLINE: Duration = Duration::from_secs(2);
+/// How long writing a response may stall.
+const WRITE_TIMEOUT: Duration = Duration::from_secs(10);
+/// The stack of a connection's thread (it holds one small request).
+const CONNECTION_STACK: usize = 256 * 1024;
 /// How often an idle event stream gets a comment, to notice closed pages.
 const KEEPALIVE: Duration = Duration::from_secs(15);
 
@@ -51,45 +59,41 @@ impl Resource {
 pub fn serve(addr: SocketAddr, shared: Arc<Shared>) -> io::Result<SocketAddr> {
     let listener = TcpListener::bind(addr)?;
     let local = listener.local_addr()?;
-    let active = Arc::new(AtomicUsize::new(0));
+    let admission = Admission::default();
     std::thread::Builder::new()
         .name("preview-server".into())
         .spawn(move || {
             for stream in listener.incoming().flatten() {
+                let Ok(peer) = stream.peer_addr() else {
+                    continue;
+                };
+                let Ok(ticket) = admission.admit(peer.ip(), &stream) else {
+                    continue;
+                };
                 let shared = Arc::clone(&shared);
-                let active = Arc::clone(&active);
-                if active.fetch_add(1, Ordering::SeqCst) >= MAX_CONNECTIONS {
-                    active.fetch_sub(1, Ordering::SeqCst);
-                    let mut stream = stream;
-                    let _ = respond(
-                        &mut stream,
-                        "503 Service Unavailable",
-                        "text/plain",
-                        b"busy\n",
-                        true,
-                    );
-                    continue;
-                }
-                let spawned = std::thread::Builder::new()
+                // A thread that cannot start drops the connection and its ticket.
+                let _ = std::thread::Builder::new()
                     .name("preview-connection".into())
+                    .stack_size(CONNECTION_STACK)
                     .spawn(move || {
-                        let _ = handle(stream, &shared);
-                        active.fetch_sub(1, Ordering::SeqCst);
+                        let _ = handle(stream, local, &shared, &ticket);
                     });
-                if spawned.is_err() {
-                    // The closure (and its count) was dropped with the error.
-                    continue;
-                }
             }
         })?;
     Ok(local)
 }
 
 /// Answers one connection.
-fn handle(mut stream: TcpStream, shared: &Shared) -> io::Result<()> {
-    stream.set_read_timeout(Some(READ_TIMEOUT))?;
-    stream.set_write_timeout(Some(READ_TIMEOUT))?;
-    let Some(request) = read_request(&mut stream) else {
+fn handle(
+    mut stream: TcpStream,
+    local: SocketAddr,
+    shared: &Shared,
+    ticket: &super::admission::Ticket,
+) -> io::Result<()> {
+    stream.set_write_timeout(Some(WRITE_TIMEOUT))?;
+    let request = read_request(&mut stream, Instant::now() + REQUEST_DEADLINE);
+    let Some(request) = request else {
+        ticket.served();
         return respond(
             &mut stream,
             "400 Bad Request",
@@ -98,6 +102,21 @@ fn handle(mut stream: TcpStream, shared: &Shared) -> io::Result<()> {
             true,
         );
     };
+    if !super::host::allowed(request.host.as_deref(), local) {
+        ticket.served();
+        return respond(
+            &mut stream,
+            "421 Misdirected Request",
+            "text/plain",
+            b"this is the ekonte preview; open it as http://localhost:PORT/\n",
+            true,
+        );
+    }
+    if Resource::of(&request.target) == Some(Resource::Events) && request.method == "GET" {
+        ticket.streaming();
+    } else {
+        ticket.served();
+    }
     let Some(resource) = Resource::of(&request.target) else {
         return not_found(&mut stream);
     };

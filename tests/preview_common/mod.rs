@@ -46,15 +46,14 @@ pub struct Served {
 impl Served {
     /// Starts the watcher in `dir` and waits for its first compilation.
     pub fn start(dir: &Path) -> Served {
+        Served::start_on(dir, "127.0.0.1:0")
+    }
+
+    /// Starts the watcher in `dir` serving on `addr`, and waits for its
+    /// first compilation.
+    pub fn start_on(dir: &Path, addr: &str) -> Served {
         let mut child = Command::new(env!("CARGO_BIN_EXE_ekonte"))
-            .args([
-                "watch",
-                "scene.ekonte",
-                "-o",
-                "out.glb",
-                "--serve",
-                "127.0.0.1:0",
-            ])
+            .args(["watch", "scene.ekonte", "-o", "out.glb", "--serve", addr])
             .current_dir(dir)
             .env("NO_COLOR", "1")
             .stdin(Stdio::null())
