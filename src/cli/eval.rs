@@ -108,7 +108,7 @@ fn lift(args: LiftArgs) -> ExitCode {
                 return ExitCode::from(2);
             }
         };
-        if let Err(e) = std::fs::write(&path, text + "\n") {
+        if let Err(e) = crate::disk::write_file(&path, (text + "\n").as_bytes()) {
             stderrln!("error: cannot write `{}`: {e}", path.display());
             return ExitCode::from(2);
         }

@@ -103,7 +103,7 @@ pub fn run_storyboard(args: StoryboardArgs) -> ExitCode {
         }
         for c in &results {
             let path = dir.join(format!("{}.ekonte", c.case));
-            if let Err(e) = std::fs::write(&path, &c.text) {
+            if let Err(e) = crate::disk::write_file(&path, c.text.as_bytes()) {
                 return fail(format!("cannot write `{}`: {e}", path.display()));
             }
         }
