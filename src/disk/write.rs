@@ -133,7 +133,7 @@ fn folder_of(path: &Path) -> &Path {
         .unwrap_or(Path::new("."))
 }
 
-/// Removes the temporary files (named `prefix…​.tmp`) in `dir` older than
+/// Removes the temporary files (named `prefix….tmp`) in `dir` older than
 /// [`STALE_AFTER`]: left by a run killed before it renamed them.
 fn remove_stale(dir: &Path, prefix: &str) {
     let Ok(entries) = std::fs::read_dir(dir) else {
