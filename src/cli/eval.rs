@@ -40,6 +40,15 @@ pub enum EvalCommand {
     /// `ekonte eval storyboard --cases ../shared/bench/storyboard-dev
     /// --library DIR`.
     Storyboard(super::eval_storyboard::StoryboardArgs),
+    /// What a viewer shows at once: storyboards built as `ekonte build`
+    /// builds them, measured per character and panel (knee and elbow
+    /// hyperextension, joint limits, planted-foot slide, pops beyond the
+    /// library's 99th percentile joint travel, drift of waiting characters,
+    /// the body in the floor, and whether each verb reads by its rule).
+    ///
+    /// `ekonte eval artefacts examples/*.ekonte --suite --library
+    /// ../shared/mocap/bandai-1`.
+    Artefacts(super::eval_artefacts::ArtefactsArgs),
 }
 
 /// Arguments of `ekonte eval lift`.
@@ -76,6 +85,7 @@ pub fn run(args: EvalArgs) -> ExitCode {
         EvalCommand::Lift(args) => lift(args),
         EvalCommand::Inbetween(args) => super::eval_inbetween::run_inbetween(args),
         EvalCommand::Storyboard(args) => super::eval_storyboard::run_storyboard(args),
+        EvalCommand::Artefacts(args) => super::eval_artefacts::run_artefacts(args),
     }
 }
 

@@ -4,6 +4,7 @@
 
 mod compile;
 pub mod eval;
+pub mod eval_artefacts;
 pub mod eval_inbetween;
 pub mod eval_storyboard;
 pub mod ica;

@@ -1,6 +1,15 @@
 //! Benchmarks run by `ekonte eval …` (brief, "Evaluation"): fixed protocols
 //! so that numbers from different implementations can be compared.
 
+pub mod artefacts;
+pub mod artefacts_build;
+pub mod artefacts_feet;
+pub mod artefacts_limits;
+pub mod artefacts_motion;
+pub mod artefacts_pops;
+pub mod artefacts_report;
+pub mod artefacts_suite;
+pub mod artefacts_verbs;
 pub mod inbetween;
 pub mod lift;
 pub mod lift_baselines;

@@ -1,0 +1,195 @@
+//! `ekonte eval artefacts`: what a viewer shows at once, measured per
+//! character and panel of a built animation (brief, "What a viewer shows";
+//! issue 13): knees and elbows bent backwards and other joints past their
+//! limits, planted feet that slide, pops beyond the library's own joint
+//! speeds, waiting characters that drift, the body sinking into the floor,
+//! and verbs that do not read by their rules ([`super::artefacts_verbs`]).
+
+use super::artefacts_feet::{penetration, plants, toe_floor, Plant};
+use super::artefacts_limits::{hyperextension, limit_violations, Worst};
+use super::artefacts_motion::{quantile, WorldMotion};
+use super::artefacts_pops::{pop_thresholds, pops, Pop};
+use super::artefacts_verbs::{check_bow_pose, check_verb, drift, Mover, VerbCheck};
+use crate::animation::Animation;
+use crate::board::{Board, FigureSource};
+use crate::synth::library::MotionLibrary;
+use serde::Serialize;
+use std::collections::HashMap;
+
+/// What the motion library's own clips show, to measure against.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LibraryReference {
+    /// Height (m) of the humanoid the clips are on.
+    pub height: f64,
+    /// Per joint, the 99th percentile of its travel in one frame, m.
+    pub pop_thresholds: HashMap<String, f64>,
+    /// Median slide of a planted toe in the clips, cm.
+    pub plant_slide_median_cm: f64,
+    /// Number of plants in the clips.
+    pub plants: usize,
+}
+
+impl LibraryReference {
+    /// The reference of `library`'s clips.
+    pub fn of(library: &MotionLibrary) -> LibraryReference {
+        let clips: Vec<WorldMotion> = library
+            .library
+            .clips
+            .iter()
+            .map(|c| WorldMotion::of_clip(&c.clip, 1.0))
+            .collect();
+        let names: Vec<String> = library
+            .library
+            .clips
+            .first()
+            .map(|c| {
+                c.clip
+                    .skeleton
+                    .joints
+                    .iter()
+                    .map(|j| j.name.clone())
+                    .collect()
+            })
+            .unwrap_or_default();
+        let toe = |n: &str| names.iter().position(|x| x == n);
+        let mut slides = Vec::new();
+        if let (Some(l), Some(r)) = (toe("toe.l"), toe("toe.r")) {
+            for c in &clips {
+                let floor = toe_floor(c, [l, r]);
+                slides.extend(plants(c, [l, r], floor).into_iter().map(|p| p.slide_cm));
+            }
+        }
+        LibraryReference {
+            height: library.height,
+            pop_thresholds: pop_thresholds(&clips, &names),
+            plant_slide_median_cm: quantile(&slides, 0.5),
+            plants: slides.len(),
+        }
+    }
+}
+
+/// The artefacts of one character in one panel.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PanelArtefacts {
+    /// The character's name.
+    pub character: String,
+    /// The panel's name, or its number from 1.
+    pub panel: String,
+    /// The panel's start and end, seconds.
+    pub start: f64,
+    pub end: f64,
+    /// Knees and elbows bent backwards past straight.
+    pub hyperextension: Worst,
+    /// Other joints past their declared limits.
+    pub limits: Worst,
+    /// The plants that start in the panel.
+    pub plants: Vec<Plant>,
+    /// Frames arriving in the panel with a joint beyond the library's 99th
+    /// percentile travel.
+    pub pops: Vec<Pop>,
+    /// For a character waiting in the panel (on stage, no verb, no new
+    /// drawing or pose): how far its pelvis drifts, cm.
+    pub drift_cm: Option<f64>,
+    /// Deepest the body's lowest vertex goes below the floor, cm.
+    pub penetration_cm: f64,
+    /// When it is deepest, seconds.
+    pub penetration_time: Option<f64>,
+    /// Each verb (and named bow) of the character in the panel, by its rule.
+    pub verbs: Vec<VerbCheck>,
+}
+
+/// The artefacts of every character on stage in every panel of `board`'s
+/// built `animation`, against the library's `reference`.
+pub fn measure(
+    board: &Board,
+    animation: &Animation,
+    reference: &LibraryReference,
+) -> Vec<PanelArtefacts> {
+    let fps = animation.fps as f64;
+    let motions: Vec<WorldMotion> = animation
+        .tracks
+        .iter()
+        .map(|t| {
+            let c = &board.cast[t.character];
+            WorldMotion::of_track(t, &c.skeleton, c.height, fps)
+        })
+        .collect();
+    let mut out = Vec::new();
+    for (t, track) in animation.tracks.iter().enumerate() {
+        let character = &board.cast[track.character];
+        let skeleton = &character.skeleton;
+        let motion = &motions[t];
+        let (Some(l), Some(r)) = (skeleton.joint("toe.l"), skeleton.joint("toe.r")) else {
+            continue;
+        };
+        let floor = toe_floor(motion, [l, r]);
+        let all_plants = plants(motion, [l, r], floor);
+        let body = crate::emit::body::body(skeleton, character.height);
+        let rest = skeleton.rest_positions(character.height);
+        let scale = character.height / reference.height;
+        let mover = Mover {
+            motion,
+            skeleton,
+            height: character.height,
+            floor,
+            plants: &all_plants,
+        };
+        let other = |c: usize, k: usize| {
+            let t = animation.tracks.iter().position(|t| t.character == c)?;
+            motions[t].positions.get(k).map(|p| p[0])
+        };
+        for (p, panel) in board.panels.iter().enumerate() {
+            let c = track.character;
+            if !panel.stage.iter().any(|s| s.character == c) {
+                continue;
+            }
+            let frames = (panel.start_frame as usize).min(motion.frames())
+                ..(panel.end_frame as usize).min(motion.frames());
+            if frames.is_empty() {
+                continue;
+            }
+            let acts: Vec<_> = panel.actions.iter().filter(|a| a.character == c).collect();
+            let drawn: Vec<_> = panel.figures.iter().filter(|f| f.character == c).collect();
+            let mut verbs: Vec<VerbCheck> = acts
+                .iter()
+                .map(|a| check_verb(&mover, a.verb, a.target.as_ref(), frames.clone(), &other))
+                .collect();
+            verbs.extend(
+                drawn
+                    .iter()
+                    .filter(
+                        |f| matches!(&f.source, FigureSource::Pose { name, .. } if name == "bow"),
+                    )
+                    .map(|_| check_bow_pose(&mover, frames.clone())),
+            );
+            let waiting = acts.is_empty() && drawn.is_empty();
+            let (penetration_cm, penetration_time) =
+                penetration(motion, &body, &rest, frames.clone());
+            out.push(PanelArtefacts {
+                character: character.name.clone(),
+                panel: panel.name.clone().unwrap_or_else(|| (p + 1).to_string()),
+                start: panel.start,
+                end: panel.end,
+                hyperextension: hyperextension(motion, skeleton, frames.clone()),
+                limits: limit_violations(motion, skeleton, frames.clone()),
+                plants: all_plants
+                    .iter()
+                    .filter(|pl| frames.contains(&pl.frames.0))
+                    .cloned()
+                    .collect(),
+                pops: pops(
+                    motion,
+                    skeleton,
+                    &reference.pop_thresholds,
+                    scale,
+                    frames.clone(),
+                ),
+                drift_cm: waiting.then(|| drift(motion, frames.clone()) * 100.0),
+                penetration_cm,
+                penetration_time,
+                verbs,
+            });
+        }
+    }
+    out
+}

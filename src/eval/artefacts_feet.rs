@@ -1,0 +1,113 @@
+//! Feet on the floor: the plants of each toe and how far a planted toe
+//! slides, and how deep the body's lowest vertex goes into the floor.
+
+use super::artefacts_motion::{horizontal, quantile, WorldMotion};
+use crate::emit::body::Body;
+use nalgebra::Vector3;
+use serde::Serialize;
+use std::ops::Range;
+
+/// Highest a toe may be above its floor and still be planted, m (as the
+/// synthesis's [`crate::synth::contact::CONTACT_HEIGHT`]).
+pub const PLANT_HEIGHT: f64 = crate::synth::contact::CONTACT_HEIGHT;
+/// Fastest horizontal speed of a planted toe, m/s: a low toe slower than a
+/// brisk step is on the floor, sliding or not; a swinging toe is faster.
+pub const PLANT_SPEED: f64 = 1.0;
+/// Fewest frames of a plant.
+pub const PLANT_FRAMES: usize = 3;
+
+/// One plant: a run of frames where a toe is low and slow.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Plant {
+    /// 0 left, 1 right.
+    pub side: usize,
+    /// First frame and one past the last.
+    pub frames: (usize, usize),
+    /// When it starts, seconds.
+    pub start: f64,
+    /// How far the toe travels horizontally while planted, cm.
+    pub slide_cm: f64,
+}
+
+/// The floor of a motion's toes: the 2nd percentile of both toes' heights
+/// over all frames (the motion judged on its own heights, a few frames deep
+/// in the floor not moving it).
+pub fn toe_floor(motion: &WorldMotion, toes: [usize; 2]) -> f64 {
+    let heights: Vec<f64> = motion
+        .positions
+        .iter()
+        .flat_map(|p| toes.map(|t| p[t].y))
+        .collect();
+    quantile(&heights, 0.02)
+}
+
+/// Every plant of the toes `toes` in `motion` over its floor `floor`.
+pub fn plants(motion: &WorldMotion, toes: [usize; 2], floor: f64) -> Vec<Plant> {
+    let n = motion.frames();
+    let dt = 1.0 / motion.fps;
+    let mut out = Vec::new();
+    for (side, &toe) in toes.iter().enumerate() {
+        let at = |k: usize| motion.positions[k][toe];
+        let speed = |k: usize| {
+            let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
+            if a == b {
+                0.0
+            } else {
+                horizontal(at(b), at(a)) / ((b - a) as f64 * dt)
+            }
+        };
+        let low = |k: usize| at(k).y <= floor + PLANT_HEIGHT && speed(k) <= PLANT_SPEED;
+        let mut k = 0;
+        while k < n {
+            if !low(k) {
+                k += 1;
+                continue;
+            }
+            let start = k;
+            while k < n && low(k) {
+                k += 1;
+            }
+            if k - start >= PLANT_FRAMES {
+                let slide: f64 = (start + 1..k).map(|f| horizontal(at(f), at(f - 1))).sum();
+                out.push(Plant {
+                    side,
+                    frames: (start, k),
+                    start: motion.time(start),
+                    slide_cm: slide * 100.0,
+                });
+            }
+        }
+    }
+    out.sort_by_key(|p| p.frames.0);
+    out
+}
+
+/// Deepest the body's lowest vertex goes below the floor at y = 0 over
+/// `frames`, cm (0 when it never does), with the time it happens. Each
+/// vertex follows its one joint rigidly from the rest pose.
+pub fn penetration(
+    motion: &WorldMotion,
+    body: &Body,
+    rest: &[[f64; 3]],
+    frames: Range<usize>,
+) -> (f64, Option<f64>) {
+    let mut worst = (0.0, None);
+    for k in frames {
+        let lowest = body
+            .positions
+            .iter()
+            .zip(&body.joints)
+            .map(|(v, &j)| {
+                let j = j as usize;
+                let v = Vector3::new(v[0] as f64, v[1] as f64, v[2] as f64);
+                let r = Vector3::from(rest[j]);
+                (motion.positions[k][j] + motion.rotations[k][j] * (v - r)).y
+            })
+            .fold(f64::INFINITY, f64::min);
+        let depth = (-lowest * 100.0).max(0.0);
+        if depth > worst.0 {
+            worst = (depth, Some(motion.time(k)));
+        }
+    }
+    worst
+}
