@@ -233,14 +233,16 @@ fn add_character(
     let material = root.push(Material {
         name: Some(character.name.clone()),
         pbr_metallic_roughness: PbrMetallicRoughness {
-            base_color_factor: PbrBaseColorFactor(PALETTE[index % PALETTE.len()]),
+            // The colours are the body's vertex colours (COLOR_0).
+            base_color_factor: PbrBaseColorFactor([1.0; 4]),
             metallic_factor: StrengthFactor(0.0),
             roughness_factor: StrengthFactor(0.8),
             ..PbrMetallicRoughness::default()
         },
         ..Material::default()
     });
-    let mesh = add_body_mesh(root, bin, character, material);
+    let [r, g, b, _] = PALETTE[index % PALETTE.len()];
+    let mesh = add_body_mesh(root, bin, character, material, [r, g, b]);
     let body_node = root.push(Node {
         name: Some(format!("{} body", character.name)),
         mesh: Some(mesh),
@@ -255,11 +257,13 @@ fn add_body_mesh(
     bin: &mut Bin,
     character: &Character,
     material: Index<Material>,
+    cloth: [f32; 3],
 ) -> Index<Mesh> {
-    let b = body(&character.skeleton, character.height);
+    let b = body(&character.skeleton, character.height, cloth);
     let flat = |v: &[[f32; 3]]| v.iter().flatten().copied().collect::<Vec<f32>>();
     let positions = bin.f32s(root, &flat(&b.positions), Type::Vec3, Usage::Vertex, true);
     let normals = bin.f32s(root, &flat(&b.normals), Type::Vec3, Usage::Vertex, false);
+    let colors = bin.f32s(root, &flat(&b.colors), Type::Vec3, Usage::Vertex, false);
     let joints: Vec<u16> = b.joints.iter().flat_map(|&j| [j, 0, 0, 0]).collect();
     let joints = bin.u16s(root, &joints, Type::Vec4, Usage::Vertex);
     let weights: Vec<f32> = b.joints.iter().flat_map(|_| [1.0, 0.0, 0.0, 0.0]).collect();
@@ -273,6 +277,7 @@ fn add_body_mesh(
     let mut attributes = BTreeMap::new();
     attributes.insert(Checked::Valid(Semantic::Positions), positions);
     attributes.insert(Checked::Valid(Semantic::Normals), normals);
+    attributes.insert(Checked::Valid(Semantic::Colors(0)), colors);
     attributes.insert(Checked::Valid(Semantic::Joints(0)), joints);
     attributes.insert(Checked::Valid(Semantic::Weights(0)), weights);
     root.push(Mesh {

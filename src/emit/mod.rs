@@ -5,6 +5,7 @@
 //! them only when all succeeded, so a failed build writes nothing.
 
 pub mod body;
+pub mod body_shapes;
 pub mod buffer;
 pub mod bvh;
 pub mod camera;

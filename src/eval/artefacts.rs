@@ -90,10 +90,16 @@ pub struct PanelArtefacts {
     /// For a character waiting in the panel (on stage, no verb, no new
     /// drawing or pose): how far its pelvis drifts, cm.
     pub drift_cm: Option<f64>,
+    /// The height of the character's planted toes over the whole motion
+    /// (the 2nd percentile of its toe joints' heights), cm: where its feet
+    /// meet the floor, 0 when they meet it at y = 0.
+    pub toe_floor_cm: f64,
     /// Deepest the body's lowest vertex goes below the floor, cm.
     pub penetration_cm: f64,
     /// When it is deepest, seconds.
     pub penetration_time: Option<f64>,
+    /// The joint the deepest vertex follows.
+    pub penetration_joint: Option<String>,
     /// Each verb (and named bow) of the character in the panel, by its rule.
     pub verbs: Vec<VerbCheck>,
 }
@@ -124,7 +130,7 @@ pub fn measure(
         };
         let floor = toe_floor(motion, [l, r]);
         let all_plants = plants(motion, [l, r], floor);
-        let body = crate::emit::body::body(skeleton, character.height);
+        let body = crate::emit::body::body(skeleton, character.height, [1.0; 3]);
         let rest = skeleton.rest_positions(character.height);
         let scale = character.height / reference.height;
         let mover = Mover {
@@ -163,8 +169,7 @@ pub fn measure(
                     .map(|_| check_bow_pose(&mover, frames.clone())),
             );
             let waiting = acts.is_empty() && drawn.is_empty();
-            let (penetration_cm, penetration_time) =
-                penetration(motion, &body, &rest, frames.clone());
+            let sunk = penetration(motion, &body, &rest, frames.clone());
             out.push(PanelArtefacts {
                 character: character.name.clone(),
                 panel: panel.name.clone().unwrap_or_else(|| (p + 1).to_string()),
@@ -185,8 +190,10 @@ pub fn measure(
                     frames.clone(),
                 ),
                 drift_cm: waiting.then(|| drift(motion, frames.clone()) * 100.0),
-                penetration_cm,
-                penetration_time,
+                toe_floor_cm: floor * 100.0,
+                penetration_cm: sunk.depth_cm,
+                penetration_time: sunk.time,
+                penetration_joint: sunk.joint.map(|j| skeleton.joints[j].name.clone()),
                 verbs,
             });
         }

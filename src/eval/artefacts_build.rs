@@ -65,7 +65,10 @@ impl ArtefactBench {
             Ok(w) => w.value,
             Err(d) => return Err((sources, d)),
         };
-        let key = format!("{:?}", board.library);
+        let key = match &board.library {
+            LibraryRef::Stdlib => "stdlib".to_string(),
+            LibraryRef::Folder { path, .. } => path.display().to_string(),
+        };
         if !self.references.contains_key(&key) {
             let library = match self.pipeline.library(&board, &mut sources) {
                 Ok(w) => w.value,

@@ -82,18 +82,28 @@ pub fn plants(motion: &WorldMotion, toes: [usize; 2], floor: f64) -> Vec<Plant> 
     out
 }
 
+/// The deepest the body goes below the floor at y = 0.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Penetration {
+    /// How deep its lowest vertex goes, cm (0 when it never does).
+    pub depth_cm: f64,
+    /// When, seconds.
+    pub time: Option<f64>,
+    /// The joint that vertex follows.
+    pub joint: Option<usize>,
+}
+
 /// Deepest the body's lowest vertex goes below the floor at y = 0 over
-/// `frames`, cm (0 when it never does), with the time it happens. Each
-/// vertex follows its one joint rigidly from the rest pose.
+/// `frames`. Each vertex follows its one joint rigidly from the rest pose.
 pub fn penetration(
     motion: &WorldMotion,
     body: &Body,
     rest: &[[f64; 3]],
     frames: Range<usize>,
-) -> (f64, Option<f64>) {
-    let mut worst = (0.0, None);
+) -> Penetration {
+    let mut worst = Penetration::default();
     for k in frames {
-        let lowest = body
+        let (lowest, joint) = body
             .positions
             .iter()
             .zip(&body.joints)
@@ -101,12 +111,19 @@ pub fn penetration(
                 let j = j as usize;
                 let v = Vector3::new(v[0] as f64, v[1] as f64, v[2] as f64);
                 let r = Vector3::from(rest[j]);
-                (motion.positions[k][j] + motion.rotations[k][j] * (v - r)).y
+                (
+                    (motion.positions[k][j] + motion.rotations[k][j] * (v - r)).y,
+                    j,
+                )
             })
-            .fold(f64::INFINITY, f64::min);
+            .fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a });
         let depth = (-lowest * 100.0).max(0.0);
-        if depth > worst.0 {
-            worst = (depth, Some(motion.time(k)));
+        if depth > worst.depth_cm {
+            worst = Penetration {
+                depth_cm: depth,
+                time: Some(motion.time(k)),
+                joint: Some(joint),
+            };
         }
     }
     worst

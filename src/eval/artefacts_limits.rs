@@ -35,18 +35,21 @@ pub fn hinges(skeleton: &Skeleton) -> Vec<Hinge> {
         .enumerate()
         .filter(|(_, j)| j.name.starts_with("shin.") || j.name.starts_with("forearm."))
         .filter_map(|(i, j)| {
-            let (axis, (lo, hi)) = j
+            // The bending axis: the widest range with one end at zero.
+            let (axis, sign, _) = j
                 .limits
                 .iter()
                 .enumerate()
-                .max_by(|a, b| (a.1 .1 - a.1 .0).total_cmp(&(b.1 .1 - b.1 .0)))?;
-            let sign = if lo.abs() < 1e-9 && *hi > 0.0 {
-                1.0
-            } else if hi.abs() < 1e-9 && *lo < 0.0 {
-                -1.0
-            } else {
-                return None;
-            };
+                .filter_map(|(axis, &(lo, hi))| {
+                    if lo.abs() < 1e-9 && hi > 0.0 {
+                        Some((axis, 1.0, hi))
+                    } else if hi.abs() < 1e-9 && lo < 0.0 {
+                        Some((axis, -1.0, -lo))
+                    } else {
+                        None
+                    }
+                })
+                .max_by(|a, b| a.2.total_cmp(&b.2))?;
             Some(Hinge {
                 joint: i,
                 axis,

@@ -99,7 +99,12 @@ pub fn summarise(name: &str, panels: &[PanelArtefacts], reference: &LibraryRefer
         }
         if p.penetration_cm > s.penetration_max_cm {
             s.penetration_max_cm = p.penetration_cm;
-            s.penetration_at = Some(at(p, p.penetration_time, "body"));
+            let joint = p.penetration_joint.as_deref().unwrap_or("body");
+            s.penetration_at = Some(at(
+                p,
+                p.penetration_time,
+                &format!("{joint} {:.1} cm deep", p.penetration_cm),
+            ));
         }
         for v in &p.verbs {
             s.verbs += 1;
