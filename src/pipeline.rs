@@ -118,6 +118,7 @@ impl Pipeline {
         warnings.extend(animation.warnings);
         let mut animation = animation.value;
         stand_on_fitted_legs(&mut animation, board, &fitted);
+        crate::synth::hinges::respect_hinges_and_floor(&mut animation, &fitted);
         Ok(Warned {
             value: Animated {
                 board: fitted,

@@ -2,8 +2,9 @@
 //! straight limb (hyperextension), and any joint rotated well beyond the
 //! range its skeleton declares.
 
-use super::artefacts_motion::{euler_xyz, WorldMotion};
+use super::artefacts_motion::WorldMotion;
 use crate::skeleton::Skeleton;
+use crate::synth::hinges::{euler_xyz, hinges};
 use serde::Serialize;
 use std::ops::Range;
 
@@ -13,51 +14,6 @@ pub const HINGE_TOLERANCE: f64 = 1.0_f64 * std::f64::consts::PI / 180.0;
 /// How far (radians) any other joint may pass a declared limit before the
 /// frame counts: the limits are a lifting prior, not a hard law of motion.
 pub const LIMIT_TOLERANCE: f64 = 10.0_f64 * std::f64::consts::PI / 180.0;
-
-/// A hinge joint: the joint whose rotation about one axis bends the limb,
-/// and which sign of that rotation bends it the natural way.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Hinge {
-    /// The joint index.
-    pub joint: usize,
-    /// The axis (0 X, 1 Y, 2 Z) it bends about.
-    pub axis: usize,
-    /// +1 when the limb bends with positive angles, −1 with negative.
-    pub sign: f64,
-}
-
-/// The knees and elbows of `skeleton`: joints named `shin.*` or
-/// `forearm.*` whose limit on one axis has its straight end at zero.
-pub fn hinges(skeleton: &Skeleton) -> Vec<Hinge> {
-    skeleton
-        .joints
-        .iter()
-        .enumerate()
-        .filter(|(_, j)| j.name.starts_with("shin.") || j.name.starts_with("forearm."))
-        .filter_map(|(i, j)| {
-            // The bending axis: the widest range with one end at zero.
-            let (axis, sign, _) = j
-                .limits
-                .iter()
-                .enumerate()
-                .filter_map(|(axis, &(lo, hi))| {
-                    if lo.abs() < 1e-9 && hi > 0.0 {
-                        Some((axis, 1.0, hi))
-                    } else if hi.abs() < 1e-9 && lo < 0.0 {
-                        Some((axis, -1.0, -lo))
-                    } else {
-                        None
-                    }
-                })
-                .max_by(|a, b| a.2.total_cmp(&b.2))?;
-            Some(Hinge {
-                joint: i,
-                axis,
-                sign,
-            })
-        })
-        .collect()
-}
 
 /// The worst case of a measure over a span of frames.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
@@ -140,22 +96,4 @@ pub fn limit_violations(motion: &WorldMotion, skeleton: &Skeleton, frames: Range
         worst.frames += usize::from(bad);
     }
     worst
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_humanoid_has_two_knees_and_two_elbows() {
-        let sk = crate::stdlib::humanoid();
-        let hinges = hinges(sk);
-        let names: Vec<&str> = hinges
-            .iter()
-            .map(|h| sk.joints[h.joint].name.as_str())
-            .collect();
-        assert_eq!(names, ["forearm.l", "forearm.r", "shin.l", "shin.r"]);
-        assert_eq!((hinges[0].axis, hinges[0].sign), (1, -1.0));
-        assert_eq!((hinges[2].axis, hinges[2].sign), (0, 1.0));
-    }
 }

@@ -101,17 +101,6 @@ pub fn horizontal(a: Vector3<f64>, b: Vector3<f64>) -> f64 {
     (a.x - b.x).hypot(a.z - b.z)
 }
 
-/// X-Y-Z Euler angles (radians) of a rotation `R = Rx(a) · Ry(b) · Rz(c)`,
-/// the convention of the skeleton's joint limits.
-pub fn euler_xyz(q: &UnitQuaternion<f64>) -> [f64; 3] {
-    let m = q.to_rotation_matrix();
-    let m = m.matrix();
-    let b = m[(0, 2)].clamp(-1.0, 1.0).asin();
-    let a = (-m[(1, 2)]).atan2(m[(2, 2)]);
-    let c = (-m[(0, 1)]).atan2(m[(0, 0)]);
-    [a, b, c]
-}
-
 /// The `p`-quantile (0 to 1) of `values` (NaN when empty), nearest rank.
 pub fn quantile(values: &[f64], p: f64) -> f64 {
     if values.is_empty() {
@@ -120,19 +109,4 @@ pub fn quantile(values: &[f64], p: f64) -> f64 {
     let mut v = values.to_vec();
     v.sort_by(f64::total_cmp);
     v[((v.len() - 1) as f64 * p).round() as usize]
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn euler_angles_invert_the_limits_convention() {
-        let angles = [0.3, -0.4, 0.5];
-        let q = crate::synth::keyframes::euler_xyz(angles);
-        let back = euler_xyz(&q);
-        for (a, b) in angles.iter().zip(back) {
-            assert!((a - b).abs() < 1e-9, "{angles:?} vs {back:?}");
-        }
-    }
 }

@@ -13,6 +13,7 @@ pub mod clip_adapter;
 pub mod contact;
 pub mod displacement;
 pub mod hermite;
+pub mod hinges;
 pub mod inbetween;
 pub mod keyframes;
 pub mod library;
