@@ -6,6 +6,7 @@
 mod stdio;
 mod compile;
 pub mod eval;
+pub mod eval_artefacts;
 pub mod eval_inbetween;
 pub mod eval_storyboard;
 pub mod ica;
