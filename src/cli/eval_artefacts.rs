@@ -114,7 +114,7 @@ pub fn run_artefacts(args: ArtefactsArgs) -> ExitCode {
             })).collect::<Vec<_>>(),
         });
         let text = serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n";
-        if let Err(e) = crate::fmt::write_atomically(path, text.as_bytes()) {
+        if let Err(e) = crate::disk::write_file(path, text.as_bytes()) {
             return fail(format!("cannot write `{}`: {e}", path.display()));
         }
     }

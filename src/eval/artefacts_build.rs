@@ -61,7 +61,9 @@ impl ArtefactBench {
         if let Some(dir) = &self.library {
             replace_library(&mut board, dir);
         }
-        let Animated { board, animation } = match self.pipeline.compile(&board, &mut sources) {
+        let Animated {
+            board, animation, ..
+        } = match self.pipeline.compile(&board, &mut sources) {
             Ok(w) => w.value,
             Err(d) => return Err((sources, d)),
         };
