@@ -40,6 +40,21 @@ pub enum EvalCommand {
     /// `ekonte eval storyboard --cases ../shared/bench/storyboard-dev
     /// --library DIR`.
     Storyboard(super::eval_storyboard::StoryboardArgs),
+    /// Storyboard benchmark cases made from any Bandai Namco clips by the
+    /// protocol of `bench/storyboard-dev` (same format, schedule, truth,
+    /// framing and sketch; its own seeded cameras and sketches), for tuning
+    /// on a validation split instead of DEV-TEST.
+    ///
+    /// The validation split (`benches/storyboard-val/README.md`): DEV-TRAIN
+    /// is every bandai-1 clip whose style is not happy, tired or proud. The
+    /// validation clips are the benchmark's 8 contents × the DEV-TRAIN
+    /// styles sad, old and active, one take each (the lowest id); tune with
+    /// a library of DEV-TRAIN minus those three styles.
+    ///
+    /// `ekonte eval storyboard-cases --clips ../shared/mocap/bandai-1 --out
+    /// /tmp/sb-val`, then `ekonte eval storyboard --cases /tmp/sb-val --mocap
+    /// ../shared/mocap --library /tmp/dt-lib`.
+    StoryboardCases(super::eval_storyboard_cases::StoryboardCasesArgs),
 }
 
 /// Arguments of `ekonte eval lift`.
@@ -76,6 +91,9 @@ pub fn run(args: EvalArgs) -> ExitCode {
         EvalCommand::Lift(args) => lift(args),
         EvalCommand::Inbetween(args) => super::eval_inbetween::run_inbetween(args),
         EvalCommand::Storyboard(args) => super::eval_storyboard::run_storyboard(args),
+        EvalCommand::StoryboardCases(args) => {
+            super::eval_storyboard_cases::run_storyboard_cases(args)
+        }
     }
 }
 

@@ -6,6 +6,7 @@ mod compile;
 pub mod eval;
 pub mod eval_inbetween;
 pub mod eval_storyboard;
+pub mod eval_storyboard_cases;
 pub mod ica;
 pub mod learn_style;
 pub mod library;
