@@ -232,7 +232,10 @@ pub fn case_draws(
 /// The projection, azimuth and elevation recorded in a case file.
 pub fn camera_of_case(path: &Path) -> Result<(Projection, f64, f64), Diagnostic> {
     let bad = |why: String| {
-        Diagnostic::error("E0866", format!("cannot take the camera of `{}`: {why}", path.display()))
+        Diagnostic::error(
+            "E0866",
+            format!("cannot take the camera of `{}`: {why}", path.display()),
+        )
     };
     let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
     let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
