@@ -2,6 +2,7 @@
 //! reads. Everything here is resolved: names are indices, quantities are in
 //! SI units (seconds, metres, radians), times are absolute.
 
+use crate::diag::Diagnostic;
 use crate::skeleton::Skeleton;
 use crate::source::Span;
 use serde::Serialize;
@@ -105,6 +106,42 @@ pub struct Camera {
     /// The preset it came from, e.g. `full three-quarter`, if any.
     pub preset: Option<String>,
     pub span: Span,
+}
+
+impl Board {
+    /// E0801 when the animation would be too large to hold in memory: more
+    /// than [`crate::limits::MAX_JOINT_SAMPLES`] frames × joints. `check`
+    /// and `build` both ask, so that `check` never says ok to a storyboard
+    /// `build` refuses.
+    pub fn check_size(&self) -> Result<(), Diagnostic> {
+        use crate::limits::MAX_JOINT_SAMPLES;
+        let joints: u64 = self
+            .cast
+            .iter()
+            .map(|c| c.skeleton.joints.len() as u64)
+            .sum();
+        let samples = joints.saturating_mul(self.frames);
+        if samples <= MAX_JOINT_SAMPLES {
+            return Ok(());
+        }
+        let mut d = Diagnostic::error(
+            "E0801",
+            format!(
+                "the animation is too large to synthesise ({} frames × {joints} joints)",
+                self.frames
+            ),
+        )
+        .with_help(format!(
+            "keep frames × joints of all characters under {MAX_JOINT_SAMPLES}: shorten the panels, lower the fps or split the storyboard"
+        ));
+        if let Some(last) = self.panels.last() {
+            d = d.at(
+                last.span,
+                format!("the animation ends here, at frame {}", self.frames),
+            );
+        }
+        Err(d)
+    }
 }
 
 impl Camera {

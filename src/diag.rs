@@ -115,6 +115,13 @@ pub fn did_you_mean<'a>(
     best.map(|(_, c)| c)
 }
 
+/// `` `a`, `b`, `c` `` for a help line: at most 12 names, then `…`.
+pub fn quoted_list(names: &[&str]) -> String {
+    let q: Vec<String> = names.iter().take(12).map(|n| format!("`{n}`")).collect();
+    let more = if names.len() > 12 { ", …" } else { "" };
+    format!("{}{more}", q.join(", "))
+}
+
 fn edit_distance(a: &str, b: &str) -> usize {
     let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
@@ -128,6 +135,44 @@ fn edit_distance(a: &str, b: &str) -> usize {
         prev = cur;
     }
     prev[b.len()]
+}
+
+/// Sorts `diags` by position and keeps at most `max` of them, errors first,
+/// followed by one that says how many were left out: E0099 (an error) when
+/// errors were left out, W0099 when only warnings were, so that too many
+/// warnings never fail a build. Since errors are kept first, the check fails
+/// exactly when an error is shown. Every stage that can report many
+/// problems applies it with [`crate::limits::MAX_DIAGNOSTICS`].
+pub fn limit(diags: &mut Diagnostics, max: usize) {
+    let position = |d: &Diagnostic| {
+        let s = d.span();
+        (s.map(|s| s.file), s.map(|s| s.start))
+    };
+    diags.sort_by_key(position);
+    if diags.len() <= max {
+        return;
+    }
+    // Stable: errors, then warnings, each still in source order.
+    diags.sort_by_key(|d| !d.is_error());
+    let dropped = diags.split_off(max);
+    diags.sort_by_key(position);
+    let more = dropped.len();
+    let mut note = if dropped.iter().any(Diagnostic::is_error) {
+        Diagnostic::error(
+            "E0099",
+            format!("{more} more problems not shown; fix these first"),
+        )
+    } else {
+        Diagnostic::warning("W0099", format!("{more} more warnings not shown"))
+    };
+    if let Some(span) = dropped
+        .iter()
+        .filter_map(Diagnostic::span)
+        .min_by_key(|s| (s.file, s.start))
+    {
+        note = note.at(span, "the first of them");
+    }
+    diags.push(note);
 }
 
 /// A diagnostic joined with the file its primary span points into, in the

@@ -20,3 +20,15 @@ pub const MAX_POINTS: usize = 2_000_000;
 pub const MAX_CHARACTERS: usize = 256;
 /// Most diagnostics reported for one compilation; the rest are counted.
 pub const MAX_DIAGNOSTICS: usize = 200;
+/// Most joint-frames (frames × joints) in one motion clip once resampled to
+/// the library's frame rate: 4 million, about 130 MB of rotations, or 37
+/// minutes of a 60-joint skeleton at 30 fps. A BVH header whose frame time
+/// is long (`Frame Time: 10` is valid) would otherwise make a small file
+/// resample to gigabytes.
+pub const MAX_CLIP_SAMPLES: usize = 4_000_000;
+/// Most joint samples (frames × joints, summed over the cast) one animation
+/// may hold; past this the motion would need gigabytes.
+pub const MAX_JOINT_SAMPLES: u64 = 20_000_000;
+/// Largest feature-space cache entry read, in bytes: a space of 512
+/// parameters written as JSON is about 40 MB.
+pub const MAX_CACHE_ENTRY_BYTES: u64 = 64 * 1024 * 1024;

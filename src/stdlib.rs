@@ -3,17 +3,9 @@
 //! compilation reads them first, with the same parser and checker as the
 //! user's files.
 
+pub use crate::prelude::{display_path, FILES};
 use crate::skeleton::Skeleton;
-use std::path::PathBuf;
 use std::sync::OnceLock;
-
-/// The stdlib files: name and text.
-pub const FILES: [(&str, &str); 4] = [
-    ("humanoid.ekonte", include_str!("../stdlib/humanoid.ekonte")),
-    ("cameras.ekonte", include_str!("../stdlib/cameras.ekonte")),
-    ("poses.ekonte", include_str!("../stdlib/poses.ekonte")),
-    ("styles.ekonte", include_str!("../stdlib/styles.ekonte")),
-];
 
 /// The default motion library, `stdlib/motions/*.bvh` (synthetic clips made
 /// by [`crate::motions`]): file name and text, in file-name order.
@@ -107,11 +99,6 @@ pub const MOTIONS: [(&str, &str); 22] = [
         include_str!("../stdlib/motions/ekonte_wave_normal_001.bvh"),
     ),
 ];
-
-/// How a stdlib file is named in diagnostics.
-pub fn display_path(name: &str) -> PathBuf {
-    PathBuf::from(format!("<stdlib>/{name}"))
-}
 
 /// The stdlib `humanoid` skeleton (offsets in units of height).
 pub fn humanoid() -> &'static Skeleton {

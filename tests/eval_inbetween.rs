@@ -1,22 +1,18 @@
 //! The in-betweening benchmark's baselines reproduce the DEV reference table
 //! of `bench/README.md` within 3 %, on the full DEV split.
 
+#[path = "shared_data/mod.rs"]
+mod shared_data;
+
 use ekonte::eval::inbetween::{dev_split, evaluate, read_clips, Method, Scores};
 use ekonte::source::SourceMap;
 use ekonte::synth::baseline::{inbetween, Baseline};
 use std::path::Path;
 
 fn bandai() -> Option<&'static Path> {
-    let dir = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/mocap/bandai-1"
-    ));
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("skipping: mocap data not found at {}", dir.display());
-        None
-    }
+    static DIR: std::sync::OnceLock<Option<std::path::PathBuf>> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| shared_data::mocap("bandai-1"))
+        .as_deref()
 }
 
 /// bench/README.md, "DEV reference": per method L2Q, L2P, MPJPE cm, NPSS and

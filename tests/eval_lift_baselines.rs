@@ -1,6 +1,9 @@
 //! `ekonte eval lift` reproduces the FLAT, ORACLE and GT-DEPTH rows of the
 //! reference table (bench/README.md, "Lifting") on the full DEV split.
 
+#[path = "shared_data/mod.rs"]
+mod shared_data;
+
 use ekonte::eval::lift::{run, LiftEvalConfig};
 use ekonte::eval::lift_data::Split;
 use ekonte::lift::{LiftOptions, PriorOptions};
@@ -36,14 +39,9 @@ fn close(got: f64, want: f64, floor: f64) -> bool {
 
 #[test]
 fn baselines_reproduce_the_reference_table() {
-    let data = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/mocap/bandai-1"
-    ));
-    if !data.is_dir() {
-        eprintln!("skipping: {} is absent", data.display());
+    let Some(data) = shared_data::mocap("bandai-1") else {
         return;
-    }
+    };
     let config = LiftEvalConfig {
         library: data.clone(),
         test: data,

@@ -4,6 +4,9 @@
 //! the generated text checks clean. Skips when `../shared` is absent
 //! (fails instead when `EKONTE_REQUIRE_MOCAP` is set).
 
+#[path = "shared_data/mod.rs"]
+mod shared_data;
+
 use ekonte::check::check_text;
 use ekonte::eval::storyboard::{run, StoryboardEvalConfig};
 use ekonte::eval::storyboard_case::{read_case, storyboard_text, TextOptions};
@@ -11,21 +14,7 @@ use ekonte::eval::storyboard_report::check_slerp;
 use std::path::{Path, PathBuf};
 
 fn bench() -> Option<PathBuf> {
-    let dir = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/bench/storyboard-dev"
-    ));
-    if dir.join("cases/index.json").is_file() {
-        return Some(dir.to_path_buf());
-    }
-    if std::env::var_os("EKONTE_REQUIRE_MOCAP").is_some() {
-        panic!(
-            "EKONTE_REQUIRE_MOCAP is set but {} is absent",
-            dir.display()
-        );
-    }
-    eprintln!("skipping: storyboard cases not found at {}", dir.display());
-    None
+    shared_data::shared("bench/storyboard-dev", "cases/index.json")
 }
 
 fn config(cases: PathBuf, filter: &str, ekonte: bool) -> StoryboardEvalConfig {

@@ -135,3 +135,78 @@ fn a_corrupt_entry_is_a_warning_and_refitted() {
     );
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// Issue 15, defect 12: an entry that is `/dev/zero` grew to 4.3 GB, a FIFO
+/// blocked. Both are now a warning and a refit, at once.
+#[cfg(unix)]
+#[test]
+fn an_entry_that_is_not_a_regular_file_is_a_miss_without_reading_it() {
+    let dir = temp_dir("special");
+    let cache = Cache::new(&dir);
+    let data = data();
+    let settings = IcaSettings::default();
+    let key = CacheKey::new(data.view(), &settings);
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("{}.json", key.0));
+    for make in ["zero", "fifo"] {
+        let _ = std::fs::remove_file(&path);
+        match make {
+            "zero" => std::os::unix::fs::symlink("/dev/zero", &path).unwrap(),
+            _ => assert!(std::process::Command::new("mkfifo")
+                .arg(&path)
+                .status()
+                .unwrap()
+                .success()),
+        }
+        let start = std::time::Instant::now();
+        let err = cache.load(&key).unwrap_err();
+        assert_eq!(err.code, "W0620", "{make}");
+        assert!(
+            start.elapsed().as_secs() < 5,
+            "{make} took {:?}",
+            start.elapsed()
+        );
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// Issue 15, defect 12: a cached value of 1e308 silently changed the output.
+/// Any single forged value is now noticed, and the space refitted.
+#[test]
+fn a_forged_value_is_a_warning_and_refitted() {
+    let dir = temp_dir("value");
+    let cache = Cache::new(&dir);
+    let data = data();
+    let settings = IcaSettings::default();
+    let key = CacheKey::new(data.view(), &settings);
+    let space = FeatureSpace::fit(data.view(), &settings).unwrap().value;
+    assert!(space.fits(data.view()), "a fitted space fits its data");
+    let path = dir.join(format!("{}.json", key.0));
+    for field in [
+        "mean",
+        "eigenvalues",
+        "basis",
+        "whitening",
+        "unmixing",
+        "mixing",
+        "separating",
+    ] {
+        for value in [1e308, -1e-3] {
+            cache.store(&key, &space).unwrap();
+            let mut entry: serde_json::Value =
+                serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+            let old = entry["space"][field]["data"][1].as_f64().unwrap();
+            entry["space"][field]["data"][1] = serde_json::json!(old + value);
+            std::fs::write(&path, entry.to_string()).unwrap();
+            let fitted = cache.fit(data.view(), &settings).unwrap();
+            assert_eq!(fitted.value.1, Lookup::Miss, "{field} + {value}");
+            assert_eq!(fitted.warnings[0].code, "W0620", "{field} + {value}");
+            assert_eq!(
+                fitted.value.0.project_all(data.view()),
+                space.project_all(data.view()),
+                "{field} + {value}: the output is the fitted one"
+            );
+        }
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}

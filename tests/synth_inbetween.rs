@@ -2,10 +2,13 @@
 //! jump at keys, the spline fallback when the library lacks the motion, and
 //! deterministic results.
 
+#[path = "shared_data/mod.rs"]
+mod shared_data;
+
+use ekonte::eval::clip_adapter::{prepare, ClipInbetweener};
 use ekonte::eval::inbetween::{bvh_files, read_clips, NamedClip};
 use ekonte::mocap::posture::heading;
 use ekonte::source::SourceMap;
-use ekonte::synth::clip_adapter::{prepare, ClipInbetweener};
 use ekonte::synth::inbetween::synthesize;
 use std::path::Path;
 use std::sync::OnceLock;
@@ -20,14 +23,8 @@ struct Fixture {
 fn fixture() -> Option<&'static Fixture> {
     static F: OnceLock<Option<Fixture>> = OnceLock::new();
     F.get_or_init(|| {
-        let dir = Path::new(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../shared/mocap/bandai-1"
-        ));
-        if !dir.is_dir() {
-            eprintln!("skipping: mocap data not found at {}", dir.display());
-            return None;
-        }
+        let dir = shared_data::mocap("bandai-1")?;
+        let dir = dir.as_path();
         let files = bvh_files(dir).expect("list");
         let pick = |f: &dyn Fn(&str) -> bool| -> Vec<_> {
             files

@@ -3,8 +3,8 @@
 
 use crate::diag::{Diagnostic, Diagnostics};
 use crate::limits::{MAX_INCLUDES, MAX_INCLUDE_DEPTH};
+use crate::prelude as stdlib;
 use crate::source::{FileId, SourceMap, Span};
-use crate::stdlib;
 use crate::syntax::ast::{self, Item};
 use crate::syntax::{parse, prelex};
 use std::path::{Path, PathBuf};
@@ -23,21 +23,21 @@ pub trait Files {
 pub struct Disk;
 
 impl Files for Disk {
+    /// Only a regular file is read (a FIFO, a device or a folder is an
+    /// error, nothing blocks), and at most one byte past the limit: enough
+    /// to refuse a huge file.
     fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
-        let meta = std::fs::metadata(path)?;
-        if meta.is_dir() {
-            return Err(std::io::Error::other("is a folder, not a file"));
-        }
-        // Read at most one byte past the limit: enough to refuse a huge file.
         use std::io::Read;
         let mut buf = Vec::new();
-        std::fs::File::open(path)?
+        crate::input_file::open_regular(path)?
             .take(crate::limits::MAX_FILE_BYTES as u64 + 1)
             .read_to_end(&mut buf)?;
         Ok(buf)
     }
+    /// Whether there is an entry at `path`, even a dangling or looping
+    /// symbolic link, which reading then reports by name.
     fn exists(&self, path: &Path) -> bool {
-        path.exists()
+        std::fs::symlink_metadata(path).is_ok()
     }
     fn identity(&self, path: &Path) -> PathBuf {
         std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())

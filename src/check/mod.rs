@@ -18,6 +18,7 @@ mod units;
 pub use load::{Disk, Files};
 
 use crate::board::{Board, LibraryRef};
+pub(crate) use crate::diag::quoted_list;
 use crate::diag::{did_you_mean, has_errors, Diagnostic, Diagnostics, Warned};
 use crate::limits::MAX_DIAGNOSTICS;
 use crate::skeleton::Skeleton;
@@ -92,7 +93,10 @@ pub fn check_bytes(files: &dyn Files, path: &Path, bytes: &[u8]) -> Checked {
         None => std::mem::take(&mut checker.inputs),
     };
     let mut diags = checker.diags;
-    limit(&mut diags, MAX_DIAGNOSTICS);
+    if let Some(Err(d)) = board.as_ref().map(Board::check_size) {
+        diags.push(d);
+    }
+    crate::diag::limit(&mut diags, MAX_DIAGNOSTICS);
     let result = match board {
         Some(board) if !has_errors(&diags) => Ok(Warned {
             value: board,
@@ -105,43 +109,6 @@ pub fn check_bytes(files: &dyn Files, path: &Path, bytes: &[u8]) -> Checked {
         inputs,
         result,
     }
-}
-
-/// Sorts `diags` by position and keeps at most `max` of them, errors first,
-/// followed by one that says how many were left out: E0099 (an error) when
-/// errors were left out, W0099 when only warnings were, so that too many
-/// warnings never fail a build. Since errors are kept first, the check fails
-/// exactly when an error is shown.
-fn limit(diags: &mut Diagnostics, max: usize) {
-    let position = |d: &Diagnostic| {
-        let s = d.span();
-        (s.map(|s| s.file), s.map(|s| s.start))
-    };
-    diags.sort_by_key(position);
-    if diags.len() <= max {
-        return;
-    }
-    // Stable: errors, then warnings, each still in source order.
-    diags.sort_by_key(|d| !d.is_error());
-    let dropped = diags.split_off(max);
-    diags.sort_by_key(position);
-    let more = dropped.len();
-    let mut note = if dropped.iter().any(Diagnostic::is_error) {
-        Diagnostic::error(
-            "E0099",
-            format!("{more} more problems not shown; fix these first"),
-        )
-    } else {
-        Diagnostic::warning("W0099", format!("{more} more warnings not shown"))
-    };
-    if let Some(span) = dropped
-        .iter()
-        .filter_map(Diagnostic::span)
-        .min_by_key(|s| (s.file, s.start))
-    {
-        note = note.at(span, "the first of them");
-    }
-    diags.push(note);
 }
 
 /// A skeleton of the stdlib, checked (used by [`crate::stdlib::humanoid`]).
@@ -211,11 +178,31 @@ pub(crate) struct Checker<'a> {
     /// reported again.
     pub(crate) broken: std::collections::HashSet<String>,
     pub(crate) inputs: Vec<PathBuf>,
+    /// The text after the indentation of each line the parser could not
+    /// read (syntax errors, `E00xx`), gathered once: asking the diagnostics
+    /// for every unknown name made a flood of them quadratic.
+    unreadable_lines: Vec<&'a str>,
 }
 
 impl<'a> Checker<'a> {
     fn new(files: &'a dyn Files, sources: &'a SourceMap, diags: Diagnostics) -> Checker<'a> {
+        let unreadable_lines = diags
+            .iter()
+            .filter(|d| d.is_error() && d.code.starts_with("E00"))
+            .filter_map(Diagnostic::span)
+            .map(|s| {
+                let text = sources.get(s.file).text.as_str();
+                let at = (s.start as usize).min(text.len());
+                let at = (0..=at)
+                    .rev()
+                    .find(|&i| text.is_char_boundary(i))
+                    .unwrap_or(0);
+                let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+                text[line_start..].trim_start()
+            })
+            .collect();
         Checker {
+            unreadable_lines,
             files,
             sources,
             diags,
@@ -413,32 +400,17 @@ impl Checker<'_> {
     /// Whether a line that could not be read starts with `name`, like a cast
     /// entry with a syntax error: unknown-name errors would be cascades.
     fn on_unreadable_line(&self, name: &str) -> bool {
-        self.diags
-            .iter()
-            .filter(|d| d.is_error() && d.code.starts_with("E00"))
-            .filter_map(Diagnostic::span)
-            .any(|s| {
-                let text = &self.sources.get(s.file).text;
-                let at = (s.start as usize).min(text.len());
-                let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
-                let line = text[line_start..].trim_start();
-                line.strip_prefix(name).is_some_and(|rest| {
-                    !rest.starts_with(|c: char| {
-                        c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.')
-                    })
+        self.unreadable_lines.iter().any(|line| {
+            line.strip_prefix(name).is_some_and(|rest| {
+                !rest.starts_with(|c: char| {
+                    c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.')
                 })
             })
+        })
     }
 }
 
 struct Settings {
     title: Option<String>,
     library: LibraryRef,
-}
-
-/// `a`, `b` and `c` for a help line.
-pub(crate) fn quoted_list(names: &[&str]) -> String {
-    let q: Vec<String> = names.iter().take(12).map(|n| format!("`{n}`")).collect();
-    let more = if names.len() > 12 { ", …" } else { "" };
-    format!("{}{more}", q.join(", "))
 }

@@ -86,7 +86,7 @@ pub fn run_inbetween(args: InbetweenArgs) -> ExitCode {
     let ekonte = if args.baselines_only {
         None
     } else {
-        match crate::synth::clip_adapter::ClipInbetweener::train(&train) {
+        match crate::eval::clip_adapter::ClipInbetweener::train(&train) {
             Ok(m) => Some(m),
             Err(d) => return fail(&sources, &d, 1),
         }

@@ -6,6 +6,7 @@ mod compile;
 pub mod eval;
 pub mod eval_inbetween;
 pub mod eval_storyboard;
+pub mod explain;
 pub mod ica;
 pub mod learn_style;
 pub mod library;
@@ -84,6 +85,8 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Draw the storyboard sheet as SVG: every panel's drawing and pose.
     Sheet(sheet::SheetArgs),
+    /// Explain a diagnostic code (`ekonte explain E0201`), or list them all.
+    Explain(explain::ExplainArgs),
 }
 
 /// How diagnostics are printed.
@@ -181,5 +184,6 @@ pub fn main() -> ExitCode {
         Command::Watch(args) => watch::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Sheet(args) => sheet::run(args),
+        Command::Explain(args) => explain::run(args),
     }
 }

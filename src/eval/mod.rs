@@ -1,6 +1,7 @@
 //! Benchmarks run by `ekonte eval …` (brief, "Evaluation"): fixed protocols
 //! so that numbers from different implementations can be compared.
 
+pub mod clip_adapter;
 pub mod inbetween;
 pub mod lift;
 pub mod lift_baselines;

@@ -9,6 +9,8 @@
 use super::atomic::write_atomically;
 use super::{FeatureSpace, IcaSettings};
 use crate::diag::{Diagnostic, Diagnostics, Warned};
+use crate::input_file::{read_regular, ReadError};
+use crate::limits::MAX_CACHE_ENTRY_BYTES;
 use ndarray::ArrayView2;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
@@ -93,12 +95,15 @@ impl Cache {
 
     /// The space stored under `key`: `Ok(None)` when there is none (or it
     /// was written by another format version), a warning W0620 when the
-    /// entry exists but cannot be read.
+    /// entry exists but cannot be read: it is not a regular file (a FIFO,
+    /// `/dev/zero`), is larger than [`MAX_CACHE_ENTRY_BYTES`], or does not
+    /// hold a consistent space. Only the regular file is read, and at most
+    /// the limit, so a hostile entry can neither block nor fill memory.
     pub fn load(&self, key: &CacheKey) -> Result<Option<FeatureSpace>, Diagnostic> {
         let path = self.path(key);
-        let text = match std::fs::read(&path) {
+        let text = match read_regular(&path, MAX_CACHE_ENTRY_BYTES) {
             Ok(text) => text,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+            Err(ReadError::NotFound) => return Ok(None),
             Err(e) => return Err(warn("W0620", &path, &e)),
         };
         #[derive(Deserialize)]
@@ -151,6 +156,11 @@ impl Cache {
         let key = CacheKey::new(data, settings);
         let mut warnings = Vec::new();
         match self.load(&key) {
+            Ok(Some(space)) if !space.fits(data) => warnings.push(warn(
+                "W0620",
+                &self.path(&key),
+                &"the stored space is not the one fitted on this data",
+            )),
             Ok(Some(space)) => {
                 return Ok(Warned {
                     value: (space, Lookup::Hit),

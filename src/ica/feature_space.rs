@@ -91,6 +91,60 @@ impl FeatureSpace {
         Ok(Warned { value, warnings })
     }
 
+    /// Whether this space, consistent in shape ([`Self::is_consistent`]), is
+    /// the one fitted on `data`: the mean is the data's, the basis and the
+    /// unmixing matrix are orthonormal, whitening, mixing and separating
+    /// matrices follow from them, and the eigenvalues are non-negative and
+    /// sum to at most the data's variance. A cached space with one value
+    /// forged (1e308, a flipped sign) fails one of these, so it is refitted
+    /// instead of silently changing the output.
+    pub fn fits(&self, data: ArrayView2<f64>) -> bool {
+        if !self.is_consistent() || data.nrows() != self.frames || data.ncols() != self.mean.len() {
+            return false;
+        }
+        let m = self.unmixing.ncols();
+        let close = |a: &Array2<f64>, b: &Array2<f64>| {
+            let scale = a.iter().chain(b.iter()).fold(1.0f64, |s, v| s.max(v.abs()));
+            a.iter()
+                .zip(b.iter())
+                .all(|(x, y)| (x - y).abs() <= 1e-6 * scale)
+        };
+        let Some(mean) = data.mean_axis(Axis(0)) else {
+            return false;
+        };
+        let spread = data.iter().fold(1.0f64, |s, v| s.max(v.abs()));
+        let mean_ok = mean
+            .iter()
+            .zip(&self.mean)
+            .all(|(a, b)| (a - b).abs() <= 1e-9 * spread);
+        let variance: f64 = data
+            .axis_iter(Axis(1))
+            .zip(&mean)
+            .map(|(col, mu)| col.iter().map(|v| (v - mu).powi(2)).sum::<f64>())
+            .sum::<f64>()
+            / (data.nrows().max(2) - 1) as f64;
+        let eig = self.eigenvalues.slice(s![..m]);
+        let eig_ok = eig.iter().all(|&l| l > 0.0)
+            && self
+                .eigenvalues
+                .iter()
+                .all(|&l| l >= -1e-9 * variance.max(1.0))
+            && self.eigenvalues.iter().sum::<f64>() <= variance * (1.0 + 1e-6) + 1e-12;
+        if !(mean_ok && eig_ok) {
+            return false;
+        }
+        let identity = Array2::<f64>::eye(m);
+        let sqrt_d = eig.mapv(f64::sqrt);
+        let whitening = (&self.basis / &sqrt_d).t().to_owned();
+        let mixing = (&self.basis * &sqrt_d).dot(&self.unmixing);
+        let separating = self.unmixing.t().dot(&self.whitening);
+        close(&self.basis.t().dot(&self.basis), &identity)
+            && close(&self.unmixing.t().dot(&self.unmixing), &identity)
+            && close(&whitening, &self.whitening)
+            && close(&mixing, &self.mixing)
+            && close(&separating, &self.separating)
+    }
+
     /// Whether the matrices have the shapes of one n-parameter, m-component
     /// space and only finite entries: a space read from a damaged or forged
     /// cache file must not reach the matrix products, which would panic.

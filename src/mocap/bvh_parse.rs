@@ -8,6 +8,7 @@
 use super::clip::{Channel, Clip, ClipJoint, ClipSkeleton};
 use super::euler;
 use crate::diag::{Diagnostic, Diagnostics};
+use crate::input_file::{read_regular, ReadError};
 use crate::source::{FileId, SourceMap, Span};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::path::Path;
@@ -52,24 +53,20 @@ pub fn read_bvh_with(
     map: &mut SourceMap,
     limits: &BvhLimits,
 ) -> Result<(FileId, Clip), Diagnostics> {
-    let io_error = |e: std::io::Error| {
-        vec![Diagnostic::error(
-            "E0530",
-            format!("cannot read `{}`: {e}", path.display()),
-        )]
-    };
-    let len = std::fs::metadata(path).map_err(io_error)?.len();
-    if len > limits.max_bytes as u64 {
-        return Err(vec![Diagnostic::error(
+    let bytes = read_regular(path, limits.max_bytes as u64).map_err(|e| match e {
+        ReadError::TooLarge(len) => vec![Diagnostic::error(
             "E0501",
             format!(
                 "`{}` is {len} bytes, more than the {} allowed for a BVH file",
                 path.display(),
                 limits.max_bytes
             ),
-        )]);
-    }
-    let bytes = std::fs::read(path).map_err(io_error)?;
+        )],
+        e => vec![Diagnostic::error(
+            "E0530",
+            format!("cannot read `{}`: {e}", path.display()),
+        )],
+    })?;
     let text = String::from_utf8_lossy(&bytes).into_owned();
     let file = map.add(path, text);
     let clip = parse_bvh_with(&map.get(file).text, file, limits)?;
@@ -95,7 +92,8 @@ pub fn parse_bvh_with(text: &str, file: FileId, limits: &BvhLimits) -> Result<Cl
     }
     let mut p = Parser {
         text,
-        pos: 0,
+        // A UTF-8 byte order mark, as some Windows tools write, is skipped.
+        pos: if text.starts_with('\u{feff}') { 3 } else { 0 },
         file,
         limits,
     };

@@ -7,6 +7,7 @@
 //! `dataset-1_walk-back_normal_001`) gives both labels.
 
 use crate::diag::{Diagnostic, Diagnostics};
+use crate::limits::MAX_DIAGNOSTICS;
 use crate::source::{FileId, Span};
 use std::collections::BTreeMap;
 
@@ -35,10 +36,23 @@ pub fn labels_from_name(stem: &str) -> Labels {
     }
 }
 
-/// Parses a `labels.txt` sidecar: file name (with or without `.bvh`) to labels.
-pub fn parse_labels(text: &str, file: FileId) -> Result<BTreeMap<String, Labels>, Diagnostics> {
+/// Parses a `labels.txt` sidecar: file name (with or without `.bvh`) to
+/// labels and the line that gives them. At most [`MAX_DIAGNOSTICS`] problems
+/// are kept (the rest are counted), so a huge bad file stays linear.
+pub fn parse_labels(
+    text: &str,
+    file: FileId,
+) -> Result<BTreeMap<String, (Labels, Span)>, Diagnostics> {
     let mut out = BTreeMap::new();
     let mut errors = Vec::new();
+    let mut more = 0usize;
+    let mut push = |errors: &mut Diagnostics, d: Diagnostic| {
+        if errors.len() < MAX_DIAGNOSTICS - 1 {
+            errors.push(d);
+        } else {
+            more += 1;
+        }
+    };
     let mut start = 0;
     for raw in text.split_inclusive('\n') {
         let line_start = start;
@@ -51,7 +65,8 @@ pub fn parse_labels(text: &str, file: FileId) -> Result<BTreeMap<String, Labels>
         let lead = line.len() - line.trim_start().len();
         let span = Span::new(file, line_start + lead, line_start + line.trim_end().len());
         if words.len() != 3 {
-            errors.push(
+            push(
+                &mut errors,
                 Diagnostic::error(
                     "E0535",
                     format!("expected `file content style`, found {} words", words.len()),
@@ -68,12 +83,19 @@ pub fn parse_labels(text: &str, file: FileId) -> Result<BTreeMap<String, Labels>
             content: Some(words[1].into()),
             style: Some(words[2].into()),
         };
-        if out.insert(name.clone(), labels).is_some() {
-            errors.push(
+        if out.insert(name.clone(), (labels, span)).is_some() {
+            push(
+                &mut errors,
                 Diagnostic::error("E0536", format!("`{name}` is labelled twice"))
                     .at(span, "second label"),
             );
         }
+    }
+    if more > 0 {
+        errors.push(Diagnostic::error(
+            "E0099",
+            format!("{more} more problems in labels.txt not shown; fix these first"),
+        ));
     }
     if errors.is_empty() {
         Ok(out)
@@ -97,8 +119,11 @@ mod tests {
     #[test]
     fn sidecar_lines_are_checked() {
         let map = parse_labels("# x\n131_01.bvh walk mj\n", FileId(0)).unwrap();
-        assert_eq!(map["131_01"].style.as_deref(), Some("mj"));
+        assert_eq!(map["131_01"].0.style.as_deref(), Some("mj"));
         let errs = parse_labels("a walk\n", FileId(0)).unwrap_err();
         assert_eq!(errs[0].code, "E0535");
+        let flood = parse_labels(&"a.bvh walk x\n".repeat(30_000), FileId(0)).unwrap_err();
+        assert_eq!(flood.len(), MAX_DIAGNOSTICS);
+        assert_eq!(flood.last().unwrap().code, "E0099");
     }
 }

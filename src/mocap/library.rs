@@ -17,6 +17,8 @@ use super::quirks::apply_quirks;
 use super::retarget::{neutral_pose, retarget_with, Reference, RetargetOptions};
 use super::retarget_map::{choose_stdlib_map, RetargetMap, STDLIB_MAPS};
 use crate::diag::{Diagnostic, Diagnostics};
+use crate::input_file::{check_regular, read_regular, ReadError};
+use crate::limits::MAX_DIAGNOSTICS;
 use crate::skeleton::Skeleton;
 use crate::source::SourceMap;
 use nalgebra::Vector3;
@@ -80,6 +82,9 @@ pub struct Library {
     pub posture: PostureSpace,
     /// θ of every frame of every clip (frames × parameters).
     pub theta: Array2<f64>,
+    /// What was skipped while loading: bad clips, entries that are not
+    /// regular files, labels naming no clip.
+    pub warnings: Diagnostics,
 }
 
 impl Library {
@@ -96,8 +101,11 @@ impl Library {
     }
 }
 
-/// The `.bvh` files of `dir`, sorted by name.
-fn bvh_files(dir: &Path, max: usize) -> Result<Vec<PathBuf>, Diagnostic> {
+/// The `.bvh` entries of `dir` that are regular files (after following
+/// symbolic links), sorted by name, and a warning W0531 for each `.bvh`
+/// entry skipped because it is not one (a dangling link, a FIFO, a device,
+/// a folder), so that nothing blocks and nothing is skipped without a word.
+fn bvh_files(dir: &Path, max: usize) -> Result<(Vec<PathBuf>, Diagnostics), Diagnostic> {
     let read = std::fs::read_dir(dir).map_err(|e| {
         Diagnostic::error(
             "E0530",
@@ -105,25 +113,63 @@ fn bvh_files(dir: &Path, max: usize) -> Result<Vec<PathBuf>, Diagnostic> {
         )
     })?;
     let mut files: Vec<PathBuf> = Vec::new();
+    let mut skipped: Vec<(PathBuf, ReadError)> = Vec::new();
     for entry in read.flatten() {
         let path = entry.path();
-        if path
+        if !path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("bvh"))
-            && path.is_file()
         {
-            if files.len() >= max {
-                return Err(Diagnostic::error(
-                    "E0534",
-                    format!("more than {max} clips in `{}`", dir.display()),
-                )
-                .with_help("split the library into several folders"));
-            }
-            files.push(path);
+            continue;
+        }
+        if files.len() + skipped.len() >= max {
+            return Err(Diagnostic::error(
+                "E0534",
+                format!("more than {max} clips in `{}`", dir.display()),
+            )
+            .with_help("split the library into several folders"));
+        }
+        match check_regular(&path) {
+            None => files.push(path),
+            Some(why) => skipped.push((path, why)),
         }
     }
     files.sort();
-    Ok(files)
+    skipped.sort_by(|a, b| a.0.cmp(&b.0));
+    let warnings = skipped
+        .into_iter()
+        .map(|(path, why)| {
+            Diagnostic::warning(
+                "W0531",
+                format!("`{}` is skipped: it is {why}", path.display()),
+            )
+            .with_help("a clip must be a regular .bvh file")
+        })
+        .collect();
+    Ok((files, warnings))
+}
+
+/// A warning W0530 that the clip at `path` is skipped, keeping the spans
+/// (file and line) of the first problem found in it.
+fn skipped_clip(path: &Path, problems: Diagnostics) -> Diagnostic {
+    let first = problems.into_iter().next();
+    let (code, message, labels, help) = match first {
+        Some(d) => (d.code, d.message, d.labels, d.help),
+        None => ("E0530", "unreadable".to_string(), Vec::new(), None),
+    };
+    let path_shown = path.display().to_string();
+    let message = message
+        .strip_prefix(&format!("{path_shown}: "))
+        .map(str::to_string)
+        .unwrap_or(message);
+    Diagnostic {
+        labels,
+        help,
+        ..Diagnostic::warning(
+            "W0530",
+            format!("the clip `{path_shown}` is skipped: {message} ({code})"),
+        )
+    }
 }
 
 /// Imports one file: parse, fold quirks, normalise, choose its map.
@@ -157,10 +203,20 @@ fn import(
         up: None,
     };
     let (clip, _) = normalise(&clip, &normalise_options).map_err(|d| {
-        vec![Diagnostic {
+        let d = Diagnostic {
             message: format!("{}: {}", path.display(), d.message),
             ..d
-        }]
+        };
+        let text = &sources.get(file).text;
+        let d = match (d.code, text.find("Frame Time")) {
+            ("E0541", Some(at)) => {
+                let end = text[at..].find('\n').map_or(text.len(), |i| at + i);
+                let end = at + text[at..end].trim_end().len();
+                d.at(crate::source::Span::new(file, at, end), "this frame time")
+            }
+            _ => d,
+        };
+        vec![d]
     })?;
     let names = clip.skeleton.names();
     let fits = |m: &RetargetMap| names.iter().any(|n| m.target_of(n) == Some("pelvis"));
@@ -172,9 +228,17 @@ fn import(
         .or_else(|| choose_stdlib_map(names.iter().copied()))
         .ok_or_else(|| {
             let known: Vec<&str> = STDLIB_MAPS.iter().map(|(n, _)| *n).collect();
+            let text = &sources.get(file).text;
+            let root = text.find("ROOT").unwrap_or(0);
+            let end = text[root..].find('\n').map_or(text.len(), |i| root + i);
+            let end = root + text[root..end].trim_end().len();
             vec![Diagnostic::error(
                 "E0533",
                 format!("no retarget map fits the skeleton of `{}`", path.display()),
+            )
+            .at(
+                crate::source::Span::new(file, root, end),
+                "no map names this skeleton's hips",
             )
             .with_help(format!(
                 "the stdlib maps are {}; write a map naming this skeleton's joints",
@@ -241,33 +305,73 @@ pub fn load_library(
     options: &LibraryOptions,
     sources: &mut SourceMap,
 ) -> Result<Library, Diagnostics> {
-    let files = bvh_files(dir, options.max_clips).map_err(|d| vec![d])?;
-    let files: Vec<(PathBuf, Option<&str>)> = files.into_iter().map(|f| (f, None)).collect();
+    let (files, mut warnings) = bvh_files(dir, options.max_clips).map_err(|d| vec![d])?;
     let sidecar = dir.join("labels.txt");
     let mut labelled = Default::default();
     let mut errors: Diagnostics = Vec::new();
-    if sidecar.is_file() {
-        match std::fs::read_to_string(&sidecar) {
-            Ok(text) => {
-                let file = sources.add(&sidecar, text);
-                match parse_labels(&sources.get(file).text, file) {
-                    Ok(map) => labelled = map,
-                    Err(d) => errors.extend(d),
-                }
+    match read_regular(&sidecar, crate::limits::MAX_FILE_BYTES as u64) {
+        Ok(bytes) => {
+            let text = String::from_utf8_lossy(&bytes).into_owned();
+            let file = sources.add(&sidecar, text);
+            match parse_labels(&sources.get(file).text, file) {
+                Ok(map) => labelled = map,
+                Err(d) => errors.extend(d),
             }
-            Err(e) => errors.push(Diagnostic::error(
-                "E0530",
-                format!("cannot read `{}`: {e}", sidecar.display()),
-            )),
         }
+        Err(ReadError::NotFound) => {}
+        Err(e) => warnings.push(
+            Diagnostic::warning(
+                "W0533",
+                format!("`{}` is ignored: it is {e}", sidecar.display()),
+            )
+            .with_help("labels.txt must be a regular text file; the clips are labelled by their file names"),
+        ),
     }
+    for (name, span) in unknown_labels(&labelled, &files) {
+        warnings.push(
+            Diagnostic::warning(
+                "W0532",
+                format!("labels.txt labels `{name}`, which is not a clip of the library"),
+            )
+            .at(span, "no such .bvh file")
+            .with_help("remove the line or restore the clip"),
+        );
+    }
+    let files: Vec<(PathBuf, Option<&str>)> = files.into_iter().map(|f| (f, None)).collect();
     if files.is_empty() {
-        return Err(vec![Diagnostic::error(
-            "E0534",
-            format!("no .bvh clips in `{}`", dir.display()),
-        )]);
+        errors.insert(
+            0,
+            Diagnostic::error("E0534", format!("no .bvh clips in `{}`", dir.display())),
+        );
+        errors.extend(warnings);
+        return Err(errors);
     }
-    assemble(&files, labelled, errors, humanoid, options, sources)
+    let labelled = labelled.into_iter().map(|(k, (l, _))| (k, l)).collect();
+    let mut library =
+        assemble(&files, labelled, errors, humanoid, options, sources).map_err(|mut d| {
+            d.append(&mut warnings);
+            crate::diag::limit(&mut d, MAX_DIAGNOSTICS);
+            d
+        })?;
+    warnings.append(&mut library.warnings);
+    library.warnings = warnings;
+    Ok(library)
+}
+
+/// The names `labels.txt` labels that are not among `files`, with their lines.
+fn unknown_labels(
+    labelled: &std::collections::BTreeMap<String, (Labels, crate::source::Span)>,
+    files: &[PathBuf],
+) -> Vec<(String, crate::source::Span)> {
+    let stems: std::collections::BTreeSet<String> = files
+        .iter()
+        .filter_map(|f| f.file_stem().map(|s| s.to_string_lossy().into_owned()))
+        .collect();
+    labelled
+        .iter()
+        .filter(|(name, _)| !stems.contains(*name))
+        .map(|(name, (_, span))| (name.clone(), *span))
+        .collect()
 }
 
 /// Loads a library whose clips are given as texts (e.g. compiled into the
@@ -303,18 +407,29 @@ fn assemble(
 ) -> Result<Library, Diagnostics> {
     let mut imported = Vec::new();
     let mut paths = Vec::new();
+    let mut warnings: Diagnostics = Vec::new();
     for (path, text) in files {
         match import(path, *text, options, sources) {
             Ok(clip) => {
                 imported.push(clip);
                 paths.push(path);
             }
-            Err(d) => errors.extend(d),
+            Err(d) => warnings.push(skipped_clip(path, d)),
         }
     }
+    if imported.is_empty() && !files.is_empty() {
+        errors.insert(
+            0,
+            Diagnostic::error("E0534", "no clip of the motion library could be used")
+                .with_help("the warnings below say what is wrong with each clip"),
+        );
+    }
     if !errors.is_empty() {
+        errors.extend(warnings);
+        crate::diag::limit(&mut errors, MAX_DIAGNOSTICS);
         return Err(errors);
     }
+    crate::diag::limit(&mut warnings, MAX_DIAGNOSTICS);
     let retargeted = retarget_all(&imported, humanoid, options)?;
     let mut clips = Vec::new();
     for ((path, clip), (_, map)) in paths.into_iter().zip(retargeted).zip(&imported) {
@@ -355,5 +470,6 @@ fn assemble(
         clips,
         posture,
         theta,
+        warnings,
     })
 }

@@ -4,8 +4,9 @@
 //! candidate unit that makes the subject closest to an adult's height wins.
 
 use super::clip::Clip;
-use super::resample::resample;
+use super::resample::{resample, resampled_frames};
 use crate::diag::Diagnostic;
+use crate::limits::MAX_CLIP_SAMPLES;
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// A length unit a BVH file may be written in.
@@ -145,11 +146,28 @@ pub struct Normalised {
     pub height: f64,
 }
 
-/// Brings `clip` to metres, Y up and `options.fps`.
+/// Brings `clip` to metres, Y up and `options.fps`; E0541 when the clip
+/// resampled to that rate would hold more than [`MAX_CLIP_SAMPLES`]
+/// joint-frames (checked before anything is allocated).
 pub fn normalise(
     clip: &Clip,
     options: &NormaliseOptions,
 ) -> Result<(Clip, Normalised), Diagnostic> {
+    if let Some(fps) = options.fps {
+        let frames = resampled_frames(clip, fps);
+        if frames.saturating_mul(clip.joint_count().max(1)) > MAX_CLIP_SAMPLES {
+            return Err(Diagnostic::error(
+                "E0541",
+                format!(
+                    "{} frames of {} s resampled to {fps} fps would make {frames} frames of {} joints, more than the {MAX_CLIP_SAMPLES} joint-frames allowed",
+                    clip.frames(),
+                    clip.frame_time,
+                    clip.joint_count()
+                ),
+            )
+            .with_help("check the `Frame Time:` line (seconds per frame, e.g. 0.0333333 for 30 fps), or split the clip"));
+        }
+    }
     let mut out = clip.clone();
     let up = options.up.unwrap_or_else(|| infer_up(&out));
     if up == UpAxis::Z {

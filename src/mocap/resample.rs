@@ -20,17 +20,34 @@ pub fn slerp(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>, t: f64) -> UnitQu
     UnitQuaternion::new_normalize(q)
 }
 
+/// How many frames [`resample`] makes of `clip` at `fps`, computed without
+/// allocating (saturating at `usize::MAX`), so that callers can refuse a
+/// clip before resampling it.
+pub fn resampled_frames(clip: &Clip, fps: f64) -> usize {
+    let n = clip.frames();
+    if n == 0 || !(fps.is_finite() && fps > 0.0) || (clip.fps() - fps).abs() < 1e-9 {
+        return n;
+    }
+    let duration = (n - 1) as f64 * clip.frame_time;
+    // A tiny tolerance so that 0.0333333 s frames resampled to 30 fps keep the last frame.
+    let frames = (duration / (1.0 / fps) + 1e-6).floor();
+    if frames.is_finite() && frames < (usize::MAX / 2) as f64 {
+        frames as usize + 1
+    } else {
+        usize::MAX
+    }
+}
+
 /// `clip` resampled to `fps` frames per second over the same duration (the
-/// last frame is the last sample at or before the clip's end).
+/// last frame is the last sample at or before the clip's end). The result
+/// has [`resampled_frames`] frames: check that first for untrusted clips.
 pub fn resample(clip: &Clip, fps: f64) -> Clip {
     let n = clip.frames();
     if n == 0 || !(fps.is_finite() && fps > 0.0) || (clip.fps() - fps).abs() < 1e-9 {
         return clip.clone();
     }
-    let duration = (n - 1) as f64 * clip.frame_time;
     let frame_time = 1.0 / fps;
-    // A tiny tolerance so that 0.0333333 s frames resampled to 30 fps keep the last frame.
-    let out_frames = (duration / frame_time + 1e-6).floor() as usize + 1;
+    let out_frames = resampled_frames(clip, fps);
     let joints = clip.joint_count();
     let mut out = Clip {
         skeleton: clip.skeleton.clone(),

@@ -78,7 +78,7 @@ pub fn assemble(
                     Some(x) => d.with_help(format!("did you mean `{x}`?")),
                     None => d.with_help(format!(
                         "the limbs are {}",
-                        crate::check::quoted_list(&names)
+                        crate::diag::quoted_list(&names)
                     )),
                 });
                 continue;

@@ -112,7 +112,7 @@ fn find_group<'a, 'i>(
                 ),
                 None => {
                     let names: Vec<&str> = names.iter().map(String::as_str).collect();
-                    d.with_help(format!("the groups are {}", crate::check::quoted_list(&names)))
+                    d.with_help(format!("the groups are {}", crate::diag::quoted_list(&names)))
                 }
             };
             Err(vec![d])

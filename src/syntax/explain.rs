@@ -173,9 +173,33 @@ pub fn from_pest(
                 Span::new(file, at, at + c.len_utf8()),
                 "not allowed outside of strings and comments",
             )
-            .with_help("names are written with ASCII letters, digits, `_`, `-` and `.`");
+            .with_help(match ascii_twin(c) {
+                Some((ascii, what)) => format!(
+                    "`{c}` is {what}; write the ASCII `{ascii}` instead (a half-width input mode types it)"
+                ),
+                None => "names are written with ASCII letters, digits, `_`, `-` and `.`".into(),
+            });
     }
     Diagnostic::error("E0012", message).at(span, label)
+}
+
+/// The ASCII character that `c`, a full-width or typographic look-alike,
+/// stands for, and what `c` is called.
+fn ascii_twin(c: char) -> Option<(char, &'static str)> {
+    let what = match c {
+        '\u{ff10}'..='\u{ff19}' => "a full-width digit",
+        '\u{ff21}'..='\u{ff3a}' | '\u{ff41}'..='\u{ff5a}' => "a full-width letter",
+        '\u{ff1a}' => "a full-width colon",
+        '\u{ff08}' | '\u{ff09}' => "a full-width parenthesis",
+        '\u{ff0c}' => "a full-width comma",
+        '\u{ff0e}' => "a full-width full stop",
+        '\u{ff01}'..='\u{ff5e}' => "a full-width sign",
+        '\u{3000}' => return Some((' ', "an ideographic space")),
+        '\u{201c}' | '\u{201d}' => return Some(('"', "a typographic quote")),
+        '\u{2212}' | '\u{2013}' => return Some(('-', "a typographic minus or dash")),
+        _ => return None,
+    };
+    char::from_u32(c as u32 - 0xfee0).map(|ascii| (ascii, what))
 }
 
 /// `1.65 m`: a unit written apart from its number, found at `pos` of `input`.

@@ -123,7 +123,7 @@ impl MotionLibrary {
             fps: board.fps as f64,
             ..LibraryOptions::default()
         };
-        let library = match &board.library {
+        let mut library = match &board.library {
             LibraryRef::Stdlib => {
                 let files: Vec<(PathBuf, &str)> = crate::stdlib::MOTIONS
                     .iter()
@@ -144,7 +144,17 @@ impl MotionLibrary {
                     d
                 })?,
         };
-        Self::from_library(origin, library, options.height, board.fps, cache)
+        // Clips skipped while loading are warnings placed at the library line.
+        let mut skipped = std::mem::take(&mut library.warnings);
+        if let LibraryRef::Folder { span, .. } = &board.library {
+            for w in skipped.iter_mut().filter(|w| w.span().is_none()) {
+                *w = w.clone().at(*span, "the library named here");
+            }
+        }
+        let mut built = Self::from_library(origin, library, options.height, board.fps, cache)?;
+        skipped.append(&mut built.warnings);
+        built.warnings = skipped;
+        Ok(built)
     }
 
     /// Builds the databases of a loaded library.

@@ -9,7 +9,6 @@
 
 pub mod action;
 pub mod baseline;
-pub mod clip_adapter;
 pub mod contact;
 pub mod displacement;
 pub mod hermite;
@@ -25,11 +24,9 @@ pub mod timewarp;
 
 use crate::animation::Animation;
 use crate::board::Board;
-use crate::diag::{Diagnostic, Diagnostics, Warned};
+use crate::diag::{Diagnostics, Warned};
 
-/// Most joint samples (frames × joints, summed over the cast) one animation
-/// may hold; past this the motion would need gigabytes.
-pub const MAX_JOINT_SAMPLES: u64 = 20_000_000;
+pub use crate::limits::MAX_JOINT_SAMPLES;
 
 /// The animation of `board` from the clips of `motions`, through the key
 /// poses of `drawn` (lifted figures) and the Board's named poses and stage.
@@ -51,34 +48,9 @@ pub fn interpolate(board: &Board) -> Result<Animation, Diagnostics> {
     Ok(keyframes::interpolate(board))
 }
 
-/// Refuses an animation too large to hold in memory.
+/// Refuses an animation too large to hold in memory ([`Board::check_size`]).
 pub fn check_size(board: &Board) -> Result<(), Diagnostics> {
-    let joints: u64 = board
-        .cast
-        .iter()
-        .map(|c| c.skeleton.joints.len() as u64)
-        .sum();
-    let samples = joints.saturating_mul(board.frames);
-    if samples > MAX_JOINT_SAMPLES {
-        let mut d = Diagnostic::error(
-            "E0801",
-            format!(
-                "the animation is too large to synthesise ({} frames × {joints} joints)",
-                board.frames
-            ),
-        )
-        .with_help(format!(
-            "keep frames × joints of all characters under {MAX_JOINT_SAMPLES}: shorten the panels, lower the fps or split the storyboard"
-        ));
-        if let Some(last) = board.panels.last() {
-            d = d.at(
-                last.span,
-                format!("the animation ends here, at frame {}", board.frames),
-            );
-        }
-        return Err(vec![d]);
-    }
-    Ok(())
+    board.check_size().map_err(|d| vec![d])
 }
 
 #[cfg(test)]
@@ -88,11 +60,11 @@ mod tests {
     #[test]
     fn an_animation_too_large_to_hold_is_refused_with_a_diagnostic() {
         let text = "fps 240\ncast {\n  a: humanoid(height: 1.7m)\n}\npanel 3300s {\n  a idles\n}\n";
+        // `check` refuses it already, with the error `build` would give.
         let checked = crate::check::check_text(std::path::Path::new("t.ekonte"), text);
-        let board = checked.result.expect("checks").value;
-        assert!(board.frames * board.cast[0].skeleton.joints.len() as u64 > MAX_JOINT_SAMPLES);
-        let err = check_size(&board).unwrap_err();
-        assert_eq!(err[0].code, "E0801");
+        let err = checked.result.expect_err("refused by check");
+        assert!(MAX_JOINT_SAMPLES < 3300 * 240);
+        let err: Vec<_> = err.into_iter().filter(|d| d.code == "E0801").collect();
         assert!(err[0].span().is_some());
     }
 }

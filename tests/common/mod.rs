@@ -4,15 +4,13 @@
 use ekonte::skeleton::Skeleton;
 use std::path::{Path, PathBuf};
 
-/// The shared mocap folder, or `None` (with a message) when it is absent.
+#[path = "../shared_data/mod.rs"]
+pub mod shared_data;
+
+/// The shared mocap folder, or `None` (with a message) when it is absent;
+/// a panic instead with `EKONTE_REQUIRE_MOCAP=1`.
 pub fn data_dir() -> Option<PathBuf> {
-    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/mocap"));
-    if dir.is_dir() {
-        Some(dir.to_path_buf())
-    } else {
-        eprintln!("skipping: mocap data not found at {}", dir.display());
-        None
-    }
+    shared_data::mocap("")
 }
 
 /// The stdlib humanoid.

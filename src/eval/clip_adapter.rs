@@ -6,12 +6,8 @@
 //! pelvis ([`crate::mocap::quirks`]); the posture space θ and the feature
 //! space are fitted on the training clips.
 
-use super::contact::{detect, detect_above, find_legs, plant, Leg};
-use super::inbetween::{synthesize, InbetweenOptions, Key, Synthesis};
-use super::matching::{MotionDatabase, SampleClip};
-use super::root::{nearest_turn, RootState};
+use super::inbetween::NamedClip;
 use crate::diag::{Diagnostic, Diagnostics, Warned};
-use crate::eval::inbetween::NamedClip;
 use crate::ica::IcaSettings;
 use crate::mocap::labels::labels_from_name;
 use crate::mocap::normalise::{extent, infer_unit, scale};
@@ -19,6 +15,10 @@ use crate::mocap::posture::heading;
 use crate::mocap::quirks::apply_quirks;
 use crate::mocap::resample::slerp;
 use crate::mocap::{Clip, PostureSpace};
+use crate::synth::contact::{detect, detect_above, find_legs, plant, Leg};
+use crate::synth::inbetween::{synthesize, InbetweenOptions, Key, Synthesis};
+use crate::synth::matching::{MotionDatabase, SampleClip};
+use crate::synth::root::{nearest_turn, RootState};
 use nalgebra::{Vector2, Vector3};
 
 /// Fastest toe (m/s) of the result that is planted when it is low: much
@@ -243,7 +243,7 @@ pub fn unprepare(original: &Clip, work: &Clip, keys: &[usize], unit: f64) -> Cli
                     t = root_q.inverse() * (t - root_t);
                 }
                 out.rotations[f * n + j] = q;
-                super::baseline::set_translation(&mut out, f, j, t);
+                crate::synth::baseline::set_translation(&mut out, f, j, t);
             }
         }
     }
