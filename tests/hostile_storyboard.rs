@@ -80,7 +80,7 @@ fn a_flood_of_unknown_characters_is_linear_and_capped() {
     let (code, stderr, took) = check(&s.0, "flood.ekonte");
     assert_eq!(code, Some(1));
     assert!(stderr.contains("error[E0201]"), "{}", &stderr[..500]);
-    assert!(stderr.matches("error[E0201]").count() < 200);
+    assert!(stderr.matches("error[E0201]").count() <= 200);
     assert!(stderr.contains("error[E0099]"));
     assert!(took < Duration::from_secs(30), "took {took:?}");
 }

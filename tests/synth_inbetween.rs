@@ -10,7 +10,6 @@ use ekonte::eval::inbetween::{bvh_files, read_clips, NamedClip};
 use ekonte::mocap::posture::heading;
 use ekonte::source::SourceMap;
 use ekonte::synth::inbetween::synthesize;
-use std::path::Path;
 use std::sync::OnceLock;
 
 struct Fixture {
