@@ -25,7 +25,7 @@
 use ekonte::check::{check_bytes, Disk};
 use ekonte::diag::Diagnostic;
 use ekonte::ica::{Cache, CacheKey, FeatureSpace, IcaSettings};
-use ekonte::source::{FileId, SourceMap, Span};
+use ekonte::source::{SourceMap, Span};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
