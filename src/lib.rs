@@ -10,6 +10,20 @@
 //! ```
 //!
 //! Every stage returns `Result<_, Diagnostics>`; nothing here prints.
+//!
+//! Architecture invariants, kept by `tests/layering.rs` over the `crate::`
+//! paths of `src/` (code under `#[cfg(test)]` aside):
+//!
+//! - `syntax` imports no later stage: only `diag`, `source` and `limits`;
+//! - `emit`, `lift` and `synth` never import `syntax` (they read the Board);
+//! - no library module imports `cli`, `watch` or `preview`, the front ends;
+//! - `ica` knows nothing of storyboards: only `diag`, `source`, `limits`
+//!   and `input_file`;
+//! - no cycle between top-level modules (helpers shared by two stages live
+//!   below both, e.g. `diag::quoted_list`, the stdlib texts in `prelude`).
+//!
+//! Every diagnostic code is listed once in [`codes`] (`ekonte explain CODE`);
+//! every input file that may be hostile is read through [`input_file`].
 
 pub mod animation;
 pub mod board;

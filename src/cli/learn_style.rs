@@ -166,6 +166,10 @@ pub fn run(args: LearnStyleArgs) -> ExitCode {
         Ok(l) => l,
         Err(d) => return fail(&sources, &d, 1),
     };
+    if !lib.warnings.is_empty() {
+        let color = std::io::stderr().is_terminal();
+        eprint!("{}", diag::render(&sources, &lib.warnings, color, 100));
+    }
     let space = match FeatureSpace::fit(lib.theta.view(), &IcaSettings::default()) {
         Ok(w) => w.value,
         Err(d) => return fail(&sources, &d, 1),

@@ -132,6 +132,8 @@ fn fit_folder(dir: &Path, settings: &IcaSettings) -> Result<(Library, BuiltLibra
         report(&sources, &d, Format::Human);
         ExitCode::from(1)
     })?;
+    // Clips skipped while loading (W0530–W0533).
+    report(&sources, &library.warnings, Format::Human);
     let fitted = FeatureSpace::fit(library.theta.view(), settings).map_err(|d| {
         report(&sources, &d, Format::Human);
         ExitCode::from(1)

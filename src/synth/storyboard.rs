@@ -195,6 +195,11 @@ impl<'a> CharacterMotion<'a> {
         let board = self.board;
         let mut out: Vec<Boundary> = Vec::new();
         let mut last_stage = None;
+        // The character's last lifted drawing of each panel, found once.
+        let mut drawn_in: std::collections::HashMap<usize, &DrawnPose> = Default::default();
+        for d in drawn.iter().filter(|d| d.character == c) {
+            drawn_in.insert(d.panel, d);
+        }
         for (p, panel) in board.panels.iter().enumerate() {
             let Some(stage) = stage_of(panel, c) else {
                 continue;
@@ -212,11 +217,7 @@ impl<'a> CharacterMotion<'a> {
                 }
                 _ => None,
             });
-            let lifted = drawn
-                .iter()
-                .rev()
-                .find(|d| d.panel == p && d.character == c)
-                .map(|d| d.rotations.clone());
+            let lifted = drawn_in.get(&p).map(|d| d.rotations.clone());
             let pose = lifted.or(named);
             let root = RootState {
                 position: Vector2::new(stage.position[0], stage.position[1]),
@@ -376,10 +377,17 @@ impl<'a> CharacterMotion<'a> {
     /// The panel whose time range holds `frame`.
     fn panel_at(&self, frame: usize) -> Option<usize> {
         let f = frame as u64;
-        self.board
-            .panels
-            .iter()
-            .position(|p| p.start_frame <= f && f < p.end_frame.max(p.start_frame + 1))
+        let panels = &self.board.panels;
+        let holds =
+            |p: &crate::board::Panel| p.start_frame <= f && f < p.end_frame.max(p.start_frame + 1);
+        // Panels are in time order without overlap (check's E0404), so a
+        // binary search finds the one panel holding `f`; a linear search per
+        // key made 99,999 one-frame panels quadratic (issue 15, defect 17).
+        let after = panels.partition_point(|p| p.start_frame <= f);
+        match after.checked_sub(1) {
+            Some(i) if holds(&panels[i]) => Some(i),
+            _ => panels.iter().position(holds),
+        }
     }
 
     /// θ of the first frame of the first clip of the verb, or of the relaxed
