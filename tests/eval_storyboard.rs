@@ -11,7 +11,7 @@ use ekonte::check::check_text;
 use ekonte::eval::storyboard::{run, StoryboardEvalConfig};
 use ekonte::eval::storyboard_case::{read_case, storyboard_text, TextOptions};
 use ekonte::eval::storyboard_report::check_slerp;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 fn bench() -> Option<PathBuf> {
     shared_data::shared("bench/storyboard-dev", "cases/index.json")

@@ -93,7 +93,13 @@ pub fn check_bytes(files: &dyn Files, path: &Path, bytes: &[u8]) -> Checked {
         None => std::mem::take(&mut checker.inputs),
     };
     let mut diags = checker.diags;
-    if let Some(Err(d)) = board.as_ref().map(Board::check_size) {
+    // Only for an otherwise clean storyboard: a too-long one already has
+    // E0407, and E0801 would repeat it.
+    if let Some(Err(d)) = board
+        .as_ref()
+        .filter(|_| !has_errors(&diags))
+        .map(Board::check_size)
+    {
         diags.push(d);
     }
     crate::diag::limit(&mut diags, MAX_DIAGNOSTICS);

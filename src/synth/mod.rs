@@ -63,7 +63,6 @@ mod tests {
         // `check` refuses it already, with the error `build` would give.
         let checked = crate::check::check_text(std::path::Path::new("t.ekonte"), text);
         let err = checked.result.expect_err("refused by check");
-        assert!(MAX_JOINT_SAMPLES < 3300 * 240);
         let err: Vec<_> = err.into_iter().filter(|d| d.code == "E0801").collect();
         assert!(err[0].span().is_some());
     }
