@@ -3,8 +3,8 @@
 
 use crate::diag::{Diagnostic, Diagnostics};
 use crate::limits::{MAX_INCLUDES, MAX_INCLUDE_DEPTH};
+use crate::prelude as stdlib;
 use crate::source::{FileId, SourceMap, Span};
-use crate::stdlib;
 use crate::syntax::ast::{self, Item};
 use crate::syntax::{parse, prelex};
 use std::path::{Path, PathBuf};
@@ -23,13 +23,18 @@ pub trait Files {
 pub struct Disk;
 
 impl Files for Disk {
+    /// Only a regular file is read (a FIFO, a device or a folder is an
+    /// error, nothing blocks), and at most one byte past the limit: enough
+    /// to refuse a huge file.
     fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
         // Only a regular file: a FIFO would block, a device never end.
         // At most one byte past the limit: enough to refuse a huge file.
         crate::disk::read_regular(path, crate::limits::MAX_FILE_BYTES)
     }
+    /// Whether there is an entry at `path`, even a dangling or looping
+    /// symbolic link, which reading then reports by name.
     fn exists(&self, path: &Path) -> bool {
-        path.exists()
+        std::fs::symlink_metadata(path).is_ok()
     }
     fn identity(&self, path: &Path) -> PathBuf {
         std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())

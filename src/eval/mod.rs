@@ -10,6 +10,7 @@ pub mod artefacts_pops;
 pub mod artefacts_report;
 pub mod artefacts_suite;
 pub mod artefacts_verbs;
+pub mod clip_adapter;
 pub mod inbetween;
 pub mod lift;
 pub mod lift_baselines;
