@@ -26,6 +26,7 @@ pub mod mocap;
 pub mod motions;
 pub mod pipeline;
 pub mod preview;
+pub mod settings;
 pub mod sheet;
 pub mod skeleton;
 pub mod sketch;

@@ -8,8 +8,10 @@ use crate::animation::Animation;
 use crate::board::Board;
 use crate::diag::{Diagnostics, Warned};
 use crate::ica::Cache;
+use crate::lift::board::prior_from_clips_with;
 use crate::lift::board::{lift_board_fitted, FittedBoard, KeyPose};
-use crate::lift::{prior_from_clips, BoardLiftOptions, LiftSkeleton, PosePrior};
+use crate::lift::{LiftSkeleton, PosePrior};
+use crate::settings::Settings;
 use crate::source::SourceMap;
 use crate::synth::library::{LibraryOrigin, MotionLibrary};
 use crate::synth::storyboard::DrawnPose;
@@ -23,6 +25,8 @@ pub struct Pipeline {
     library: Option<Arc<MotionLibrary>>,
     /// The pose prior fitted on the kept library's clips.
     prior: Option<Arc<PosePrior>>,
+    /// The stages' knobs.
+    settings: Settings,
 }
 
 /// A compiled storyboard: the board the later stages made of the checked
@@ -38,18 +42,26 @@ pub struct Animated {
     pub keys: Vec<KeyPose>,
 }
 
-/// Every how many library frames one goes into the pose prior.
-const PRIOR_STRIDE: usize = 3;
-
 impl Pipeline {
     /// A pipeline fitting feature spaces through `cache` (none: fit in
-    /// memory every time the library changes).
+    /// memory every time the library changes), with the storyboard preset.
     pub fn new(cache: Option<Cache>) -> Pipeline {
+        Pipeline::with_settings(cache, Settings::storyboard())
+    }
+
+    /// A pipeline as [`Pipeline::new`] whose stages use `settings`.
+    pub fn with_settings(cache: Option<Cache>, settings: Settings) -> Pipeline {
         Pipeline {
             cache,
             library: None,
             prior: None,
+            settings,
         }
+    }
+
+    /// The stages' knobs.
+    pub fn settings(&self) -> &Settings {
+        &self.settings
     }
 
     /// The motion library `board` asks for, loaded unless the one kept from
@@ -103,7 +115,8 @@ impl Pipeline {
             mut warnings,
         } = self.library(board, sources)?;
         let prior = self.prior(&library);
-        let lifted = lift_board_fitted(board, Some(&prior), &BoardLiftOptions::default());
+        let options = self.settings.lift.board_options();
+        let lifted = lift_board_fitted(board, Some(&prior), &options);
         warnings.extend(lifted.warnings);
         let FittedBoard {
             board: fitted,
@@ -117,7 +130,7 @@ impl Pipeline {
                 rotations: k.rotations.clone(),
             })
             .collect();
-        let animation = crate::synth::synthesize(&fitted, &library, &drawn)?;
+        let animation = crate::synth::synthesize(&fitted, &library, &drawn, &self.settings.synth)?;
         warnings.extend(animation.warnings);
         let mut animation = animation.value;
         stand_on_fitted_legs(&mut animation, board, &fitted);
@@ -139,7 +152,13 @@ impl Pipeline {
         let skeleton = LiftSkeleton::from_skeleton(crate::stdlib::humanoid(), library.height);
         let clips: Vec<&crate::mocap::Clip> =
             library.library.clips.iter().map(|c| &c.clip).collect();
-        let prior = Arc::new(prior_from_clips(&skeleton, &clips, PRIOR_STRIDE));
+        let lift = &self.settings.lift;
+        let prior = Arc::new(prior_from_clips_with(
+            &skeleton,
+            &clips,
+            lift.prior_stride,
+            &lift.prior,
+        ));
         self.prior = Some(prior.clone());
         prior
     }

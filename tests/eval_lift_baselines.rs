@@ -3,7 +3,6 @@
 
 use ekonte::eval::lift::{run, LiftEvalConfig};
 use ekonte::eval::lift_data::Split;
-use ekonte::lift::{LiftOptions, PriorOptions};
 use std::path::PathBuf;
 
 /// (method, camera, noise, MPJPE mm, PA-MPJPE mm, depth order) from the
@@ -50,8 +49,7 @@ fn baselines_reproduce_the_reference_table() {
         split: Split::Dev,
         seed: 0,
         ekonte: false,
-        prior: PriorOptions::default(),
-        options: LiftOptions::default(),
+        settings: ekonte::lift::settings::Settings::benchmark(),
         every: 1,
     };
     let report = run(&config).expect("the DEV split loads");

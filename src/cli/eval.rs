@@ -2,7 +2,6 @@
 
 use crate::eval::lift::{run as run_lift, LiftEvalConfig};
 use crate::eval::lift_data::Split;
-use crate::lift::{LiftOptions, PriorOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -68,6 +67,10 @@ pub struct LiftArgs {
     /// Also write the results as JSON to this file.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// A JSON settings tree (partial; `ekonte settings --json` shows the
+    /// whole) merged over the benchmark preset; its `lift` part is applied.
+    #[arg(long, value_name = "FILE.json")]
+    pub settings: Option<PathBuf>,
 }
 
 /// Runs `ekonte eval`.
@@ -80,14 +83,26 @@ pub fn run(args: EvalArgs) -> ExitCode {
 }
 
 fn lift(args: LiftArgs) -> ExitCode {
+    let settings = match crate::settings::over_preset(
+        crate::settings::Settings::benchmark(),
+        args.settings.as_deref(),
+    ) {
+        Ok(s) => s,
+        Err(d) => {
+            eprintln!("error[{}]: {}", d.code, d.message);
+            if let Some(help) = &d.help {
+                eprintln!("  help: {help}");
+            }
+            return ExitCode::from(2);
+        }
+    };
     let config = LiftEvalConfig {
         library: args.library,
         test: args.test,
         split: args.split,
         seed: args.seed,
         ekonte: !args.baselines_only,
-        prior: PriorOptions::default(),
-        options: LiftOptions::default(),
+        settings: settings.lift,
         every: args.every,
     };
     let report = match run_lift(&config) {
@@ -101,7 +116,15 @@ fn lift(args: LiftArgs) -> ExitCode {
     };
     print!("{}", report.table());
     if let Some(path) = args.json {
-        let text = match serde_json::to_string_pretty(&report) {
+        let mut value = match serde_json::to_value(&report) {
+            Ok(v) => v,
+            Err(e) => {
+                eprintln!("error: cannot encode the results: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        value["settings"] = serde_json::json!({"lift": settings.lift});
+        let text = match serde_json::to_string_pretty(&value) {
             Ok(t) => t,
             Err(e) => {
                 eprintln!("error: cannot encode the results: {e}");

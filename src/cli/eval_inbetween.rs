@@ -35,6 +35,11 @@ pub struct InbetweenArgs {
     /// Also write the numbers as JSON to this file.
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
+    /// A JSON settings tree (partial; `ekonte settings --json` shows the
+    /// whole) merged over the benchmark preset; its `synth.inbetween` part
+    /// is applied.
+    #[arg(long, value_name = "FILE.json")]
+    pub settings: Option<PathBuf>,
 }
 
 fn fail(sources: &SourceMap, diags: &[Diagnostic], code: u8) -> ExitCode {
@@ -46,6 +51,13 @@ fn fail(sources: &SourceMap, diags: &[Diagnostic], code: u8) -> ExitCode {
 /// Runs `ekonte eval inbetween`.
 pub fn run_inbetween(args: InbetweenArgs) -> ExitCode {
     let mut sources = SourceMap::default();
+    let settings = match crate::settings::over_preset(
+        crate::settings::Settings::benchmark(),
+        args.settings.as_deref(),
+    ) {
+        Ok(s) => s,
+        Err(d) => return fail(&sources, &[d], 2),
+    };
     let split_dir = args
         .data
         .as_ref()
@@ -87,7 +99,10 @@ pub fn run_inbetween(args: InbetweenArgs) -> ExitCode {
         None
     } else {
         match crate::synth::clip_adapter::ClipInbetweener::train(&train) {
-            Ok(m) => Some(m),
+            Ok(mut m) => {
+                m.options = settings.synth.inbetween;
+                Some(m)
+            }
             Err(d) => return fail(&sources, &d, 1),
         }
     };
@@ -116,7 +131,12 @@ pub fn run_inbetween(args: InbetweenArgs) -> ExitCode {
         println!("  {name}: {s:.2} s");
     }
     if let Some(path) = &args.json {
-        let text = match serde_json::to_string_pretty(&report) {
+        let mut value = match serde_json::to_value(&report) {
+            Ok(v) => v,
+            Err(e) => return fail(&sources, &[Diagnostic::error("E0844", e.to_string())], 2),
+        };
+        value["settings"] = serde_json::json!({"synth": {"inbetween": settings.synth.inbetween}});
+        let text = match serde_json::to_string_pretty(&value) {
             Ok(t) => t,
             Err(e) => return fail(&sources, &[Diagnostic::error("E0844", e.to_string())], 2),
         };

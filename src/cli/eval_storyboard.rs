@@ -25,9 +25,10 @@ pub struct StoryboardArgs {
     /// Also write every case's and group's numbers, both methods, as JSON.
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
-    /// A JSON settings file. It is read and must be valid JSON, and is
-    /// recorded in the results, but not yet applied to the compiler.
-    #[arg(long, value_name = "FILE")]
+    /// A JSON settings tree (partial; `ekonte settings --json` shows the
+    /// whole) merged over the storyboard preset, applied to every compile
+    /// and recorded in the JSON results.
+    #[arg(long, value_name = "FILE.json")]
     pub settings: Option<PathBuf>,
     /// Run at most N cases (after --filter).
     #[arg(long, value_name = "N")]
@@ -60,31 +61,22 @@ fn fail(message: impl std::fmt::Display) -> ExitCode {
 /// Runs `ekonte eval storyboard`.
 pub fn run_storyboard(args: StoryboardArgs) -> ExitCode {
     let started = Instant::now();
-    let settings_json = match &args.settings {
-        Some(path) => {
-            let text = match std::fs::read_to_string(path) {
-                Ok(t) => t,
-                Err(e) => return fail(format!("cannot read `{}`: {e}", path.display())),
-            };
-            match serde_json::from_str::<serde_json::Value>(&text) {
-                Ok(v) => {
-                    eprintln!(
-                        "note: settings `{}` read but not yet applied",
-                        path.display()
-                    );
-                    Some(v)
-                }
-                Err(e) => return fail(format!("`{}` is not JSON: {e}", path.display())),
-            }
+    let settings = match crate::settings::over_preset(
+        crate::settings::Settings::storyboard(),
+        args.settings.as_deref(),
+    ) {
+        Ok(s) => s,
+        Err(d) => {
+            let help = d.help.map(|h| format!("\n  help: {h}")).unwrap_or_default();
+            eprintln!("error[{}]: {}{help}", d.code, d.message);
+            return ExitCode::from(2);
         }
-        None => None,
     };
     let config = StoryboardEvalConfig {
         cases: args.cases.clone(),
         library: args.library.clone(),
         mocap: args.mocap.clone(),
-        settings: args.settings.clone(),
-        settings_json,
+        settings,
         canvas: !args.no_canvas,
         limit: args.limit,
         filter: args.filter.clone(),
@@ -176,8 +168,8 @@ pub fn run_storyboard(args: StoryboardArgs) -> ExitCode {
             "cases_dir": args.cases,
             "library": args.library,
             "canvas": !args.no_canvas,
-            "settings": args.settings,
-            "settings_applied": false,
+            "settings_file": args.settings,
+            "settings": settings,
             "seconds": seconds,
             "slerp_check": check_json,
             "groups": groups,

@@ -11,6 +11,7 @@ pub mod learn_style;
 pub mod library;
 mod library_svg;
 mod report;
+pub mod settings;
 pub mod sheet;
 pub mod watch;
 
@@ -84,6 +85,9 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Draw the storyboard sheet as SVG: every panel's drawing and pose.
     Sheet(sheet::SheetArgs),
+    /// Print the stages' settings of a preset: every value with its unit
+    /// and how it was chosen.
+    Settings(settings::SettingsArgs),
 }
 
 /// How diagnostics are printed.
@@ -181,5 +185,6 @@ pub fn main() -> ExitCode {
         Command::Watch(args) => watch::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Sheet(args) => sheet::run(args),
+        Command::Settings(args) => settings::run(args),
     }
 }

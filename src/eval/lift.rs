@@ -15,9 +15,7 @@ use super::lift_report::{Condition, LiftReport, MethodScore};
 use super::metrics::{depth_order, mpjpe, pa_mpjpe};
 use super::rng::Rng;
 use crate::diag::{Diagnostic, Diagnostics};
-use crate::lift::{
-    lift, LiftCamera, LiftInput, LiftOptions, LiftSkeleton, PosePrior, PriorOptions, Projection,
-};
+use crate::lift::{lift, LiftCamera, LiftInput, LiftSkeleton, PosePrior, Projection};
 use crate::source::SourceMap;
 use nalgebra::{Vector2, Vector3};
 use std::collections::BTreeMap;
@@ -48,10 +46,9 @@ pub struct LiftEvalConfig {
     pub seed: u64,
     /// Run the ekonte lifter (else only the baselines, without a library).
     pub ekonte: bool,
-    /// Prior settings.
-    pub prior: PriorOptions,
-    /// Lifter settings.
-    pub options: LiftOptions,
+    /// Lifter and prior settings ([`crate::lift::settings::Settings::benchmark`]
+    /// unless overridden); the board and body knobs are not used here.
+    pub settings: crate::lift::settings::Settings,
     /// Score only every n-th test pose (1: all), for quick runs; the views
     /// are drawn for all poses, so a pose keeps its views.
     pub every: usize,
@@ -164,8 +161,9 @@ fn test_poses(
     Ok((trees, poses))
 }
 
-/// Builds the pose prior from every frame of the library clips, on the
-/// joint tree of `like` (joints matched by name).
+/// Builds the pose prior from every `prior_stride`-th frame of the library
+/// clips (every frame in the benchmark preset), on the joint tree of `like`
+/// (joints matched by name).
 fn build_prior(
     config: &LiftEvalConfig,
     like: &LiftSkeleton,
@@ -181,7 +179,7 @@ fn build_prior(
             .map(|n| tree.skeleton.names.iter().position(|m| m == n))
             .collect();
         let Some(index) = index else { continue };
-        for f in 0..tree.clip.frames() {
+        for f in (0..tree.clip.frames()).step_by(config.settings.prior_stride.max(1)) {
             let world = tree.positions(f);
             poses.push(index.iter().map(|&i| world[i]).collect());
         }
@@ -195,7 +193,7 @@ fn build_prior(
             ),
         )]);
     }
-    Ok(PosePrior::fit(like, &poses, &config.prior))
+    Ok(PosePrior::fit(like, &poses, &config.settings.prior))
 }
 
 /// The camera of a view.
@@ -269,9 +267,9 @@ pub fn run(config: &LiftEvalConfig) -> Result<LiftReport, Diagnostics> {
                     };
                     let skeleton = tree.skeleton.with_lengths(&lengths);
                     let options = if proportions == "exact" {
-                        config.options
+                        config.settings.figure
                     } else {
-                        config.options.with_approximate_lengths()
+                        config.settings.figure.with_approximate_lengths()
                     };
                     let mut timed =
                         |name: &'static str, f: &mut dyn FnMut() -> Vec<Vector3<f64>>| {

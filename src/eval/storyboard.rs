@@ -13,6 +13,7 @@ use crate::check::check_text;
 use crate::diag::Diagnostic;
 use crate::emit;
 use crate::pipeline::Pipeline;
+use crate::settings::Settings;
 use nalgebra::Vector3;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -30,11 +31,9 @@ pub struct StoryboardEvalConfig {
     /// The shared `mocap` folder the SLERP reference reads clips from; none:
     /// `<storyboard-dev>/../../mocap`.
     pub mocap: Option<PathBuf>,
-    /// A settings file, read and checked to be JSON. Not yet applied to the
-    /// compiler: kept so that settings can be wired in later.
-    pub settings: Option<PathBuf>,
-    /// The settings file's contents.
-    pub settings_json: Option<serde_json::Value>,
+    /// The settings every case is compiled with (the storyboard preset,
+    /// or a `--settings` file merged over it).
+    pub settings: Settings,
     /// Whether the text gets a `canvas WxH` line.
     pub canvas: bool,
     /// Run at most this many cases (after the filter).
@@ -370,7 +369,7 @@ fn run_ekonte(prepared: &[Prepared], config: &StoryboardEvalConfig) -> Vec<Optio
     } else {
         None
     };
-    let mut pipeline = Pipeline::new(cache);
+    let mut pipeline = Pipeline::with_settings(cache, config.settings);
     if let Some(first) = prepared.first() {
         let _ = ekonte_case(&mut pipeline, first);
     }

@@ -510,7 +510,12 @@ fn aligned(
         1000.0 * sum / (sets.panel.len() * joints.len()) as f64
     });
     let root_panel = (!sets.panel.is_empty()).then(|| {
-        1000.0 * sets.panel.iter().map(|&f| (p[f][0] - t[f][0]).norm()).sum::<f64>()
+        1000.0
+            * sets
+                .panel
+                .iter()
+                .map(|&f| (p[f][0] - t[f][0]).norm())
+                .sum::<f64>()
             / sets.panel.len() as f64
     });
     let n = t.len() as f64;

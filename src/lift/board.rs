@@ -25,7 +25,7 @@ mod job;
 pub mod report;
 
 pub use body::fit_bodies;
-pub use clips::prior_from_clips;
+pub use clips::{prior_from_clips, prior_from_clips_with};
 
 use super::prior::PosePrior;
 use super::skeleton::LiftSkeleton;
@@ -108,6 +108,8 @@ pub struct BoardLiftOptions {
     /// Fit the bone lengths of figures drawn on a canvas (near the
     /// character's proportions and stature) instead of holding them.
     pub fit_lengths: bool,
+    /// How one body is fitted per character from the first lift.
+    pub body: body::BodyFitOptions,
 }
 
 impl Default for BoardLiftOptions {
@@ -117,6 +119,7 @@ impl Default for BoardLiftOptions {
             lift: LiftOptions::default(),
             coherence_seconds: 4.0,
             fit_lengths: true,
+            body: body::BodyFitOptions::default(),
         }
     }
 }
@@ -149,7 +152,7 @@ pub fn lift_board_fitted(
     let first = lift_board_with(board, prior, options);
     let Some(fitted) = options
         .fit_lengths
-        .then(|| fit_bodies(board, &first.value))
+        .then(|| fit_bodies(board, &first.value, &options.body))
         .flatten()
     else {
         return Warned {

@@ -17,7 +17,8 @@ pub trait Problem {
 }
 
 /// Settings of [`minimise`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LmOptions {
     /// Most iterations (accepted or rejected steps).
     pub max_iterations: usize,

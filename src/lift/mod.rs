@@ -23,6 +23,7 @@ pub mod pose;
 pub mod prior;
 pub mod refine;
 pub mod rules;
+pub mod settings;
 pub mod signs;
 pub mod skeleton;
 pub mod solve;

@@ -11,7 +11,8 @@ use super::skeleton::LiftSkeleton;
 use nalgebra::{DMatrix, DVector, Rotation3, SymmetricEigen, Vector3};
 
 /// Settings of [`PosePrior::fit`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PriorOptions {
     /// Smallest variance kept along a principal axis (unit directions live
     /// on spheres, so some axes have none).

@@ -23,7 +23,8 @@ use crate::mocap::euler::decompose;
 use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector2, Vector3};
 
 /// Weights of the refinement's residuals.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RefineWeights {
     /// Expected reprojection error, metres at the pelvis.
     pub reprojection_sigma: f64,

@@ -21,7 +21,8 @@ const PRUNE: f64 = 0.005;
 const MAX_SWEEPS: usize = 6;
 
 /// The weights of the sign score.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SignWeights {
     /// Weight of the anatomical rules' squared violations.
     pub rules: f64,

@@ -33,7 +33,8 @@ pub struct LiftInput<'a> {
 }
 
 /// Settings of [`lift`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LiftOptions {
     /// Library poses the sign search starts from.
     pub candidates: usize,
@@ -47,6 +48,20 @@ pub struct LiftOptions {
     pub estimate_noise: bool,
     /// The Levenberg–Marquardt settings.
     pub lm: LmOptions,
+    /// How loosely lengths known only approximately hold, for
+    /// [`LiftOptions::with_approximate_lengths`].
+    pub approximate: ApproximateLengths,
+}
+
+/// The refinement's spread of bone lengths that are only proportions.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ApproximateLengths {
+    /// 1σ of the log-ratio of a true bone length to the given one
+    /// ([`APPROXIMATE_LENGTH_SIGMA`]).
+    pub length_sigma: f64,
+    /// 1σ, relative, of the figure's stature ([`APPROXIMATE_STATURE_SIGMA`]).
+    pub stature_sigma: f64,
 }
 
 impl Default for LiftOptions {
@@ -69,6 +84,10 @@ impl Default for LiftOptions {
             },
             estimate_noise: true,
             lm: LmOptions::default(),
+            approximate: ApproximateLengths {
+                length_sigma: APPROXIMATE_LENGTH_SIGMA,
+                stature_sigma: APPROXIMATE_STATURE_SIGMA,
+            },
         }
     }
 }
@@ -97,8 +116,8 @@ impl LiftOptions {
     /// the refinement fits every bone's length, left and right alike, near
     /// the given one, their stature near the given stature.
     pub fn with_approximate_lengths(mut self) -> LiftOptions {
-        self.refine.length_sigma = APPROXIMATE_LENGTH_SIGMA;
-        self.refine.stature_sigma = APPROXIMATE_STATURE_SIGMA;
+        self.refine.length_sigma = self.approximate.length_sigma;
+        self.refine.stature_sigma = self.approximate.stature_sigma;
         self
     }
 }

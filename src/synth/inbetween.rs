@@ -43,7 +43,8 @@ pub struct Key {
 }
 
 /// Knobs of [`synthesize`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct InbetweenOptions {
     /// The piece search.
     pub matching: MatchOptions,

@@ -109,7 +109,8 @@ pub struct MotionDatabase {
 }
 
 /// Knobs of the piece search.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MatchOptions {
     /// Nearest frames kept for τa.
     pub k: usize,

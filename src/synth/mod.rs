@@ -19,6 +19,7 @@ pub mod library;
 pub mod matching;
 pub mod root;
 pub mod root_blend;
+pub mod settings;
 pub mod storyboard;
 pub mod style;
 pub mod timewarp;
@@ -26,6 +27,7 @@ pub mod timewarp;
 use crate::animation::Animation;
 use crate::board::Board;
 use crate::diag::{Diagnostic, Diagnostics, Warned};
+pub use settings::Settings;
 
 /// Most joint samples (frames × joints, summed over the cast) one animation
 /// may hold; past this the motion would need gigabytes.
@@ -39,9 +41,10 @@ pub fn synthesize(
     board: &Board,
     motions: &library::MotionLibrary,
     drawn: &[storyboard::DrawnPose],
+    settings: &Settings,
 ) -> Result<Warned<Animation>, Diagnostics> {
     check_size(board)?;
-    Ok(storyboard::animate(board, motions, drawn))
+    Ok(storyboard::animate(board, motions, drawn, settings))
 }
 
 /// The key-pose interpolation of `board` ([`keyframes`]), which needs no

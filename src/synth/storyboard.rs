@@ -12,11 +12,12 @@
 
 use super::action::choose as choose_action;
 use super::contact::{detect_above, plant};
-use super::inbetween::{synthesize_guided as inbetween, Guide, InbetweenOptions, Key, Synthesis};
+use super::inbetween::{synthesize_guided as inbetween, Guide, Key, Synthesis};
 use super::keyframes::{end_of, euler_xyz, relaxed_pose, stage_of};
 use super::library::{missing_content, MotionLibrary};
-use super::matching::{MatchOptions, MotionDatabase};
+use super::matching::MotionDatabase;
 use super::root::{nearest_turn, RootState};
+use super::settings::{Settings, StoryboardOptions};
 use super::style::apply_style;
 use super::timewarp::sample_row;
 use crate::animation::{Animation, Track};
@@ -39,37 +40,15 @@ pub struct DrawnPose {
     pub rotations: Vec<UnitQuaternion<f64>>,
 }
 
-/// Shortest stretch of a clip (output frames) between two keys taken from
-/// it; a clip nearer its end than this loops back first.
-const MIN_STRETCH: usize = 8;
-
-/// Longest stretch between two keys taken from a clip, output frames.
-const MAX_STRETCH: usize = 45;
-
-/// The in-betweener's settings for storyboards: a piece is refused for the
-/// spline only when it is far off, since the keys taken from a verb's clip
-/// already chose the motion and a bent clip beats a spline.
-fn storyboard_options() -> InbetweenOptions {
-    let defaults = InbetweenOptions::default();
-    InbetweenOptions {
-        fallback_cost: 400.0,
-        // A quarter of the benchmark's search and blend, which cost three
-        // times the build time for a root path a few centimetres closer:
-        // builds and watch rebuilds stay within their time goals (`cargo
-        // bench --bench build`, `--bench watch_latency`).
-        matching: MatchOptions {
-            k: 512,
-            ..defaults.matching
-        },
-        blend: 32,
-        ..defaults
-    }
-}
-
 /// The animation of `board` with `motions`; characters whose skeleton is not
 /// the library's humanoid are animated by key-pose interpolation (with a
 /// warning).
-pub fn animate(board: &Board, motions: &MotionLibrary, drawn: &[DrawnPose]) -> Warned<Animation> {
+pub fn animate(
+    board: &Board,
+    motions: &MotionLibrary,
+    drawn: &[DrawnPose],
+    settings: &Settings,
+) -> Warned<Animation> {
     let frames = board.frames as usize;
     let mut warnings = Vec::new();
     let mut tracks = Vec::with_capacity(board.cast.len());
@@ -94,7 +73,7 @@ pub fn animate(board: &Board, motions: &MotionLibrary, drawn: &[DrawnPose]) -> W
         }
         let joints = joints.expect("checked above");
         let Warned { value, warnings: w } =
-            CharacterMotion::new(board, motions, c, joints).track(drawn);
+            CharacterMotion::new(board, motions, c, joints, settings).track(drawn);
         warnings.extend(w);
         tracks.push(value);
     }
@@ -129,6 +108,8 @@ struct CharacterMotion<'a> {
     scale: f64,
     /// The library's floor height.
     floor: f64,
+    /// The synthesis settings.
+    settings: &'a Settings,
 }
 
 impl<'a> CharacterMotion<'a> {
@@ -137,6 +118,7 @@ impl<'a> CharacterMotion<'a> {
         motions: &'a MotionLibrary,
         character: usize,
         joints: Vec<Option<usize>>,
+        settings: &'a Settings,
     ) -> CharacterMotion<'a> {
         CharacterMotion {
             board,
@@ -146,6 +128,7 @@ impl<'a> CharacterMotion<'a> {
             db: &motions.all,
             scale: board.cast[character].height / motions.height,
             floor: motions.floor,
+            settings,
         }
     }
 
@@ -156,7 +139,7 @@ impl<'a> CharacterMotion<'a> {
         let Warned {
             value: mut synthesis,
             warnings: w,
-        } = inbetween(self.db, &keys, &storyboard_options(), &guides);
+        } = inbetween(self.db, &keys, &self.settings.inbetween, &guides);
         warnings.extend(w.into_iter().map(|d| self.locate(d)));
         self.style(&mut synthesis, keys[0].frame);
         let key_frames: Vec<usize> = keys.iter().map(|k| k.frame).collect();
@@ -425,23 +408,28 @@ impl<'a> CharacterMotion<'a> {
             }
             _ => 1.0,
         };
+        let StoryboardOptions {
+            min_stretch,
+            max_stretch,
+            ..
+        } = self.settings.storyboard;
         let mut keys = Vec::new();
         let mut f = from.frame;
         let mut loops = 0;
         while f < to.frame {
             let room = ((len - 1) as f64 - t) / rate;
-            if room < MIN_STRETCH as f64 {
+            if room < min_stretch as f64 {
                 if !cyclic || loops > 64 {
                     break;
                 }
                 loops += 1;
-                t = loop_point(rows, t, MIN_STRETCH as f64 * rate + 1.0);
+                t = loop_point(rows, t, min_stretch as f64 * rate + 1.0);
                 continue;
             }
-            let step = (room.floor() as usize).min(MAX_STRETCH).min(to.frame - f);
+            let step = (room.floor() as usize).min(max_stretch).min(to.frame - f);
             f += step;
             t += step as f64 * rate;
-            if f >= to.frame || to.frame - f < MIN_STRETCH / 2 {
+            if f >= to.frame || to.frame - f < min_stretch / 2 {
                 break;
             }
             let u = (f - from.frame) as f64 / gap as f64;
@@ -534,14 +522,15 @@ impl<'a> CharacterMotion<'a> {
             let local: Vec<usize> = keys.iter().map(|k| k - first).collect();
             let mut contacts = synthesis.contacts.clone();
             contacts.resize(frames, [false; 2]);
-            let own = detect_above(&clip, legs, self.floor, CONTACT_SPEED);
+            let feet = &self.settings.storyboard;
+            let own = detect_above(&clip, legs, self.floor, feet.contact_speed);
             for (c, o) in contacts.iter_mut().zip(own) {
                 c[0] |= o[0];
                 c[1] |= o[1];
             }
-            drop_sliding_runs(&clip, legs, &local, &mut contacts);
+            drop_sliding_runs(&clip, legs, &local, &mut contacts, feet);
             plant(&mut clip, legs, &contacts, &local);
-            keep_above_floor(&mut clip, legs, self.floor);
+            keep_above_floor(&mut clip, legs, self.floor, feet.floor_window);
         }
         clip
     }
@@ -598,9 +587,10 @@ fn joint_map(
 }
 
 /// Raises the root wherever a toe would sink below `floor`, smoothly: the
-/// lift of a frame is the mean over ±[`FLOOR_WINDOW`] frames of the largest
-/// need within ±[`FLOOR_WINDOW`], which is never less than its own need.
-fn keep_above_floor(clip: &mut Clip, legs: &[super::contact::Leg; 2], floor: f64) {
+/// lift of a frame is the mean over ±`window` frames of the largest need
+/// within ±`window`, which is never less than its own need.
+fn keep_above_floor(clip: &mut Clip, legs: &[super::contact::Leg; 2], floor: f64, window: usize) {
+    let half = window;
     let frames = clip.frames();
     let need: Vec<f64> = (0..frames)
         .map(|f| {
@@ -615,7 +605,7 @@ fn keep_above_floor(clip: &mut Clip, legs: &[super::contact::Leg; 2], floor: f64
     if need.iter().all(|&n| n == 0.0) {
         return;
     }
-    let window = |f: usize| f.saturating_sub(FLOOR_WINDOW)..(f + FLOOR_WINDOW + 1).min(frames);
+    let window = |f: usize| f.saturating_sub(half)..(f + half + 1).min(frames);
     let peak: Vec<f64> = (0..frames)
         .map(|f| need[window(f)].iter().copied().fold(0.0, f64::max))
         .collect();
@@ -627,8 +617,9 @@ fn keep_above_floor(clip: &mut Clip, legs: &[super::contact::Leg; 2], floor: f64
 }
 
 /// Clears the contact runs that end just before a key or start just after
-/// one (too near it to fade the correction out) while their toe travels more
-/// than [`MAX_PLANT_TRAVEL`] in the unplanted result: there the bend through
+/// one (within `key_margin` frames: too near it to fade the correction out)
+/// while their toe travels more than `max_plant_travel` in the unplanted
+/// result ([`StoryboardOptions`]): there the bend through
 /// the key has moved the clip's planted foot, and holding it would stretch
 /// the leg and snap back at the key.
 fn drop_sliding_runs(
@@ -636,7 +627,9 @@ fn drop_sliding_runs(
     legs: &[super::contact::Leg; 2],
     keys: &[usize],
     contacts: &mut [[bool; 2]],
+    feet: &StoryboardOptions,
 ) {
+    let (margin, travel) = (feet.key_margin, feet.max_plant_travel);
     let toes: Vec<[Vector3<f64>; 2]> = (0..contacts.len().min(clip.frames()))
         .map(|f| {
             let p = clip.global_pose(f).positions;
@@ -645,7 +638,7 @@ fn drop_sliding_runs(
         .collect();
     let near_key = |start: usize, end: usize| {
         keys.iter()
-            .any(|&k| (end < k && k - end <= KEY_MARGIN) || (start > k && start - k <= KEY_MARGIN))
+            .any(|&k| (end < k && k - end <= margin) || (start > k && start - k <= margin))
     };
     for s in 0..2 {
         let mut f = 0;
@@ -659,7 +652,7 @@ fn drop_sliding_runs(
                 f += 1;
             }
             let (a, b) = (toes[start][s], toes[f][s]);
-            if near_key(start, f) && (a.x - b.x).hypot(a.z - b.z) > MAX_PLANT_TRAVEL {
+            if near_key(start, f) && (a.x - b.x).hypot(a.z - b.z) > travel {
                 for c in &mut contacts[start..=f] {
                     c[s] = false;
                 }
@@ -668,20 +661,6 @@ fn drop_sliding_runs(
         }
     }
 }
-
-/// How near a key (frames) a contact run must end or start for
-/// [`drop_sliding_runs`]: the planting's fade length.
-const KEY_MARGIN: usize = 4;
-
-/// Farthest a toe may travel during a contact run that is still planted, m.
-const MAX_PLANT_TRAVEL: f64 = 0.2;
-
-/// Fastest toe (m/s) of the result that is planted when it is low, beside
-/// the contacts of the clips: only a foot that is nearly still already.
-const CONTACT_SPEED: f64 = 0.4;
-
-/// Half-width (frames) of the smoothing of [`keep_above_floor`].
-const FLOOR_WINDOW: usize = 4;
 
 /// How warnings name panel `p`.
 fn panel_label(board: &Board, p: usize) -> String {

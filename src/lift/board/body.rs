@@ -18,27 +18,53 @@ use crate::skeleton::Skeleton;
 /// Smallest and largest ratio of a fitted bone to the declared one: wider
 /// than any real body differs from the stdlib's proportions, narrow enough
 /// that a wild drawing cannot make a limb vanish or a giant.
-const RATIO_BOUNDS: (f64, f64) = (0.25, 4.0);
+pub const RATIO_BOUNDS: (f64, f64) = (0.25, 4.0);
 /// Drawings of a bone needed before its length is fitted (and bounded by
 /// its drawn lengths).
-const MIN_DRAWINGS: usize = 3;
+pub const MIN_DRAWINGS: usize = 3;
 /// Which of a bone's drawn lengths bounds it: a high quantile rather than
 /// the longest, so that one overlong stroke does not set it.
-const DRAWN_QUANTILE: f64 = 0.9;
+pub const DRAWN_QUANTILE: f64 = 0.9;
 /// How much longer than its bounding drawn length a bone may be fitted.
-const DRAWN_SLACK: f64 = 1.25;
+pub const DRAWN_SLACK: f64 = 1.25;
+
+/// Settings of [`fit_bodies`]; the defaults are the constants above.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyFitOptions {
+    /// Smallest and largest ratio of a fitted bone to the declared one.
+    pub ratio_bounds: (f64, f64),
+    /// Drawings of a bone needed before its length is fitted.
+    pub min_drawings: usize,
+    /// Which quantile of a bone's drawn lengths bounds it (0 to 1).
+    pub drawn_quantile: f64,
+    /// How much longer than its bounding drawn length a bone may be fitted
+    /// (ratio).
+    pub drawn_slack: f64,
+}
+
+impl Default for BodyFitOptions {
+    fn default() -> BodyFitOptions {
+        BodyFitOptions {
+            ratio_bounds: RATIO_BOUNDS,
+            min_drawings: MIN_DRAWINGS,
+            drawn_quantile: DRAWN_QUANTILE,
+            drawn_slack: DRAWN_SLACK,
+        }
+    }
+}
 
 /// The board with every character drawn on a canvas given the body fitted
 /// to its drawings (`keys`, lifted with free lengths); `None` when no
 /// character was.
-pub fn fit_bodies(board: &Board, keys: &[KeyPose]) -> Option<Board> {
+pub fn fit_bodies(board: &Board, keys: &[KeyPose], options: &BodyFitOptions) -> Option<Board> {
     let mut fitted: Option<Board> = None;
     for (c, character) in board.cast.iter().enumerate() {
         let own: Vec<&KeyPose> = keys
             .iter()
             .filter(|k| k.character == c && board.panels[k.panel].canvas.is_some())
             .collect();
-        if let Some(skeleton) = fit_skeleton(&character.skeleton, character.height, &own) {
+        if let Some(skeleton) = fit_skeleton(&character.skeleton, character.height, &own, options) {
             fitted.get_or_insert_with(|| board.clone()).cast[c].skeleton = skeleton;
         }
     }
@@ -64,7 +90,12 @@ pub fn leg_ratio(declared: &Skeleton, fitted: &Skeleton) -> f64 {
 
 /// `skeleton` with each bone drawn in `keys` scaled by the median ratio of
 /// its lifted length to its declared length (`height` metres tall).
-fn fit_skeleton(skeleton: &Skeleton, height: f64, keys: &[&KeyPose]) -> Option<Skeleton> {
+fn fit_skeleton(
+    skeleton: &Skeleton,
+    height: f64,
+    keys: &[&KeyPose],
+    options: &BodyFitOptions,
+) -> Option<Skeleton> {
     if keys.is_empty() {
         return None;
     }
@@ -89,18 +120,18 @@ fn fit_skeleton(skeleton: &Skeleton, height: f64, keys: &[&KeyPose]) -> Option<S
         // One view leaves a bone's length and foreshortening entangled: a
         // bone drawn in fewer panels keeps its declared length.
         let mut lifted = ratios(&|k| k.lengths.get(j).copied());
-        if lifted.len() < MIN_DRAWINGS {
+        if lifted.len() < options.min_drawings {
             continue;
         }
         let mut ratio = median(&mut lifted);
         // The longest a bone is drawn bounds it from below, and (seen in
         // several panels) from above.
         let mut drawn = ratios(&|k| k.drawn_lengths.get(j).copied().flatten());
-        if drawn.len() >= MIN_DRAWINGS {
-            let longest = quantile(&mut drawn, DRAWN_QUANTILE);
-            ratio = ratio.clamp(longest, longest * DRAWN_SLACK);
+        if drawn.len() >= options.min_drawings {
+            let longest = quantile(&mut drawn, options.drawn_quantile);
+            ratio = ratio.clamp(longest, longest * options.drawn_slack);
         }
-        let ratio = ratio.clamp(RATIO_BOUNDS.0, RATIO_BOUNDS.1);
+        let ratio = ratio.clamp(options.ratio_bounds.0, options.ratio_bounds.1);
         for x in out.joints[j].offset.iter_mut() {
             *x *= ratio;
         }
@@ -188,7 +219,8 @@ mod tests {
             }),
         ];
         let refs: Vec<&KeyPose> = keys.iter().collect();
-        let fitted = fit_skeleton(&skeleton, height, &refs).expect("fitted");
+        let fitted =
+            fit_skeleton(&skeleton, height, &refs, &BodyFitOptions::default()).expect("fitted");
         let fitted = fitted.bone_lengths(height);
         assert!((fitted[shin] / declared[shin] - 1.175).abs() < 1e-9);
         let chest = skeleton.joint("chest").expect("humanoid has a chest");

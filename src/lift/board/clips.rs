@@ -12,6 +12,16 @@ use nalgebra::Vector3;
 /// joints without children as End Sites of their parents). Clips missing a
 /// joint are left out.
 pub fn prior_from_clips(skeleton: &LiftSkeleton, clips: &[&Clip], stride: usize) -> PosePrior {
+    prior_from_clips_with(skeleton, clips, stride, &PriorOptions::default())
+}
+
+/// [`prior_from_clips`] with the prior's `options`.
+pub fn prior_from_clips_with(
+    skeleton: &LiftSkeleton,
+    clips: &[&Clip],
+    stride: usize,
+    options: &PriorOptions,
+) -> PosePrior {
     let mut poses: Vec<Vec<Vector3<f64>>> = Vec::new();
     for clip in clips {
         let Some(index) = joint_sources(skeleton, clip) else {
@@ -31,7 +41,7 @@ pub fn prior_from_clips(skeleton: &LiftSkeleton, clips: &[&Clip], stride: usize)
             );
         }
     }
-    PosePrior::fit(skeleton, &poses, &PriorOptions::default())
+    PosePrior::fit(skeleton, &poses, options)
 }
 
 /// Where a clip has a skeleton joint's position.

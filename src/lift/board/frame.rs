@@ -21,7 +21,8 @@ use crate::board::{Camera, Projection};
 use nalgebra::{Matrix3, Vector2, Vector3};
 
 /// How a drawing's pixels relate to the panel camera's picture.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum DrawingFrame {
     /// The drawing is placed and scaled to fit: the drawn pelvis is where
     /// the camera sees the character's pelvis at its stage position (rest

@@ -1,0 +1,196 @@
+//! The lifting stage's settings in one tree: the single-figure lifter
+//! ([`LiftOptions`]), the pose prior fitted on the library ([`PriorOptions`]
+//! and how many of its frames), how a storyboard's drawings are read
+//! ([`BoardSettings`]) and how one body is fitted per character
+//! ([`BodyFitOptions`]); the unit and provenance of every value are in
+//! [`PROVENANCE`].
+//!
+//! The presets differ only in the prior's stride: `ekonte build` fits the
+//! prior on every third library frame, `ekonte eval lift` on every frame.
+
+use super::board::body::BodyFitOptions;
+use super::board::frame::DrawingFrame;
+use super::board::BoardLiftOptions;
+use super::prior::PriorOptions;
+use super::solve::LiftOptions;
+use serde::{Deserialize, Serialize};
+
+/// Every knob of lifting.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Settings {
+    /// The single-figure lifter (sign search and refinement).
+    pub figure: LiftOptions,
+    /// The pose prior.
+    pub prior: PriorOptions,
+    /// Every how many library frames one goes into the pose prior (frames).
+    pub prior_stride: usize,
+    /// How a storyboard's drawn figures are read.
+    pub board: BoardSettings,
+    /// One body per character from its canvas drawings.
+    pub body: BodyFitOptions,
+}
+
+/// How a storyboard's drawn figures are read (see [`BoardLiftOptions`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoardSettings {
+    /// How a drawing without a canvas relates to the camera's picture
+    /// (`"fitted"`, or `{"panel": {"width": px, "height": px}}`); a panel
+    /// with a canvas is always read through its picture.
+    pub frame: DrawingFrame,
+    /// A character's key pose lifted at most this many seconds before a
+    /// panel starts is a neighbour of the lift (seconds).
+    pub coherence_seconds: f64,
+    /// Fit the bone lengths of figures drawn on a canvas instead of holding
+    /// them.
+    pub fit_lengths: bool,
+}
+
+impl Settings {
+    /// What `ekonte build` uses.
+    pub fn storyboard() -> Settings {
+        let board = BoardLiftOptions::default();
+        Settings {
+            figure: board.lift,
+            prior: PriorOptions::default(),
+            prior_stride: 3,
+            board: BoardSettings {
+                frame: board.frame,
+                coherence_seconds: board.coherence_seconds,
+                fit_lengths: board.fit_lengths,
+            },
+            body: board.body,
+        }
+    }
+
+    /// What `ekonte eval lift` uses: the prior from every library frame
+    /// (the board and body knobs are not used by the benchmark and keep
+    /// their values).
+    pub fn benchmark() -> Settings {
+        Settings {
+            prior_stride: 1,
+            ..Settings::storyboard()
+        }
+    }
+
+    /// The options of [`super::board::lift_board_fitted`].
+    pub fn board_options(&self) -> BoardLiftOptions {
+        BoardLiftOptions {
+            frame: self.board.frame,
+            lift: self.figure,
+            coherence_seconds: self.board.coherence_seconds,
+            fit_lengths: self.board.fit_lengths,
+            body: self.body,
+        }
+    }
+}
+
+impl Default for Settings {
+    /// The storyboard preset.
+    fn default() -> Settings {
+        Settings::storyboard()
+    }
+}
+
+/// Where the single-figure lifter's hand-tuned values come from: chosen
+/// while `eval lift` was written, whose test figures are DEV-TEST (issue 12
+/// notes the lifter was tuned there).
+const LIFTER: &str =
+    "set with the lifter and `eval lift` (c7d11b8), judged on DEV-TEST figures, MPJPE; to be retuned on DEV-TRAIN validation";
+
+/// Unit and provenance of every leaf of [`Settings`]: (path below `lift`,
+/// unit, how the value was chosen). Commits are of this repository.
+pub const PROVENANCE: &[(&str, &str, &str)] = &[
+    (
+        "figure.candidates",
+        "library poses",
+        "6: same accuracy, half the time on `eval lift` DEV-TEST (24e5162); to be retuned on DEV-TRAIN validation",
+    ),
+    ("figure.signs.rules", "weight per squared rule violation", LIFTER),
+    ("figure.signs.prior", "weight per squared Mahalanobis distance", LIFTER),
+    ("figure.signs.temporal", "weight per squared unit-direction distance", LIFTER),
+    (
+        "figure.signs.facing",
+        "weight per squared unit-direction distance (4 = turned about)",
+        "hand-set, not tuned: turning about costs two broken rules (1191968, FACING_WEIGHT)",
+    ),
+    (
+        "figure.refine.reprojection_sigma",
+        "metres at the pelvis (floor when estimate_noise)",
+        "2 mm floor with the length fit (b828c04), judged on `eval lift` DEV-TEST; to be retuned on DEV-TRAIN validation",
+    ),
+    ("figure.refine.prior", "weight per squared Mahalanobis distance", LIFTER),
+    ("figure.refine.temporal_sigma", "unit-direction distance", LIFTER),
+    ("figure.refine.limit_sigma", "radians over a joint limit", LIFTER),
+    (
+        "figure.refine.length_sigma",
+        "log-ratio (0: lengths held)",
+        "0 with exact lengths; replaced by figure.approximate.length_sigma for proportions",
+    ),
+    (
+        "figure.refine.stature_sigma",
+        "relative (0: free)",
+        "0 with exact lengths; replaced by figure.approximate.stature_sigma for proportions",
+    ),
+    ("figure.estimate_noise", "on/off", LIFTER),
+    ("figure.lm.max_iterations", "iterations", LIFTER),
+    ("figure.lm.initial_damping", "fraction of diag(JᵀJ)", LIFTER),
+    ("figure.lm.tolerance", "relative cost decrease", LIFTER),
+    (
+        "figure.approximate.length_sigma",
+        "log-ratio",
+        "hand-set wide from rig differences (Bandai Namco vs stdlib bones, b828c04), not tuned",
+    ),
+    (
+        "figure.approximate.stature_sigma",
+        "relative",
+        "hand-set with the length fit (b828c04): the height is known; judged on `eval lift` DEV-TEST stdlib rows",
+    ),
+    ("prior.variance_floor", "squared unit-direction distance", LIFTER),
+    (
+        "prior.library_stride",
+        "training poses",
+        "8: same accuracy, half the time on `eval lift` DEV-TEST (24e5162)",
+    ),
+    (
+        "prior_stride",
+        "library frames",
+        "storyboard 3: hand-set for build time when lifting entered builds (460c8b8), not tuned; benchmark 1: `eval lift` fits the prior on every frame",
+    ),
+    (
+        "board.frame",
+        "fitted | panel {width, height px}",
+        "fitted: the language's behaviour without a canvas (e43b766)",
+    ),
+    (
+        "board.coherence_seconds",
+        "seconds",
+        "hand-set with the board lifter (e43b766), not tuned",
+    ),
+    (
+        "board.fit_lengths",
+        "on/off",
+        "on: one body per character (a16ab42)",
+    ),
+    (
+        "body.ratio_bounds",
+        "ratio to the declared bone [min, max]",
+        "hand-set wider than real bodies differ from the stdlib's (a16ab42), not tuned",
+    ),
+    (
+        "body.min_drawings",
+        "drawings",
+        "hand-set: one view leaves length and foreshortening entangled (1191968), not tuned",
+    ),
+    (
+        "body.drawn_quantile",
+        "quantile (0 to 1)",
+        "hand-set so one overlong stroke does not set a bone (a16ab42), not tuned",
+    ),
+    (
+        "body.drawn_slack",
+        "ratio",
+        "hand-set (a16ab42), not tuned",
+    ),
+];
