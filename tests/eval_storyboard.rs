@@ -63,6 +63,34 @@ fn slerp_reproduces_the_reference_per_case() {
 }
 
 #[test]
+fn a_changed_setting_changes_the_scores() {
+    let Some(dir) = bench() else { return };
+    let case = "_bye_proud_001_N30.json";
+    let score = |settings| {
+        let config = StoryboardEvalConfig {
+            settings,
+            slerp: false,
+            ..config(dir.join("cases"), case, true)
+        };
+        let results = run(&config).expect("run");
+        assert_eq!(results.len(), 1);
+        let m = results[0].ekonte.clone().expect("ekonte ran");
+        let s = m.score.expect("scored");
+        s.translation.mpjpe_all_mm.expect("MPJPE")
+    };
+    let preset = ekonte::settings::Settings::storyboard();
+    let changed = ekonte::settings::merged(
+        &preset,
+        &serde_json::json!({"synth": {"inbetween": {"blend": 1}}}),
+    )
+    .expect("a known key");
+    assert_eq!(changed.synth.inbetween.blend, 1);
+    let (a, b) = (score(preset), score(changed));
+    assert!(a.is_finite() && b.is_finite());
+    assert_ne!(a, b, "blending one piece instead of 32 changes the motion");
+}
+
+#[test]
 fn ekonte_compiles_cases_with_the_default_library() {
     let Some(dir) = bench() else { return };
     let mut results = run(&config(dir.join("cases"), "bow_happy_001_N30", true)).expect("run");

@@ -207,12 +207,12 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
     (
         "storyboard.max_plant_travel",
         "metres",
-        "hand-set, judged by eye on the examples (680decd), not tuned",
+        "hand-set with the sliding-run rule (680decd), not tuned",
     ),
     (
         "storyboard.contact_speed",
         "m/s",
-        "hand-set, judged by eye on the examples (680decd), not tuned",
+        "hand-set with the sliding-run rule (680decd), not tuned",
     ),
     (
         "storyboard.floor_window",
