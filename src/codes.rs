@@ -641,6 +641,76 @@ pub const CODES: &[Code] = &[
         explanation: "learn-style found no held-out clips of both styles to check on.",
     },
     Code {
+        code: "E0860",
+        title: "clip folder unreadable",
+        explanation: "`eval storyboard-cases` could not read the folder of clips given by `--clips`.",
+    },
+    Code {
+        code: "E0861",
+        title: "no matching clips",
+        explanation: "No clip of the folder has one of the requested contents and styles.",
+    },
+    Code {
+        code: "E0862",
+        title: "bad panel spacing",
+        explanation: "`--n` must list whole numbers of frames between panels, at least 2.",
+    },
+    Code {
+        code: "E0863",
+        title: "cannot write a case",
+        explanation: "A generated case, truth or index file could not be written; check the output folder.",
+    },
+    Code {
+        code: "E0864",
+        title: "not a Bandai Namco clip",
+        explanation: "The clip lacks the joints of the benchmark's 21-joint Bandai Namco skeleton.",
+    },
+    Code {
+        code: "E0865",
+        title: "DEV-TEST clips refused",
+        explanation: "Cases from the happy, tired or proud clips are DEV-TEST; pass `--allow-dev-test` only to check the generator.",
+    },
+    Code {
+        code: "E0866",
+        title: "bad camera source",
+        explanation: "A case file named by `--cameras-from` could not be read as a benchmark case.",
+    },
+    Code {
+        code: "E0871",
+        title: "unknown setting",
+        explanation: "A settings file names a key the settings tree does not have; the help lists the keys allowed there.",
+    },
+    Code {
+        code: "E0872",
+        title: "invalid setting",
+        explanation: "A settings value has the wrong kind or range, or a settings node is not an object.",
+    },
+    Code {
+        code: "E0873",
+        title: "unreadable settings file",
+        explanation: "The settings file could not be read or is not JSON.",
+    },
+    Code {
+        code: "E0901",
+        title: "output is an input",
+        explanation: "An output path names a file the compile reads (the storyboard, an include, a sketch, a clip); choose another path.",
+    },
+    Code {
+        code: "E0902",
+        title: "outputs collide",
+        explanation: "Two outputs are the same file (by path or inode, a `.gltf`'s `.bin` included).",
+    },
+    Code {
+        code: "E0903",
+        title: "output is not a regular file",
+        explanation: "Outputs are written only to regular files (or stdout with `-`), never to a device, FIFO or folder.",
+    },
+    Code {
+        code: "E0904",
+        title: "cannot write outputs",
+        explanation: "An output could not be written; no output was replaced.",
+    },
+    Code {
         code: "W0099",
         title: "more warnings not shown",
         explanation: "More warnings were found than are shown (at most 200).",
@@ -654,6 +724,11 @@ pub const CODES: &[Code] = &[
         code: "W0102",
         title: "gap before a panel",
         explanation: "A panel starts after a gap in time.",
+    },
+    Code {
+        code: "W0103",
+        title: "no panel",
+        explanation: "The storyboard has no panel, so its animation is empty.",
     },
     Code {
         code: "W0402",
@@ -744,6 +819,11 @@ pub const CODES: &[Code] = &[
         code: "W0701",
         title: "sketch element ignored",
         explanation: "An element of the sketch is not a stroke ekonte reads, and is ignored.",
+    },
+    Code {
+        code: "W0860",
+        title: "missing validation clip",
+        explanation: "No clip has one of the requested content and style pairs; the others are generated.",
     },
 ];
 

@@ -44,6 +44,7 @@ pub mod motions;
 pub mod pipeline;
 pub mod prelude;
 pub mod preview;
+pub mod settings;
 pub mod sheet;
 pub mod skeleton;
 pub mod sketch;

@@ -16,6 +16,7 @@ pub mod learn_style;
 pub mod library;
 mod library_svg;
 mod report;
+pub mod settings;
 pub mod sheet;
 pub mod watch;
 
@@ -91,6 +92,9 @@ pub enum Command {
     Sheet(sheet::SheetArgs),
     /// Explain a diagnostic code (`ekonte explain E0201`), or list them all.
     Explain(explain::ExplainArgs),
+    /// Print the stages' settings of a preset: every value with its unit
+    /// and how it was chosen.
+    Settings(settings::SettingsArgs),
 }
 
 /// How diagnostics are printed.
@@ -189,6 +193,7 @@ pub fn main() -> ExitCode {
         Command::Eval(args) => eval::run(args),
         Command::Sheet(args) => sheet::run(args),
         Command::Explain(args) => explain::run(args),
+        Command::Settings(args) => settings::run(args),
     };
     stdio::finish(code)
 }
