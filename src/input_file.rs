@@ -47,7 +47,7 @@ fn kind_of(meta: &std::fs::Metadata) -> &'static str {
     {
         use std::os::unix::fs::FileTypeExt;
         if t.is_fifo() {
-            return "a FIFO";
+            return "a named pipe (FIFO)";
         }
         if t.is_char_device() {
             return "a character device";

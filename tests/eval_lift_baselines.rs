@@ -6,7 +6,6 @@ mod shared_data;
 
 use ekonte::eval::lift::{run, LiftEvalConfig};
 use ekonte::eval::lift_data::Split;
-use std::path::PathBuf;
 
 /// (method, camera, noise, MPJPE mm, PA-MPJPE mm, depth order) from the
 /// reference table.

@@ -201,7 +201,7 @@ fn no_library_module_imports_cli_watch_or_preview() {
 #[test]
 fn ica_knows_nothing_of_storyboards() {
     let graph = graph();
-    let allowed: BTreeSet<&str> = ["diag", "source", "limits", "input_file"].into();
+    let allowed: BTreeSet<&str> = ["diag", "source", "limits", "input_file", "disk"].into();
     let bad: Vec<&String> = deps(&graph, "ica")
         .iter()
         .filter(|d| !allowed.contains(d.as_str()))

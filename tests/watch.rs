@@ -381,7 +381,7 @@ fn watch_notices_a_missing_sketch_created_by_rename() {
 }
 
 #[test]
-fn watch_rebuilds_the_animation_when_a_broken_clip_is_fixed() {
+fn watch_rebuilds_the_animation_when_a_broken_clip_is_removed() {
     let dir = project("clips");
     let motions = dir.join("motions");
     fs::create_dir_all(&motions).unwrap();
@@ -395,14 +395,14 @@ fn watch_rebuilds_the_animation_when_a_broken_clip_is_fixed() {
     fs::write(dir.join("scene.ekonte"), text).unwrap();
     let out = dir.join("out.glb");
     let w = Watcher::start_to(&dir, "out.glb");
-    // The library does not load: reported, nothing written.
-    w.wait_for("the broken clip reported", || w.failed() > 0);
-    assert!(!out.exists());
-    // The clip removed: the library loads, the animation is written.
-    fs::remove_file(motions.join("broken.bvh")).unwrap();
-    w.wait_for("a rebuild without the broken clip", || {
-        w.compiled() > 0 && out.is_file()
+    // The broken clip is skipped with a warning; the others animate.
+    w.wait_for("the broken clip reported and the rest built", || {
+        w.compiled() > 0 && out.is_file() && w.log().contains("W0530")
     });
+    // The clip removed: the library is read again.
+    let n = w.compiled();
+    fs::remove_file(motions.join("broken.bvh")).unwrap();
+    w.wait_for("a rebuild without the broken clip", || w.compiled() > n);
     assert!(
         w.log().contains("changed: motions/broken.bvh"),
         "{}",

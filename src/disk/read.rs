@@ -6,23 +6,18 @@ use std::io::Read;
 use std::path::Path;
 
 /// Opens `path` for reading if it is a regular file (after following
-/// symbolic links). The file is opened without blocking and checked once
-/// open, so a FIFO put in its place between a check and the open cannot
-/// block the reader.
+/// symbolic links), through [`crate::input_file::open_regular`]: opened
+/// without blocking and checked once open, so a FIFO put in its place
+/// between a check and the open cannot block the reader. What is not a
+/// regular file (a FIFO, a device, a folder, a dangling link or a link
+/// loop) is an error that names it.
 pub fn open_regular(path: &Path) -> std::io::Result<File> {
-    let mut options = std::fs::OpenOptions::new();
-    options.read(true);
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::OpenOptionsExt;
-        options.custom_flags(libc::O_NONBLOCK);
-    }
-    let file = options.open(path)?;
-    let kind = file.metadata()?.file_type();
-    if !kind.is_file() {
-        return Err(not_a_file(kind));
-    }
-    Ok(file)
+    use crate::input_file::ReadError;
+    crate::input_file::open_regular(path).map_err(|e| match e {
+        ReadError::Io(e) => e,
+        ReadError::NotFound => std::io::Error::new(std::io::ErrorKind::NotFound, "not found"),
+        other => std::io::Error::new(std::io::ErrorKind::InvalidInput, format!("it is {other}")),
+    })
 }
 
 /// The bytes of the regular file at `path`, at most `limit + 1` of them (so

@@ -59,8 +59,6 @@ pub fn check_size(board: &Board) -> Result<(), Diagnostics> {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-
     #[test]
     fn an_animation_too_large_to_hold_is_refused_with_a_diagnostic() {
         let text = "fps 240\ncast {\n  a: humanoid(height: 1.7m)\n}\npanel 3300s {\n  a idles\n}\n";
