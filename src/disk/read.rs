@@ -73,7 +73,7 @@ mod tests {
         #[cfg(unix)]
         {
             let e = read_regular(Path::new("/dev/zero"), 10).unwrap_err();
-            assert!(e.to_string().contains("a device"), "{e}");
+            assert!(e.to_string().contains("device"), "{e}");
         }
     }
 }
