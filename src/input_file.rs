@@ -42,7 +42,12 @@ impl fmt::Display for ReadError {
 
 /// What kind of thing `meta` describes, for a message.
 fn kind_of(meta: &std::fs::Metadata) -> &'static str {
-    let t = meta.file_type();
+    describe_kind(meta.file_type())
+}
+
+/// What a file of type `t` that is not a regular file is, in words (“a
+/// named pipe (FIFO)”, “a folder”, …).
+pub fn describe_kind(t: std::fs::FileType) -> &'static str {
     #[cfg(unix)]
     {
         use std::os::unix::fs::FileTypeExt;

@@ -40,24 +40,7 @@ pub(crate) fn not_a_file(kind: std::fs::FileType) -> std::io::Error {
 
 /// What a file that is not a regular file is, in words.
 pub(crate) fn describe(kind: std::fs::FileType) -> &'static str {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::FileTypeExt;
-        if kind.is_fifo() {
-            return "a named pipe (FIFO)";
-        }
-        if kind.is_char_device() || kind.is_block_device() {
-            return "a device";
-        }
-        if kind.is_socket() {
-            return "a socket";
-        }
-    }
-    if kind.is_dir() {
-        "a folder"
-    } else {
-        "something else"
-    }
+    crate::input_file::describe_kind(kind)
 }
 
 #[cfg(test)]
