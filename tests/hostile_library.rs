@@ -6,13 +6,13 @@
 //!
 //! The libraries are made of the stdlib's clips, so no `../shared` is needed.
 
-use std::io::Read;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+#[path = "hostile_common/mod.rs"]
+mod hostile_common;
 
-/// The longest any run may take before it counts as a hang.
-const LIMIT: Duration = Duration::from_secs(60);
+use hostile_common::{ekonte, Run};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Duration;
 
 /// A fresh scratch folder for one test, removed when dropped.
 struct Scratch(PathBuf);
@@ -59,51 +59,6 @@ fn stdlib_clip(part: &str) -> &'static str {
         .find(|(name, _)| name.contains(part))
         .map(|(_, text)| *text)
         .expect("a stdlib clip")
-}
-
-/// What a run of the binary did.
-struct Run {
-    code: Option<i32>,
-    stderr: String,
-    took: Duration,
-}
-
-/// Runs `ekonte ARGS…` in `dir`, failing the test past [`LIMIT`].
-fn ekonte(dir: &Path, args: &[&str]) -> Run {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ekonte"))
-        .args(args)
-        .current_dir(dir)
-        .env("NO_COLOR", "1")
-        .env("COLUMNS", "200")
-        .env("EKONTE_CACHE_DIR", dir.join("cache"))
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary starts");
-    let mut err = child.stderr.take().unwrap();
-    let err = std::thread::spawn(move || {
-        let mut s = Vec::new();
-        let _ = err.read_to_end(&mut s);
-        s
-    });
-    let start = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            break status;
-        }
-        if start.elapsed() > LIMIT {
-            let _ = child.kill();
-            let _ = child.wait();
-            panic!("`ekonte {args:?}` ran longer than {LIMIT:?}");
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    };
-    Run {
-        code: status.code(),
-        stderr: String::from_utf8_lossy(&err.join().unwrap()).into_owned(),
-        took: start.elapsed(),
-    }
 }
 
 /// Builds the scratch's storyboard to a glb.

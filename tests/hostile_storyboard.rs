@@ -3,13 +3,13 @@
 //! symbolic-link loop is named as one, and full-width look-alikes of ASCII
 //! characters get a help that says which character to type.
 
-use std::io::Read;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+#[path = "hostile_common/mod.rs"]
+mod hostile_common;
 
-/// The longest any run may take before it counts as a hang.
-const LIMIT: Duration = Duration::from_secs(60);
+use hostile_common::ekonte;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Duration;
 
 /// A fresh scratch folder, removed when dropped.
 struct Scratch(PathBuf);
@@ -37,35 +37,8 @@ impl Drop for Scratch {
 
 /// `ekonte check FILE` in `dir`: exit code, stderr and wall time.
 fn check(dir: &Path, file: &str) -> (Option<i32>, String, Duration) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ekonte"))
-        .args(["check", file])
-        .current_dir(dir)
-        .env("NO_COLOR", "1")
-        .env("COLUMNS", "200")
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut err = child.stderr.take().unwrap();
-    let err = std::thread::spawn(move || {
-        let mut s = String::new();
-        let _ = err.read_to_string(&mut s);
-        s
-    });
-    let start = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            break status;
-        }
-        if start.elapsed() > LIMIT {
-            let _ = child.kill();
-            let _ = child.wait();
-            panic!("`ekonte check {file}` ran longer than {LIMIT:?}");
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    };
-    (status.code(), err.join().unwrap(), start.elapsed())
+    let run = ekonte(dir, &["check", file]);
+    (run.code, run.stderr, run.took)
 }
 
 const CAST: &str = "cast {\n  a: humanoid(height: 1.7m)\n}\n";
