@@ -86,6 +86,7 @@ fn library_pose(name: &str, f: usize, yaw: f64, x: f64, z: f64) -> KeyPose {
         rotations,
         root: Vector3::new(x, pelvis, z),
         drawn: vec![true; skeleton.joints.len()],
+        marked: vec![true; skeleton.joints.len()],
         confidence: 1.0,
         lengths: Vec::new(),
         drawn_lengths: Vec::new(),

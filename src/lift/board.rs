@@ -56,6 +56,9 @@ pub struct KeyPose {
     pub root: Vector3<f64>,
     /// Which joints were drawn.
     pub drawn: Vec<bool>,
+    /// Which drawn joints the drawing marked with a point of their own
+    /// (see [`crate::lift::figure::FigurePoints::marked`]).
+    pub marked: Vec<bool>,
     /// How well the pose explains the drawing and the prior, in (0, 1].
     pub confidence: f64,
     /// Every joint's bone length as lifted, metres (0 at the root): the

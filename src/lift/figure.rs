@@ -64,6 +64,11 @@ pub struct FigurePoints {
     /// The stroke (index into the figure's strokes) that placed each joint,
     /// the first one where several did.
     pub strokes: Vec<Option<usize>>,
+    /// Which joints a stroke marked with a point of their own: one point
+    /// per joint, a stroke's ends, a circle's edges. A joint a chain stroke
+    /// places along its line by the bone lengths is drawn but not marked:
+    /// where it lies says nothing about the body's proportions.
+    pub marked: Vec<bool>,
 }
 
 impl FigurePoints {
@@ -132,7 +137,9 @@ pub fn path_length(skeleton: &Skeleton, a: usize, b: usize) -> f64 {
     sum(&up_a[..ia]) + sum(&up_b[..ib])
 }
 
-/// Where one stroke puts the joints of its chain: (joint, point) pairs.
+/// Where one stroke puts the joints of its chain: (joint, point) pairs;
+/// the joints between a stroke's ends are marked by it only when it has one
+/// point per joint ([`stroke_marks`]).
 fn place_stroke(
     stroke: &[Vector2<f64>],
     chain: &[usize],
@@ -165,6 +172,13 @@ fn place_stroke(
             (chain[i], point_at(stroke, &arc, at))
         })
         .collect()
+}
+
+/// Whether the `i`-th joint of a chain of `m` joints drawn with `n` points
+/// has a point of its own: with one point per joint every joint has; else
+/// only the stroke's ends do.
+fn stroke_marks(n: usize, m: usize, i: usize) -> bool {
+    n == m || i == 0 || (n >= 2 && i + 1 == m)
 }
 
 /// Nearest (as a fraction of a stroke's length) its first and last points
@@ -314,6 +328,7 @@ pub fn joint_points(strokes: &[Stroke], skeleton: &Skeleton) -> Warned<FigurePoi
 
     // Every placement of every joint, stroke by stroke.
     let mut placed: Vec<Vec<(Vector2<f64>, usize)>> = vec![Vec::new(); n];
+    let mut marked = vec![false; n];
     // Joints drawn on the trunk: drawn, but given no point.
     let mut on_trunk_by: Vec<Option<usize>> = vec![None; n];
     let closed: Vec<bool> = polylines.iter().map(|l| is_closed(l)).collect();
@@ -357,6 +372,8 @@ pub fn joint_points(strokes: &[Stroke], skeleton: &Skeleton) -> Warned<FigurePoi
             }
         }
         for (j, p) in pairs {
+            let i = chain.iter().position(|&c| c == j).unwrap_or(0);
+            marked[j] |= stroke_marks(line.len(), chain.len(), i);
             placed[j].push((p, k));
         }
     }
@@ -368,6 +385,7 @@ pub fn joint_points(strokes: &[Stroke], skeleton: &Skeleton) -> Warned<FigurePoi
                 .and_then(|r| mean_of(&placed[r]))
                 .filter(|_| !chain.is_empty());
             for (j, p) in place_circle(line, chain, toward) {
+                marked[j] = true;
                 placed[j].push((p, k));
             }
         }
@@ -401,6 +419,7 @@ pub fn joint_points(strokes: &[Stroke], skeleton: &Skeleton) -> Warned<FigurePoi
     place_pelvis_between_hips(skeleton, &mut points, &drawn, figure_size);
     Warned {
         value: FigurePoints {
+            marked: (0..n).map(|j| marked[j] && points[j].is_some()).collect(),
             points,
             drawn,
             strokes: sources,
@@ -672,6 +691,33 @@ mod tests {
         let expect = point_at(&line, &arc, share * arc[8]);
         assert!(close(at(&f, s, "forearm.l"), [expect.x, expect.y], 1e-9));
         assert_eq!(at(&f, s, "hand.l"), Some([300.0, bent[8][1]]));
+    }
+
+    #[test]
+    fn only_points_of_their_own_mark_joints() {
+        let s = crate::stdlib::humanoid();
+        let j = |name: &str| s.joint(name).unwrap();
+        // Nine points along a whole arm: its ends are marked, the joints
+        // placed between them by the bone lengths are drawn but not marked.
+        let bent: Vec<[f64; 2]> = (0..9).map(|i| [30.0 * i as f64, 5.0 * i as f64]).collect();
+        let f = joint_points(&[stroke(s, "whole-arm.l", &bent)], s).value;
+        assert!(f.marked[j("chest")] && f.marked[j("hand.l")]);
+        for name in ["shoulder.l", "upper_arm.l", "forearm.l"] {
+            assert!(f.drawn[j(name)] && !f.marked[j(name)], "{name}");
+        }
+        // One point per joint marks every joint of the stroke.
+        let arm = [
+            [0.0, 0.0],
+            [20.0, 0.0],
+            [50.0, 0.0],
+            [80.0, 10.0],
+            [110.0, 20.0],
+        ];
+        let f = joint_points(&[stroke(s, "whole-arm.l", &arm)], s).value;
+        for name in ["chest", "shoulder.l", "upper_arm.l", "forearm.l", "hand.l"] {
+            assert!(f.marked[j(name)], "{name}");
+        }
+        assert!(!f.marked[j("pelvis")]);
     }
 
     #[test]

@@ -186,7 +186,7 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
     (
         "body.drawn_quantile",
         "quantile (0 to 1)",
-        "hand-set so one overlong stroke does not set a bone (a16ab42), not tuned",
+        "0.5: chosen on the DEV-TRAIN validation split (held-out sad/old/active), fixed exact N15+N30, mean panel + in-between MPJPE (0.5/0.7/0.9 tried)",
     ),
     (
         "body.drawn_slack",

@@ -22,9 +22,13 @@ pub const RATIO_BOUNDS: (f64, f64) = (0.25, 4.0);
 /// Drawings of a bone needed before its length is fitted (and bounded by
 /// its drawn lengths).
 pub const MIN_DRAWINGS: usize = 3;
-/// Which of a bone's drawn lengths bounds it: a high quantile rather than
-/// the longest, so that one overlong stroke does not set it.
-pub const DRAWN_QUANTILE: f64 = 0.9;
+/// Which of a bone's drawn lengths bounds it from below: the median rather
+/// than the longest, so that neither one overlong stroke nor the pen's
+/// wobble (which only lengthens bones on average) sets it. Chosen on the
+/// DEV-TRAIN validation split (fixed exact, mean panel and in-between
+/// MPJPE of N15 and N30: 0.5 gave 50.8/61.8 and 47.1/74.4 mm, 0.9 gave
+/// 54.8/67.0 and 51.5/75.8).
+pub const DRAWN_QUANTILE: f64 = 0.5;
 /// How much longer than its bounding drawn length a bone may be fitted.
 pub const DRAWN_SLACK: f64 = 1.25;
 
@@ -107,8 +111,10 @@ fn fit_skeleton(
         if declared <= 1e-9 {
             continue;
         }
+        // A bone counts where the drawing marks both its ends: one placed
+        // along a stroke by the declared proportions only repeats them.
         let shown =
-            |k: &&&KeyPose| k.drawn.get(j) == Some(&true) && k.drawn.get(parent) == Some(&true);
+            |k: &&&KeyPose| k.marked.get(j) == Some(&true) && k.marked.get(parent) == Some(&true);
         let ratios = |f: &dyn Fn(&KeyPose) -> Option<f64>| -> Vec<f64> {
             keys.iter()
                 .filter(shown)
@@ -124,8 +130,8 @@ fn fit_skeleton(
             continue;
         }
         let mut ratio = median(&mut lifted);
-        // The longest a bone is drawn bounds it from below, and (seen in
-        // several panels) from above.
+        // How long a bone is drawn (the chosen quantile) bounds it from
+        // below, and (seen in several panels) from above.
         let mut drawn = ratios(&|k| k.drawn_lengths.get(j).copied().flatten());
         if drawn.len() >= options.min_drawings {
             let longest = quantile(&mut drawn, options.drawn_quantile);
@@ -169,6 +175,7 @@ mod tests {
             frame: 0,
             rotations: vec![UnitQuaternion::identity(); lengths.len()],
             root: Vector3::zeros(),
+            marked: drawn.clone(),
             drawn,
             confidence: 1.0,
             drawn_lengths: vec![None; lengths.len()],
@@ -225,5 +232,28 @@ mod tests {
         assert!((fitted[shin] / declared[shin] - 1.175).abs() < 1e-9);
         let chest = skeleton.joint("chest").expect("humanoid has a chest");
         assert!((fitted[chest] / declared[chest] - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn bones_placed_along_a_stroke_keep_their_declared_length() {
+        let skeleton = crate::stdlib::humanoid().clone();
+        let height = 1.5;
+        let n = skeleton.joints.len();
+        let declared = skeleton.bone_lengths(height);
+        let shin = skeleton.joint("shin.l").expect("humanoid has a shin");
+        let mut lengths = declared.clone();
+        lengths[shin] *= 1.2;
+        // Drawn in every panel, but the knee only placed along the leg.
+        let keys: Vec<KeyPose> = (0..4)
+            .map(|_| {
+                let mut k = key(lengths.clone(), vec![true; n]);
+                k.marked[shin] = false;
+                k
+            })
+            .collect();
+        let refs: Vec<&KeyPose> = keys.iter().collect();
+        let fitted =
+            fit_skeleton(&skeleton, height, &refs, &BodyFitOptions::default()).expect("fitted");
+        assert!((fitted.bone_lengths(height)[shin] / declared[shin] - 1.0).abs() < 1e-9);
     }
 }

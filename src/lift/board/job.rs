@@ -201,6 +201,7 @@ impl FigureJob<'_> {
             rotations: lifted.local_rotations,
             root,
             drawn: figure.drawn,
+            marked: figure.marked,
             confidence: lifted.confidence,
             drawn_lengths,
             lengths: lifted.lengths,
