@@ -116,7 +116,12 @@ impl Pipeline {
         } = self.library(board, sources)?;
         let prior = self.prior(&library);
         let options = self.settings.lift.board_options();
-        let lifted = lift_board_fitted(board, Some(&prior), &options);
+        let lifted = lift_board_fitted(
+            board,
+            Some(&prior),
+            Some(&library.library.proportions),
+            &options,
+        );
         warnings.extend(lifted.warnings);
         let FittedBoard {
             board: fitted,

@@ -839,11 +839,11 @@ fn a_figure_on_a_canvas_is_read_through_the_panel_picture_and_keeps_its_body() {
         assert_eq!(canvas.panels[0].canvas, Some([WIDTH, HEIGHT]));
         let options = BoardLiftOptions::default();
         // Without a canvas nothing is fitted: the board comes back as it was.
-        let unfitted = lift_board_fitted(&plain, Some(prior()), &options).value;
+        let unfitted = lift_board_fitted(&plain, Some(prior()), None, &options).value;
         assert_eq!(unfitted.board, plain);
         // On the canvas: the pose comes back, and one drawing (too few to
         // fit a body by) leaves every bone within 10 % of its declared length.
-        let fitted = lift_board_fitted(&canvas, Some(prior()), &options).value;
+        let fitted = lift_board_fitted(&canvas, Some(prior()), None, &options).value;
         assert_eq!(fitted.keys.len(), 1);
         assert_close(&format!("on a canvas, {camera}"), &fitted.keys[0], &truth);
         let declared = &canvas.cast[0].skeleton;

@@ -33,6 +33,7 @@ use super::solve::LiftOptions;
 use crate::animation::Track;
 use crate::board::{Board, FigureSource, Panel};
 use crate::diag::Warned;
+use crate::mocap::proportions::Proportions;
 use crate::skeleton::Skeleton;
 use frame::DrawingFrame;
 use job::{Anchor, FigureJob};
@@ -147,12 +148,19 @@ pub struct FittedBoard {
 /// drawn on a canvas ([`body`]): a first lift with free lengths, the
 /// lengths pooled over the character's drawings, and a second lift with
 /// the pooled lengths held.
+///
+/// With the library performers' `proportions`, strokes place the joints
+/// they do not mark by those bone lengths (in both passes); the lifted
+/// bones keep the character's lengths. (Giving such bones the performers'
+/// lengths as well was tried and was worse on the DEV-TRAIN validation
+/// split: sketch N30 panel 132.0 mm against 108.2.)
 pub fn lift_board_fitted(
     board: &Board,
     prior: Option<&PosePrior>,
+    proportions: Option<&Proportions>,
     options: &BoardLiftOptions,
 ) -> Warned<FittedBoard> {
-    let first = lift_board_with(board, prior, options);
+    let first = lift_board_in_context(board, prior, options, None, &placement(board, proportions));
     let Some(fitted) = options
         .fit_lengths
         .then(|| fit_bodies(board, &first.value, &options.body))
@@ -172,7 +180,8 @@ pub fn lift_board_fitted(
     };
     // The second pass sees each figure's next key of the first pass beside
     // its previous one, so a sign is chosen between both neighbours.
-    let second = lift_board_in_context(&fitted, prior, &held, Some(&first.value));
+    let placed = placement(&fitted, proportions);
+    let second = lift_board_in_context(&fitted, prior, &held, Some(&first.value), &placed);
     Warned {
         value: FittedBoard {
             board: fitted,
@@ -189,17 +198,32 @@ pub fn lift_board_with(
     prior: Option<&PosePrior>,
     options: &BoardLiftOptions,
 ) -> Warned<Vec<KeyPose>> {
-    lift_board_in_context(board, prior, options, None)
+    lift_board_in_context(board, prior, options, None, &placement(board, None))
+}
+
+/// Per character, the skeleton its strokes place unmarked joints by: its
+/// own, with the bones `proportions` shows at the performers' lengths.
+fn placement(board: &Board, proportions: Option<&Proportions>) -> Vec<Skeleton> {
+    board
+        .cast
+        .iter()
+        .map(|c| match proportions {
+            Some(p) => p.apply(&c.skeleton, crate::stdlib::humanoid()),
+            None => c.skeleton.clone(),
+        })
+        .collect()
 }
 
 /// [`lift_board_with`], each figure also given the first of `context`'s
 /// keys of its character in a later panel (within the coherence window) as
-/// a neighbour.
+/// a neighbour, its strokes' unmarked joints placed by the bone lengths of
+/// the character's `placement` skeleton.
 fn lift_board_in_context(
     board: &Board,
     prior: Option<&PosePrior>,
     options: &BoardLiftOptions,
     context: Option<&[KeyPose]>,
+    placement: &[Skeleton],
 ) -> Warned<Vec<KeyPose>> {
     let skeletons: Vec<LiftSkeleton> = board
         .cast
@@ -243,6 +267,9 @@ fn lift_board_in_context(
                 strokes,
                 skeleton,
                 character: &character.skeleton,
+                placement: placement
+                    .get(figure.character)
+                    .unwrap_or(&character.skeleton),
                 name: &character.name,
                 height: character.height,
                 prior,

@@ -13,6 +13,7 @@ use super::clip::Clip;
 use super::labels::{labels_from_name, parse_labels, Labels};
 use super::normalise::{normalise, LengthUnit, NormaliseOptions};
 use super::posture::PostureSpace;
+use super::proportions::{clip_proportions, Proportions};
 use super::quirks::apply_quirks;
 use super::retarget::{neutral_pose, retarget_with, Reference, RetargetOptions};
 use super::retarget_map::{choose_stdlib_map, RetargetMap, STDLIB_MAPS};
@@ -82,6 +83,8 @@ pub struct Library {
     pub posture: PostureSpace,
     /// θ of every frame of every clip (frames × parameters).
     pub theta: Array2<f64>,
+    /// The performers' bone lengths, measured on the clips' own skeletons.
+    pub proportions: super::proportions::Proportions,
     /// What was skipped while loading: bad clips, entries that are not
     /// regular files, labels naming no clip.
     pub warnings: Diagnostics,
@@ -430,6 +433,12 @@ fn assemble(
         return Err(errors);
     }
     crate::diag::limit(&mut warnings, MAX_DIAGNOSTICS);
+    let shown: Vec<Vec<Option<f64>>> = imported
+        .iter()
+        .filter(|(clip, _)| clip.frames() > 0)
+        .map(|(clip, map)| clip_proportions(clip, map, humanoid, &clip.global_pose(0)))
+        .collect();
+    let proportions = Proportions::median(&shown, humanoid.joints.len());
     let retargeted = retarget_all(&imported, humanoid, options)?;
     let mut clips = Vec::new();
     for ((path, clip), (_, map)) in paths.into_iter().zip(retargeted).zip(&imported) {
@@ -470,6 +479,7 @@ fn assemble(
         clips,
         posture,
         theta,
+        proportions,
         warnings,
     })
 }

@@ -14,6 +14,7 @@ pub mod labels;
 pub mod library;
 pub mod normalise;
 pub mod posture;
+pub mod proportions;
 pub mod quirks;
 pub mod resample;
 pub mod retarget;

@@ -77,7 +77,7 @@ pub struct Reference {
 
 /// For each humanoid joint, the source joint mapped to it; and the source
 /// joint mapped to the humanoid's root.
-fn resolve(
+pub(crate) fn resolve(
     source: &Clip,
     map: &RetargetMap,
     humanoid: &Skeleton,

@@ -35,6 +35,9 @@ pub(super) struct FigureJob<'a> {
     pub(super) strokes: &'a [Stroke],
     pub(super) skeleton: &'a LiftSkeleton,
     pub(super) character: &'a Skeleton,
+    /// The bone lengths a stroke places unmarked joints by: the character's,
+    /// or the library performers' where the library shows them.
+    pub(super) placement: &'a Skeleton,
     pub(super) name: &'a str,
     pub(super) height: f64,
     pub(super) prior: Option<&'a PosePrior>,
@@ -70,7 +73,7 @@ impl FigureJob<'_> {
     /// how its drawing was placed, or `None` with the warning that says
     /// why not.
     pub(super) fn lift(&self) -> Warned<Option<(KeyPose, Anchor)>> {
-        let drawn = joint_points(self.strokes, self.character);
+        let drawn = joint_points(self.strokes, self.placement);
         let mut warnings = drawn.warnings;
         let value = match self.lift_points(&drawn.value, &mut warnings) {
             Ok(done) => Some(done),
