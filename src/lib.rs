@@ -39,6 +39,7 @@ pub mod ica;
 pub mod input_file;
 pub mod lift;
 pub mod limits;
+pub mod lsp;
 pub mod mocap;
 pub mod motions;
 pub mod pipeline;

@@ -15,7 +15,9 @@ mod skeleton;
 mod style;
 mod units;
 
-pub use load::{io_reason, Disk, Files};
+pub use load::{io_reason, resolve, Disk, Files};
+pub use panel::FACINGS;
+pub use units::{convert as convert_quantity, Dim};
 
 use crate::board::{Board, LibraryRef};
 pub(crate) use crate::diag::quoted_list;
@@ -27,7 +29,6 @@ use crate::syntax::ast::Item;
 use load::SourcedItem;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use units::Dim;
 
 /// The outcome of checking a storyboard: the files read (to render
 /// diagnostics) and the Board with warnings, or the diagnostics.

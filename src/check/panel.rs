@@ -25,7 +25,7 @@ const MAX_PIXELS: f64 = 1.0e7;
 
 /// The facing words and their headings (0 faces the audience, +90° faces
 /// the audience's right, i.e. +x).
-const FACINGS: [(&str, f64); 4] = [
+pub const FACINGS: [(&str, f64); 4] = [
     ("front", 0.0),
     ("right", FRAC_PI_2),
     ("back", PI),

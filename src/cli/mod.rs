@@ -92,6 +92,10 @@ pub enum Command {
     Sheet(sheet::SheetArgs),
     /// Explain a diagnostic code (`ekonte explain E0201`), or list them all.
     Explain(explain::ExplainArgs),
+    /// Run the Language Server on stdin and stdout, for editors
+    /// (diagnostics, completion, hover, definitions, references, outline,
+    /// formatting, quick fixes).
+    Lsp,
     /// Print the stages' settings of a preset: every value with its unit
     /// and how it was chosen.
     Settings(settings::SettingsArgs),
@@ -194,6 +198,13 @@ pub fn main() -> ExitCode {
         Command::Sheet(args) => sheet::run(args),
         Command::Explain(args) => explain::run(args),
         Command::Settings(args) => settings::run(args),
+        Command::Lsp => match crate::lsp::run() {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("ekonte lsp: {e}");
+                ExitCode::from(2)
+            }
+        },
     };
     stdio::finish(code)
 }

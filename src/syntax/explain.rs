@@ -12,13 +12,13 @@ use pest::error::{ErrorVariant, InputLocation};
 use pest::Parser;
 
 /// The words that start a top-level item.
-const ITEM_KEYWORDS: &[&str] = &[
+pub const ITEM_KEYWORDS: &[&str] = &[
     "title", "fps", "canvas", "library", "include", "cast", "panel", "pose", "style", "camera",
     "shot", "angle", "skeleton", "retarget",
 ];
 
 /// The words that start a panel statement (besides a character's name).
-const PANEL_KEYWORDS: &[&str] = &["camera", "canvas", "direction", "say", "style"];
+pub const PANEL_KEYWORDS: &[&str] = &["camera", "canvas", "direction", "say", "style"];
 
 /// Explains a bad line found in the block of kind `context`, starting at byte
 /// `offset` of `file`.

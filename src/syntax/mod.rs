@@ -9,5 +9,6 @@ mod grammar;
 mod parse;
 pub mod prelex;
 
+pub use explain::{ITEM_KEYWORDS, PANEL_KEYWORDS};
 pub use grammar::Rule;
 pub use parse::parse;
