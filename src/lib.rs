@@ -34,6 +34,7 @@ pub mod diag;
 pub mod disk;
 pub mod emit;
 pub mod eval;
+pub mod export;
 pub mod fmt;
 pub mod ica;
 pub mod input_file;

@@ -11,6 +11,7 @@ pub mod eval_inbetween;
 pub mod eval_storyboard;
 pub mod eval_storyboard_cases;
 pub mod explain;
+pub mod export;
 pub mod ica;
 pub mod learn_style;
 pub mod library;
@@ -92,6 +93,9 @@ pub enum Command {
     Sheet(sheet::SheetArgs),
     /// Explain a diagnostic code (`ekonte explain E0201`), or list them all.
     Explain(explain::ExplainArgs),
+    /// Write the animatic's cut for an NLE: an OpenTimelineIO timeline
+    /// (`--otio`) and/or a CMX 3600 EDL (`--edl`), one clip per panel.
+    Export(export::ExportArgs),
     /// Run the Language Server on stdin and stdout, for editors
     /// (diagnostics, completion, hover, definitions, references, outline,
     /// formatting, quick fixes).
@@ -198,6 +202,7 @@ pub fn main() -> ExitCode {
         Command::Sheet(args) => sheet::run(args),
         Command::Explain(args) => explain::run(args),
         Command::Settings(args) => settings::run(args),
+        Command::Export(args) => export::run(args),
         Command::Lsp => match crate::lsp::run() {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
