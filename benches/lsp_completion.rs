@@ -28,9 +28,13 @@ fn storyboard(panels: usize) -> String {
         }
         s.push_str("}\n");
     }
-    s.push_str("\npanel \"typing\" 1s {\n  a \n  a draws {\n    \n  }\n  b walks to (1\n}\n\n");
     s
 }
+
+/// The last panel being typed into: `a ` then the cursor, a `draws` block,
+/// a number without its unit (and a `(` not yet closed).
+const TYPING: &str =
+    "\npanel \"typing\" 1s {\n  a \n  a draws {\n    \n  }\n  b walks to (1\n}\n\n";
 
 /// The position just after the first `needle` (UTF-16 columns).
 fn after(text: &str, needle: &str) -> Position {
@@ -42,15 +46,15 @@ fn after(text: &str, needle: &str) -> Position {
 
 fn bench_completion(c: &mut Criterion) {
     // Unbalanced `(` as while typing: the names come from the clean text.
-    let clean = storyboard(1000).replace("to (1\n", "to (1m, 0m)\n");
-    let typing = storyboard(1000);
+    let clean = storyboard(1000);
+    let typing = format!("{clean}{TYPING}");
     let path = Path::new("generated.ekonte");
     let first = Analysis::new(path, &clean, None);
     assert!(
         first.diagnostics.iter().all(|d| !d.is_error()),
         "the clean text checks"
     );
-    assert_eq!(first.board.as_ref().map(|b| b.panels.len()), Some(1001));
+    assert_eq!(first.board.as_ref().map(|b| b.panels.len()), Some(1000));
     let analysis = Analysis::new(path, &typing, Some(&first));
     let cases = [
         ("verbs", after(&typing, "  a ")),
