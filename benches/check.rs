@@ -6,22 +6,30 @@ use criterion::{criterion_group, Criterion};
 use std::fmt::Write;
 use std::path::Path;
 
-/// A storyboard with `panels` panels, two characters, cameras, dialogue,
-/// drawings and actions in turn.
+/// A storyboard with `panels` panels, two characters, each panel holding
+/// what a real one does: a camera preset, a line of dialogue, a direction
+/// and two placements (the board `benches/check_10k.sh` times as a whole
+/// `ekonte check` process).
 fn storyboard(panels: usize) -> String {
     let mut s = String::from("title \"Generated\"\nfps 30\n\ncast {\n  a: humanoid(height: 1.6m)\n  b: humanoid(height: 1.8m)\n}\n");
+    let cameras = [
+        "full three-quarter",
+        "medium front on b",
+        "close-up side on a",
+        "wide front",
+    ];
+    let facings = ["left", "right", "front", "back"];
     for i in 0..panels {
-        let _ = write!(s, "\npanel \"P{i}\" 0.5s {{\n");
-        match i % 4 {
-            0 => {
-                s.push_str("  camera full three-quarter\n  direction \"Wide.\"\n  a at (-1m, 0m) facing right\n");
-                s.push_str("  a draws {\n    spine (210, 300) (210, 180) (212, 150)\n    arm.l (210, 185) (185, 230) (170, 270)\n    leg.r (210, 300) (225, 380) (240, 455)\n  }\n");
-            }
-            1 => s.push_str("  camera medium front on b\n  say b \"Line of dialogue.\"\n  b walks to (1m, 2m)\n"),
-            2 => s.push_str("  style a tired\n  a turns left\n  b pose sit\n"),
-            _ => s.push_str("  camera { eye (0m, 1.6m, 5m) target (0m, 1m, 0m) lens 35mm }\n  a waves toward b\n"),
-        }
-        s.push_str("}\n");
+        let x = (i % 7) as f64 * 0.5 - 1.5;
+        let _ = write!(
+            s,
+            "\npanel \"P{i}\" 0.5s {{\n  camera {}\n  say {} \"Line {i} of the dialogue, said to the other.\"\n  direction \"They face each other; beat {i}.\"\n  a at ({x}m, 0m) facing {}\n  b at ({}m, 1m) facing {}\n}}\n",
+            cameras[i % 4],
+            if i % 2 == 0 { "a" } else { "b" },
+            facings[i % 4],
+            -x,
+            facings[(i + 1) % 4],
+        );
     }
     s
 }

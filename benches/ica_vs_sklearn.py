@@ -75,6 +75,17 @@ def run_ekonte(exe, path, sources):
     return json.loads(out.stdout), wall
 
 
+GAUSSIAN_LOG_COSH = 0.3745672074914389
+
+
+def objective(y):
+    """The negentropy sum J = sum_i (E log cosh y_i - E log cosh nu)^2 of
+    sources standardised to unit variance (what FastICA maximises)."""
+    y = (y - y.mean(axis=0)) / y.std(axis=0)
+    log_cosh = np.logaddexp(y, -y) - math.log(2.0)
+    return float(np.sum((log_cosh.mean(axis=0) - GAUSSIAN_LOG_COSH) ** 2))
+
+
 def matched_correlations(a, b):
     """|correlation| of each column of a with its partner in b, after the
     best one-to-one matching up to sign and order (Hungarian method)."""
@@ -120,8 +131,15 @@ def main():
             # sklearn with another seed (how much FastICA itself varies).
             same_init = reference_ica(args.solvers[0], w_init=ekonte_initial_unmixing(x, 18)).fit_transform(x)
             other_seed = reference_ica(args.solvers[0], random_state=1).fit_transform(x)
+            # Not timed: the objective sklearn reaches from seeds 0-4.
+            seeds_j = [objective(models[args.solvers[0]][1])]
+            for seed in range(1, 5):
+                seeds_j.append(objective(reference_ica(args.solvers[0], random_state=seed).fit_transform(x)))
             row = {
                 "scale": k, "frames": x.shape[0],
+                "ekonte_objective": objective(y),
+                "sklearn_objective_seeds": seeds_j,
+                "sklearn_objective_median": statistics.median(seeds_j),
                 "ekonte_fit_s": statistics.median(ours),
                 "ekonte_wall_s": statistics.median(ours_wall),
                 "ekonte_iterations": summary["iterations"],
@@ -154,6 +172,14 @@ def main():
             corr = r[key]
             cells.append(f"{corr[0]:.4f} / {statistics.median(corr):.4f} / {sum(c > 0.99 for c in corr)}")
         print("| " + " | ".join(cells) + " |")
+    print()
+    print("| rows | ekonte fit s | sklearn best s (solver) | speed-up | J ekonte | J sklearn median of seeds 0-4 | J ratio |")
+    print("|---|---|---|---|---|---|---|")
+    for r in rows:
+        best = min(solvers, key=lambda s: r[f"sklearn_{s}_s"])
+        print(f"| {r['scale']}x | {r['ekonte_fit_s']:.3f} | {r[f'sklearn_{best}_s']:.3f} ({best}) | "
+              f"{r[f'sklearn_{best}_s'] / r['ekonte_fit_s']:.1f}x | {r['ekonte_objective']:.4f} | "
+              f"{r['sklearn_objective_median']:.4f} | {r['ekonte_objective'] / r['sklearn_objective_median']:.3f}x |")
     print()
     for r in rows:
         for key in [f"corr_{s}" for s in solvers] + ["corr_same_init", "corr_sklearn_seed1"]:

@@ -3,7 +3,9 @@
 # reference settings of ../shared/bench/README.md, on dev_angles.npy at 1x,
 # 4x and 16x rows (stacked copies + Gaussian noise, sigma 1e-3), median of 5
 # interleaved runs each, and compares our sources to sklearn's component by
-# component (|correlation| after matching up to sign and order).
+# component (|correlation| after matching up to sign and order). Last, per
+# size: the speed-up over sklearn's faster solver and the objective (the
+# negentropy sum J) against the median of sklearn's over seeds 0-4.
 #
 # Usage: benches/ica_vs_sklearn.sh [--scales 1 4 16] [--repeats 5] [--solvers svd eigh]
 # Not part of `cargo test`.
@@ -13,7 +15,13 @@ npy="${EKONTE_BENCH_NPY:-../shared/bench/dev_angles.npy}"
 python="${PYTHON:-python3}"
 
 if ! "$python" -c "import numpy, scipy, sklearn" 2>/dev/null; then
-    "$python" -m pip install --quiet scikit-learn numpy
+    # A virtual environment under target/, so nothing is installed system-wide.
+    if [ ! -x target/venv/bin/python ]; then
+        "$python" -m venv target/venv
+    fi
+    python=target/venv/bin/python
+    "$python" -c "import numpy, scipy, sklearn" 2>/dev/null ||
+        "$python" -m pip install --quiet scikit-learn numpy scipy
 fi
 cargo build --release --quiet
 "$python" -c "import sklearn, numpy; print('scikit-learn', sklearn.__version__, 'numpy', numpy.__version__)"

@@ -816,6 +816,16 @@ pub const CODES: &[Code] = &[
         explanation: "A fitted feature space cannot be stored in the cache.",
     },
     Code {
+        code: "W0630",
+        title: "library cache entry unreadable",
+        explanation: "A cached retargeted motion library cannot be used (not a regular file, too large, damaged, or stored under another key); the library is read from its BVH files instead.",
+    },
+    Code {
+        code: "W0631",
+        title: "library cache entry not written",
+        explanation: "A retargeted motion library cannot be stored in the cache; the next build reads the BVH files again.",
+    },
+    Code {
         code: "W0701",
         title: "sketch element ignored",
         explanation: "An element of the sketch is not a stroke ekonte reads, and is ignored.",

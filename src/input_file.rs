@@ -121,19 +121,33 @@ pub fn open_regular(path: &Path) -> Result<std::fs::File, ReadError> {
 
 /// The bytes of the regular file at `path`, at most `max_bytes` of them.
 pub fn read_regular(path: &Path, max_bytes: u64) -> Result<Vec<u8>, ReadError> {
+    let mut bytes = Vec::new();
+    read_regular_into(path, max_bytes, &mut bytes)?;
+    Ok(bytes)
+}
+
+/// [`read_regular`] into `bytes` (cleared first), so that a caller reading
+/// many files can reuse one buffer. The buffer is sized from the file's
+/// length up front, so a large file is read in a few calls without copies.
+pub fn read_regular_into(
+    path: &Path,
+    max_bytes: u64,
+    bytes: &mut Vec<u8>,
+) -> Result<(), ReadError> {
+    bytes.clear();
     let file = open_regular(path)?;
     let len = file.metadata().map_err(ReadError::Io)?.len();
     if len > max_bytes {
         return Err(ReadError::TooLarge(len));
     }
-    let mut bytes = Vec::new();
+    bytes.reserve(usize::try_from(len).unwrap_or(0).saturating_add(1));
     file.take(max_bytes.saturating_add(1))
-        .read_to_end(&mut bytes)
+        .read_to_end(bytes)
         .map_err(ReadError::Io)?;
     if bytes.len() as u64 > max_bytes {
         return Err(ReadError::TooLarge(bytes.len() as u64));
     }
-    Ok(bytes)
+    Ok(())
 }
 
 impl From<ReadError> for std::io::Error {

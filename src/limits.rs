@@ -32,3 +32,9 @@ pub const MAX_JOINT_SAMPLES: u64 = 20_000_000;
 /// Largest feature-space cache entry read, in bytes: a space of 512
 /// parameters written as JSON is about 40 MB.
 pub const MAX_CACHE_ENTRY_BYTES: u64 = 64 * 1024 * 1024;
+/// Largest retargeted-library cache entry read, in bytes: the 177 clips of
+/// Bandai-Namco-1 (26,000 frames) take about 60 MB.
+pub const MAX_LIBRARY_CACHE_ENTRY_BYTES: u64 = 1024 * 1024 * 1024;
+/// Most retargeted libraries kept in the cache; storing one more removes
+/// the least recently used.
+pub const MAX_LIBRARY_CACHE_ENTRIES: usize = 4;

@@ -4,6 +4,8 @@
 //! library with its fitted feature space and the pose prior), so that
 //! `watch` rebuilds fit nothing; `build` uses the on-disk cache instead.
 
+pub mod prior_cache;
+
 use crate::animation::Animation;
 use crate::board::Board;
 use crate::diag::{Diagnostics, Warned};
@@ -14,6 +16,7 @@ use crate::lift::{LiftSkeleton, PosePrior};
 use crate::settings::Settings;
 use crate::source::SourceMap;
 use crate::synth::library::{LibraryOrigin, MotionLibrary};
+use crate::synth::library_cache::LibraryCache;
 use crate::synth::storyboard::DrawnPose;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -145,8 +148,9 @@ impl Pipeline {
         })
     }
 
-    /// The pose prior of `library` (the kept one when it is the same).
-    fn prior(&mut self, library: &Arc<MotionLibrary>) -> Arc<PosePrior> {
+    /// The pose prior of `library` (the kept one when it is the same, else
+    /// from the cache beside the library's entry, else fitted).
+    pub fn prior(&mut self, library: &Arc<MotionLibrary>) -> Arc<PosePrior> {
         if let Some(prior) = &self.prior {
             return prior.clone();
         }
@@ -154,12 +158,28 @@ impl Pipeline {
         let clips: Vec<&crate::mocap::Clip> =
             library.library.clips.iter().map(|c| &c.clip).collect();
         let lift = &self.settings.lift;
-        let prior = Arc::new(prior_from_clips_with(
-            &skeleton,
-            &clips,
-            lift.prior_stride,
-            &lift.prior,
-        ));
+        let cached = self
+            .cache
+            .as_ref()
+            .zip(library.cache_key.as_ref())
+            .map(|(cache, key)| (LibraryCache::beside(cache), key));
+        let stored = cached.as_ref().and_then(|(cache, key)| {
+            prior_cache::load(cache, key, &skeleton, lift.prior_stride, &lift.prior)
+        });
+        let prior = Arc::new(stored.unwrap_or_else(|| {
+            let fitted = prior_from_clips_with(&skeleton, &clips, lift.prior_stride, &lift.prior);
+            if let Some((cache, key)) = &cached {
+                prior_cache::store(
+                    cache,
+                    key,
+                    &skeleton,
+                    lift.prior_stride,
+                    &lift.prior,
+                    &fitted,
+                );
+            }
+            fitted
+        }));
         self.prior = Some(prior.clone());
         prior
     }

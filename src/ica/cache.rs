@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 
 /// The version of the cache format and of the fitting algorithm; bump it
 /// whenever either changes so that old entries miss.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 const FORMAT_TAG: &str = "ekonte-ica-feature-space";
 
 /// The content hash naming one cache entry (64 hex digits).
@@ -87,6 +87,11 @@ impl Cache {
     /// A cache in `dir` (created when the first entry is stored).
     pub fn new(dir: impl Into<PathBuf>) -> Cache {
         Cache { dir: dir.into() }
+    }
+
+    /// The folder the entries are kept in (other caches keep theirs beside).
+    pub fn dir(&self) -> &Path {
+        &self.dir
     }
 
     fn path(&self, key: &CacheKey) -> PathBuf {

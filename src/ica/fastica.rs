@@ -9,7 +9,7 @@
 use super::rng::SplitMix64;
 use super::tanh::tanh;
 use ndarray::linalg::general_mat_mul;
-use ndarray::{Array2, ArrayView2, Axis, Zip};
+use ndarray::{s, Array2, ArrayView2, Axis, Zip};
 
 /// The outcome of a FastICA run.
 #[derive(Debug, Clone)]
@@ -25,38 +25,151 @@ pub struct FastIca {
     pub change: f64,
 }
 
+/// Frames per block of the iteration: each block's products and tanh run
+/// while its data is in cache, and the blocks' sums are added in block
+/// order, so results do not depend on how many threads run them.
+const BLOCK: usize = 2048;
+
+/// Random starts tried on a subsample before the full fit ([`fastica`]).
+pub const STARTS: u64 = 4;
+
+/// About how many frames the starts are compared on.
+const SUBSAMPLE_FRAMES: usize = 4096;
+
+/// E log cosh ν for a standard normal ν: the negentropy reference.
+const GAUSSIAN_LOG_COSH: f64 = 0.374_567_207_491_438_9;
+
 /// Separates whitened data `x` (m×T, one row per whitened component, rows
 /// of unit variance and mutually uncorrelated) into independent components.
 ///
-/// Single-threaded and in a fixed order, so a seed gives bit-identical results.
+/// FastICA finds a local optimum of the contrast; which one depends on the
+/// start. [`STARTS`] random starts (seeds `seed`, `seed + 1`, …) are each
+/// iterated to convergence on every k-th frame (about [`SUBSAMPLE_FRAMES`]
+/// of them), the one whose sources have the largest negentropy sum
+/// ([`objective`]) is kept, and the fit is finished on all frames from it.
+/// Frames are processed in blocks on all cores, each block's sums added in
+/// a fixed order, so a seed gives bit-identical results on any machine.
 pub fn fastica(x: ArrayView2<f64>, a1: f64, tol: f64, max_iter: usize, seed: u64) -> FastIca {
     let (m, frames) = x.dim();
     let x = x.as_standard_layout();
-    // The rows of `b` are the unmixing vectors (b = Wᵀ), as in sklearn, so
-    // that b·x is the m×T matrix of current source estimates.
+    let step = frames / SUBSAMPLE_FRAMES;
+    let start = if step >= 2 {
+        let sub = x.slice(s![.., ..;step]).as_standard_layout().into_owned();
+        let mut best: Option<(f64, Array2<f64>)> = None;
+        for k in 0..STARTS {
+            let run = iterate(
+                sub.view(),
+                initial(m, seed.wrapping_add(k)),
+                a1,
+                tol,
+                max_iter,
+            );
+            let j = objective(sub.view(), run.unmixing.view());
+            if best.as_ref().is_none_or(|(b, _)| j > *b) {
+                best = Some((j, run.unmixing));
+            }
+        }
+        best.map(|(_, w)| w.reversed_axes().as_standard_layout().into_owned())
+    } else {
+        None
+    };
+    let b = start.unwrap_or_else(|| initial(m, seed));
+    iterate(x.view(), b, a1, tol, max_iter)
+}
+
+/// The orthonormalised Gaussian matrix of `seed` (rows act on whitened data).
+fn initial(m: usize, seed: u64) -> Array2<f64> {
     let mut rng = SplitMix64::new(seed);
-    let mut b = symmetric_decorrelation(Array2::from_shape_fn((m, m), |_| rng.next_gaussian()));
-    let mut bx = Array2::<f64>::zeros((m, frames));
-    let mut next = Array2::<f64>::zeros((m, m));
-    let mut mean_gprime = vec![0.0; m];
+    symmetric_decorrelation(Array2::from_shape_fn((m, m), |_| rng.next_gaussian()))
+}
+
+/// The negentropy sum J = Σᵢ (E log cosh yᵢ − E log cosh ν)² of the
+/// sources y = Wᵀ x (unmixing vectors in the columns of `unmixing`).
+pub fn objective(x: ArrayView2<f64>, unmixing: ArrayView2<f64>) -> f64 {
+    let y = unmixing.t().dot(&x);
+    y.rows()
+        .into_iter()
+        .map(|row| {
+            let mean = row.iter().map(|&v| log_cosh(v)).sum::<f64>() / row.len().max(1) as f64;
+            (mean - GAUSSIAN_LOG_COSH).powi(2)
+        })
+        .sum()
+}
+
+/// log cosh y = |y| + ln(1 + e^(−2|y|)) − ln 2, without overflow.
+fn log_cosh(y: f64) -> f64 {
+    let a = y.abs();
+    a + (-2.0 * a).exp().ln_1p() - std::f64::consts::LN_2
+}
+
+/// The symmetric fixed-point iteration (eq. 12 and 11) from `b` (rows are
+/// the unmixing vectors, b = Wᵀ, as in sklearn).
+fn iterate(x: ArrayView2<f64>, mut b: Array2<f64>, a1: f64, tol: f64, max_iter: usize) -> FastIca {
+    let (m, frames) = x.dim();
+    let blocks: Vec<(usize, usize)> = (0..frames)
+        .step_by(BLOCK)
+        .map(|s| (s, (s + BLOCK).min(frames)))
+        .collect();
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(blocks.len())
+        .max(1);
+    let mut partial = vec![(Array2::<f64>::zeros((m, m)), vec![0.0; m]); blocks.len()];
     let mut change = f64::INFINITY;
     for iteration in 1..=max_iter {
-        general_mat_mul(1.0, &b, &x, 0.0, &mut bx);
-        // bx becomes g(bx) in place; mean_gprime collects E{g′(wᵢᵀx)}.
-        for (row, gp) in bx.axis_iter_mut(Axis(0)).zip(mean_gprime.iter_mut()) {
-            *gp = a1
-                * (1.0 - tanh_in_place(row.into_slice().expect("row-major"), a1) / frames as f64);
+        let one = |(&(s0, s1), out): (&(usize, usize), &mut (Array2<f64>, Vec<f64>)),
+                   bx: &mut Array2<f64>| {
+            let xs = x.slice(s![.., s0..s1]);
+            let mut bx = bx.slice_mut(s![.., ..s1 - s0]);
+            general_mat_mul(1.0, &b, &xs, 0.0, &mut bx);
+            // bx becomes g(bx) in place; out.1 collects Σ tanh² per row.
+            for (row, sq) in bx.axis_iter_mut(Axis(0)).zip(out.1.iter_mut()) {
+                *sq = tanh_in_place(row.into_slice().expect("row-major"), a1);
+            }
+            general_mat_mul(1.0, &bx, &xs.t(), 0.0, &mut out.0);
+        };
+        if threads == 1 {
+            let mut bx = Array2::<f64>::zeros((m, BLOCK.min(frames)));
+            for job in blocks.iter().zip(partial.iter_mut()) {
+                one(job, &mut bx);
+            }
+        } else {
+            let mut jobs: Vec<Vec<_>> = (0..threads).map(|_| Vec::new()).collect();
+            for (k, job) in blocks.iter().zip(partial.iter_mut()).enumerate() {
+                jobs[k % threads].push(job);
+            }
+            std::thread::scope(|scope| {
+                for list in jobs {
+                    let one = &one;
+                    scope.spawn(move || {
+                        let mut bx = Array2::<f64>::zeros((m, BLOCK));
+                        for job in list {
+                            one(job, &mut bx);
+                        }
+                    });
+                }
+            });
         }
-        // Eq. 12 for all i at once: wᵢ⁺ = E{x g(wᵢᵀx)} − E{g′(wᵢᵀx)} wᵢ.
-        general_mat_mul(1.0 / frames as f64, &bx, &x.t(), 0.0, &mut next);
-        for ((mut row, old), gp) in next
+        // The blocks' sums, in block order.
+        let mut next = Array2::<f64>::zeros((m, m));
+        let mut squares = vec![0.0; m];
+        for (p, sq) in &partial {
+            next += p;
+            for (a, b) in squares.iter_mut().zip(sq) {
+                *a += b;
+            }
+        }
+        next /= frames as f64;
+        // Eq. 12 for all i at once: wᵢ⁺ = E{x g(wᵢᵀx)} − E{g′(wᵢᵀx)} wᵢ,
+        // with E{g′} = a₁(1 − E{tanh²}).
+        for ((mut row, old), sq) in next
             .axis_iter_mut(Axis(0))
             .zip(b.axis_iter(Axis(0)))
-            .zip(&mean_gprime)
+            .zip(&squares)
         {
-            row.scaled_add(-gp, &old);
+            row.scaled_add(-a1 * (1.0 - sq / frames as f64), &old);
         }
-        let new = symmetric_decorrelation(next.clone());
+        let new = symmetric_decorrelation(next);
         change = Zip::from(new.rows())
             .and(b.rows())
             .fold(0.0f64, |acc, w1, w| acc.max((w1.dot(&w).abs() - 1.0).abs()));
@@ -100,13 +213,14 @@ fn tanh_in_place(row: &mut [f64], a1: f64) -> f64 {
     (partial[0] + partial[1]) + (partial[2] + partial[3]) + tail
 }
 
-/// y ← tanh(a₁y) over a row, with 4-wide AVX2 instructions where the CPU
-/// has them. Rust never fuses a·b + c on its own, so both paths round every
-/// operation the same way and give bit-identical results.
+/// y ← tanh(a₁y) over a row, with 4-wide AVX2 and FMA instructions where
+/// the CPU has them. Rust never fuses a·b + c on its own and the explicit
+/// fused multiply-adds are exactly rounded on both paths, so they give
+/// bit-identical results.
 fn map_tanh(row: &mut [f64], a1: f64) {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2, checked just above.
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX2 and FMA, checked just above.
         unsafe { map_tanh_avx2(row, a1) };
         return;
     }
@@ -114,7 +228,7 @@ fn map_tanh(row: &mut [f64], a1: f64) {
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 fn map_tanh_avx2(row: &mut [f64], a1: f64) {
     map_tanh_portable(row, a1);
 }

@@ -22,14 +22,16 @@ pub fn tanh(x: f64) -> f64 {
 }
 
 /// exp(z) for z in [−2·SATURATION, 0]: z = k ln 2 + r with |r| ≤ ln 2 / 2,
-/// exp(r) by its Taylor series to degree 13 (truncation below 1e-17), times 2^k
-/// built directly in the exponent bits.
+/// exp(r) by its Taylor series to degree 13 (truncation below 1e-17) in
+/// Horner form with fused multiply-adds (exactly rounded, so the same on
+/// every machine; one instruction where the CPU has FMA), times 2^k built
+/// directly in the exponent bits.
 #[inline]
 fn exp_nonpositive(z: f64) -> f64 {
     let shifted = z * std::f64::consts::LOG2_E + ROUNDER;
     let k = shifted - ROUNDER;
     let r = (z - k * LN2_HI) - k * LN2_LO;
-    let mut p = 1.0 / 6_227_020_800.0; // 1/13!
+    let mut p: f64 = 1.0 / 6_227_020_800.0; // 1/13!
     for c in [
         1.0 / 479_001_600.0,
         1.0 / 39_916_800.0,
@@ -45,7 +47,7 @@ fn exp_nonpositive(z: f64) -> f64 {
         1.0,
         1.0,
     ] {
-        p = p * r + c;
+        p = p.mul_add(r, c);
     }
     // The low bits of `shifted` hold k; 2^k has the biased exponent k + 1023.
     let k_bits = shifted.to_bits().wrapping_sub(ROUNDER.to_bits());

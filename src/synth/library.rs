@@ -8,6 +8,7 @@
 //! the whole [`MotionLibrary`] in memory between rebuilds.
 
 use super::contact::{detect, find_legs, Leg};
+use super::library_cache::{LibraryCache, LibraryKey};
 use super::matching::{MotionDatabase, SampleClip};
 use crate::board::{Board, LibraryRef};
 use crate::diag::{Diagnostic, Diagnostics, Warned};
@@ -36,6 +37,9 @@ pub struct MotionLibrary {
     /// The floor height of the clips: the mean over clips of their lowest
     /// joint (sampled every fifth frame).
     pub floor: f64,
+    /// The key of the library in the on-disk cache, when it was read from
+    /// or stored in one (what is derived from it can be cached under it).
+    pub cache_key: Option<LibraryKey>,
 }
 
 /// Where a library came from, with what identifies its version.
@@ -123,6 +127,38 @@ impl MotionLibrary {
             fps: board.fps as f64,
             ..LibraryOptions::default()
         };
+        let mut cache_warnings = Vec::new();
+        let cached = match (&board.library, &origin, cache) {
+            (
+                LibraryRef::Folder { path, span },
+                LibraryOrigin::Folder { files, .. },
+                Some(cache),
+            ) => {
+                let paths: Vec<PathBuf> = files.iter().map(|f| f.0.clone()).collect();
+                LibraryKey::of_folder(
+                    path,
+                    &paths,
+                    humanoid,
+                    options.height,
+                    board.fps,
+                    &IcaSettings::default(),
+                )
+                .map(|key| (LibraryCache::beside(cache), key, *span))
+            }
+            _ => None,
+        };
+        if let Some((libraries, key, span)) = &cached {
+            match libraries.load(key, origin.clone()) {
+                Ok(Some(library)) => {
+                    return Ok(Warned {
+                        value: library,
+                        warnings: Vec::new(),
+                    })
+                }
+                Ok(None) => {}
+                Err(w) => cache_warnings.push(w.at(*span, "the library named here")),
+            }
+        }
         let mut library = match &board.library {
             LibraryRef::Stdlib => {
                 let files: Vec<(PathBuf, &str)> = crate::stdlib::MOTIONS
@@ -153,6 +189,17 @@ impl MotionLibrary {
         }
         let mut built = Self::from_library(origin, library, options.height, board.fps, cache)?;
         skipped.append(&mut built.warnings);
+        // Only a library that loaded without a word is kept: a cached one
+        // could not repeat warnings that point into its BVH texts.
+        if let Some((libraries, key, span)) = &cached {
+            if skipped.is_empty() && LibraryOrigin::of(board) == built.value.origin {
+                match libraries.store(key, &built.value) {
+                    Ok(()) => built.value.cache_key = Some(key.clone()),
+                    Err(w) => cache_warnings.push(w.at(*span, "the library named here")),
+                }
+            }
+        }
+        skipped.append(&mut cache_warnings);
         built.warnings = skipped;
         Ok(built)
     }
@@ -201,6 +248,7 @@ impl MotionLibrary {
                 height,
                 fps,
                 floor,
+                cache_key: None,
             },
             warnings,
         })

@@ -294,6 +294,35 @@ impl MotionDatabase {
         })
     }
 
+    /// The database [`MotionDatabase::build_with`] made, from its parts as
+    /// a cache stored them: the stacked sources are the clips' sources in
+    /// order, so the result is the built database bit for bit.
+    pub fn from_parts(
+        posture: PostureSpace,
+        features: FeatureSpace,
+        clips: Vec<DbClip>,
+        legs: Vec<usize>,
+    ) -> MotionDatabase {
+        let rows: usize = clips.iter().map(|c| c.y.nrows()).sum();
+        let mut stacked = Array2::zeros((rows, features.components()));
+        let mut owners = Vec::with_capacity(rows);
+        let mut start = 0;
+        for (c, clip) in clips.iter().enumerate() {
+            let t = clip.y.nrows();
+            stacked.slice_mut(s![start..start + t, ..]).assign(&clip.y);
+            owners.extend((0..t).map(|f| (c, f)));
+            start += t;
+        }
+        MotionDatabase {
+            posture,
+            features,
+            clips,
+            legs,
+            stacked,
+            owners,
+        }
+    }
+
     /// The squared distance of the legs' θ of `piece`'s first and last
     /// frames from those of `a` and `b`.
     pub fn leg_distance(&self, piece: &Piece, a: ArrayView1<f64>, b: ArrayView1<f64>) -> f64 {

@@ -9,6 +9,7 @@
 
 pub mod action;
 pub mod baseline;
+pub mod bytes;
 pub mod contact;
 pub mod displacement;
 pub mod hermite;
@@ -16,6 +17,8 @@ pub mod hinges;
 pub mod inbetween;
 pub mod keyframes;
 pub mod library;
+pub mod library_cache;
+pub mod library_codec;
 pub mod matching;
 pub mod root;
 pub mod root_blend;

@@ -1,0 +1,300 @@
+//! The retargeted motion library of a folder, cached beside the feature
+//! spaces so that a build reads it back in milliseconds instead of parsing
+//! and retargeting every BVH file again.
+//!
+//! An entry is keyed by the contents of the folder's `.bvh` files and
+//! `labels.txt` (with their names and the folder's path), the humanoid, the
+//! frame rate and height, the ICA settings and the ekonte executable that
+//! wrote it (its length and modification time: a rebuilt ekonte may
+//! retarget differently, so it starts afresh). Entries are read only as
+//! regular files up to [`MAX_LIBRARY_CACHE_ENTRY_BYTES`] and checked as
+//! they are decoded ([`super::library_codec`]); at most
+//! [`MAX_LIBRARY_CACHE_ENTRIES`] are kept, the least recently used removed.
+//!
+//! Codes: W0630 an entry cannot be read (it is rebuilt), W0631 an entry
+//! cannot be written.
+
+use super::bytes::roomy;
+use super::library::{LibraryOrigin, MotionLibrary};
+use super::library_codec::{decode, encode};
+use crate::diag::Diagnostic;
+use crate::disk::write_with;
+use crate::ica::{Cache, IcaSettings};
+use crate::input_file::{read_regular, read_regular_into, ReadError};
+use crate::limits::{MAX_FILE_BYTES, MAX_LIBRARY_CACHE_ENTRIES, MAX_LIBRARY_CACHE_ENTRY_BYTES};
+use crate::skeleton::Skeleton;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The first bytes of an entry: what it is and the version of its layout.
+const MAGIC: &[u8; 16] = b"ekonte-library-1";
+/// The file name extension of entries.
+const EXTENSION: &str = "eklib";
+/// The file name extension of what is derived from an entry.
+const DERIVED: &str = "ekderived";
+
+/// What identifies a retargeted library: a BLAKE3 hash of everything it
+/// was made from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LibraryKey([u8; 32]);
+
+impl LibraryKey {
+    /// The key of the library in folder `dir` whose files are `files` (as
+    /// [`LibraryOrigin::of`] lists them), retargeted onto `humanoid` of
+    /// `height` metres at `fps`; `None` when a file cannot be read (the
+    /// library is then loaded without the cache, which reports why).
+    pub fn of_folder(
+        dir: &Path,
+        files: &[PathBuf],
+        humanoid: &Skeleton,
+        height: f64,
+        fps: u32,
+        ica: &IcaSettings,
+    ) -> Option<LibraryKey> {
+        let digests = file_digests(files)?;
+        let mut h = blake3::Hasher::new();
+        h.update(MAGIC);
+        h.update(env!("CARGO_PKG_VERSION").as_bytes());
+        h.update(&executable_identity());
+        h.update(dir.as_os_str().as_encoded_bytes());
+        h.update(serde_json::to_string(humanoid).ok()?.as_bytes());
+        h.update(serde_json::to_string(ica).ok()?.as_bytes());
+        h.update(&height.to_le_bytes());
+        h.update(&fps.to_le_bytes());
+        for (file, digest) in files.iter().zip(&digests) {
+            let name = file.file_name().unwrap_or_default().as_encoded_bytes();
+            h.update(&(name.len() as u64).to_le_bytes());
+            h.update(name);
+            h.update(digest.as_bytes());
+        }
+        Some(LibraryKey(*h.finalize().as_bytes()))
+    }
+
+    fn file_name(&self) -> String {
+        format!("{}.{EXTENSION}", blake3::Hash::from(self.0).to_hex())
+    }
+}
+
+/// The BLAKE3 hash of each file, read on two threads.
+fn file_digests(files: &[PathBuf]) -> Option<Vec<blake3::Hash>> {
+    let digests = |files: &[PathBuf]| -> Option<Vec<blake3::Hash>> {
+        let mut buffer = Vec::new();
+        files
+            .iter()
+            .map(|path| {
+                read_regular_into(path, MAX_FILE_BYTES as u64, &mut buffer).ok()?;
+                Some(blake3::hash(&buffer))
+            })
+            .collect()
+    };
+    let (first, second) = files.split_at(files.len().div_ceil(2));
+    std::thread::scope(|scope| {
+        let other = scope.spawn(|| digests(second));
+        let mut out = digests(first)?;
+        out.extend(other.join().ok()??);
+        Some(out)
+    })
+}
+
+/// The length and modification time of the running executable (empty when
+/// unknown), so that a rebuilt ekonte does not read an older one's entries.
+fn executable_identity() -> Vec<u8> {
+    let Some(meta) = std::env::current_exe()
+        .ok()
+        .and_then(|p| std::fs::metadata(p).ok())
+    else {
+        return Vec::new();
+    };
+    let mut out = meta.len().to_le_bytes().to_vec();
+    if let Ok(since) = meta
+        .modified()
+        .map(|m| m.duration_since(std::time::UNIX_EPOCH).unwrap_or_default())
+    {
+        out.extend_from_slice(&since.as_nanos().to_le_bytes());
+    }
+    out
+}
+
+/// The retargeted libraries kept in a feature-space cache's folder.
+#[derive(Debug, Clone)]
+pub struct LibraryCache {
+    dir: PathBuf,
+}
+
+impl LibraryCache {
+    /// The library cache in the folder of `cache`.
+    pub fn beside(cache: &Cache) -> LibraryCache {
+        LibraryCache {
+            dir: cache.dir().to_path_buf(),
+        }
+    }
+
+    fn path(&self, key: &LibraryKey) -> PathBuf {
+        self.dir.join(key.file_name())
+    }
+
+    /// The library stored under `key`, given `origin`; `Ok(None)` when there
+    /// is none, a warning W0630 when the entry cannot be used (not a regular
+    /// file, too large, damaged).
+    pub fn load(
+        &self,
+        key: &LibraryKey,
+        origin: LibraryOrigin,
+    ) -> Result<Option<MotionLibrary>, Diagnostic> {
+        let path = self.path(key);
+        let mut bytes = Vec::new();
+        if let Ok(meta) = std::fs::metadata(&path) {
+            bytes = roomy(
+                usize::try_from(meta.len().min(MAX_LIBRARY_CACHE_ENTRY_BYTES)).unwrap_or(0) + 1,
+            );
+        }
+        match read_regular_into(&path, MAX_LIBRARY_CACHE_ENTRY_BYTES, &mut bytes) {
+            Ok(()) => {}
+            Err(ReadError::NotFound) => return Ok(None),
+            Err(e) => return Err(warn("W0630", &path, &e)),
+        }
+        if bytes.len() < MAGIC.len() + 32 || &bytes[..MAGIC.len()] != MAGIC {
+            return Err(warn("W0630", &path, &"it is not a library cache entry"));
+        }
+        if bytes[MAGIC.len()..MAGIC.len() + 32] != key.0 {
+            return Err(warn("W0630", &path, &"it was stored under another key"));
+        }
+        let library = decode(&bytes[MAGIC.len() + 32..], origin, Some(key.clone()))
+            .map_err(|e| warn("W0630", &path, &e))?;
+        touch(&path);
+        Ok(Some(library))
+    }
+
+    /// Stores `library` under `key`, atomically, then removes the least
+    /// recently used entries beyond [`MAX_LIBRARY_CACHE_ENTRIES`]; a warning
+    /// W0631 when it cannot be written.
+    pub fn store(&self, key: &LibraryKey, library: &MotionLibrary) -> Result<(), Diagnostic> {
+        let path = self.path(key);
+        let Some(payload) = encode(library) else {
+            return Ok(());
+        };
+        if (payload.len() + MAGIC.len() + 32) as u64 > MAX_LIBRARY_CACHE_ENTRY_BYTES {
+            return Ok(());
+        }
+        std::fs::create_dir_all(&self.dir).map_err(|e| warn("W0631", &path, &e))?;
+        write_with(&path, |w| {
+            w.write_all(MAGIC)?;
+            w.write_all(&key.0)?;
+            w.write_all(&payload)?;
+            w.flush()
+        })
+        .map_err(|e| warn("W0631", &path, &e))?;
+        self.evict(&path);
+        Ok(())
+    }
+
+    fn derived_path(&self, key: &LibraryKey, what: &[u8]) -> PathBuf {
+        let tag = blake3::hash(what).to_hex();
+        self.dir.join(format!(
+            "{}-{}.{DERIVED}",
+            blake3::Hash::from(key.0).to_hex(),
+            &tag[..16]
+        ))
+    }
+
+    /// The bytes stored with [`LibraryCache::store_derived`] for the library
+    /// of `key` and the description `what`; `Ok(None)` when there are none,
+    /// W0630 when they cannot be read. The caller decodes and checks them.
+    pub fn load_derived(
+        &self,
+        key: &LibraryKey,
+        what: &[u8],
+    ) -> Result<Option<Vec<u8>>, Diagnostic> {
+        let path = self.derived_path(key, what);
+        let bytes = match read_regular(&path, MAX_LIBRARY_CACHE_ENTRY_BYTES) {
+            Ok(bytes) => bytes,
+            Err(ReadError::NotFound) => return Ok(None),
+            Err(e) => return Err(warn("W0630", &path, &e)),
+        };
+        let head = blake3::hash(what);
+        if bytes.len() < 32 || bytes[..32] != *head.as_bytes() {
+            return Err(warn("W0630", &path, &"it was stored for something else"));
+        }
+        Ok(Some(bytes[32..].to_vec()))
+    }
+
+    /// Stores `bytes` derived from the library of `key` (e.g. its pose
+    /// prior) as described by `what`; removed with the library's entry.
+    pub fn store_derived(
+        &self,
+        key: &LibraryKey,
+        what: &[u8],
+        bytes: &[u8],
+    ) -> Result<(), Diagnostic> {
+        let path = self.derived_path(key, what);
+        if !self.path(key).is_file() {
+            return Ok(());
+        }
+        write_with(&path, |w| {
+            w.write_all(blake3::hash(what).as_bytes())?;
+            w.write_all(bytes)?;
+            w.flush()
+        })
+        .map_err(|e| warn("W0631", &path, &e))
+    }
+
+    /// Removes the oldest entries (by modification time) beyond the limit,
+    /// never `keep`, and what was derived from them.
+    fn evict(&self, keep: &Path) {
+        let Ok(read) = std::fs::read_dir(&self.dir) else {
+            return;
+        };
+        let mut entries: Vec<(std::time::SystemTime, PathBuf)> = read
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|x| x == EXTENSION) && p != keep)
+            .filter_map(|p| Some((std::fs::metadata(&p).ok()?.modified().ok()?, p)))
+            .collect();
+        entries.sort();
+        let excess = (entries.len() + 1).saturating_sub(MAX_LIBRARY_CACHE_ENTRIES);
+        let removed: Vec<String> = entries
+            .into_iter()
+            .take(excess)
+            .filter(|(_, p)| std::fs::remove_file(p).is_ok())
+            .filter_map(|(_, p)| Some(p.file_stem()?.to_string_lossy().into_owned()))
+            .collect();
+        if removed.is_empty() {
+            return;
+        }
+        for p in std::fs::read_dir(&self.dir)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .map(|e| e.path())
+        {
+            let derived_of_removed = p.extension().is_some_and(|x| x == DERIVED)
+                && p.file_name()
+                    .map(|n| n.to_string_lossy())
+                    .is_some_and(|n| removed.iter().any(|r| n.starts_with(r.as_str())));
+            if derived_of_removed {
+                let _ = std::fs::remove_file(p);
+            }
+        }
+    }
+}
+
+/// Marks an entry as just used, for eviction (failure only makes it older).
+fn touch(path: &Path) {
+    if let Ok(file) = std::fs::File::options().append(true).open(path) {
+        let _ = file.set_modified(std::time::SystemTime::now());
+    }
+}
+
+fn warn(code: &'static str, path: &Path, e: &dyn std::fmt::Display) -> Diagnostic {
+    let verb = if code == "W0630" { "read" } else { "write" };
+    Diagnostic::warning(
+        code,
+        format!(
+            "cannot {verb} the motion-library cache entry {}: {e}",
+            path.display()
+        ),
+    )
+    .with_help(
+        "the library is read from its BVH files instead; delete the cache folder if this persists",
+    )
+}
