@@ -102,7 +102,13 @@ def main():
     p.add_argument("--scales", type=int, nargs="+", default=[1, 4, 16])
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--solvers", nargs="+", default=["svd", "eigh"])
+    p.add_argument("--blas-threads", type=int, default=None,
+                   help="limit NumPy's BLAS to this many threads (on a loaded machine one thread "
+                        "is often sklearn's best: spinning BLAS threads slow it down many times)")
     args = p.parse_args()
+    if args.blas_threads:
+        from threadpoolctl import threadpool_limits
+        threadpool_limits(args.blas_threads)
 
     base = np.load(args.npy)
     rng = np.random.default_rng(0)

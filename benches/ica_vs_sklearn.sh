@@ -7,7 +7,7 @@
 # size: the speed-up over sklearn's faster solver and the objective (the
 # negentropy sum J) against the median of sklearn's over seeds 0-4.
 #
-# Usage: benches/ica_vs_sklearn.sh [--scales 1 4 16] [--repeats 5] [--solvers svd eigh]
+# Usage: benches/ica_vs_sklearn.sh [--scales 1 4 16] [--repeats 5] [--solvers svd eigh] [--blas-threads 1]
 # Not part of `cargo test`.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -7,7 +7,7 @@
 # (check, lifting per figure, compile per case). Goals: a case under 0.3 s
 # warm, lifting under 5 ms per figure (medians).
 #
-# Usage: benches/storyboard_cases.sh [CASES]   (needs hyperfine; not part of `cargo test`)
+# Usage: [EVAL_LIMIT=N] benches/storyboard_cases.sh [CASES]   (needs hyperfine; not part of `cargo test`)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 count="${1:-8}"
@@ -22,7 +22,7 @@ done
 export EKONTE_CACHE_DIR="$PWD/$work/cache"
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
 /usr/bin/time -f "eval storyboard: %e s wall, %U s user" target/release/ekonte eval storyboard \
-    --cases "$bench/cases" --library "$work/train" --dump "$work/dump" --json "$work/eval.json" |
+    --cases "$bench/cases" --library "$work/train" --dump "$work/dump" --json "$work/eval.json" ${EVAL_LIMIT:+--limit "$EVAL_LIMIT"} |
     grep -E "cases in|compile|^\|" | head -20
 python3 - "$work/eval.json" <<'PY'
 import json, statistics, sys

@@ -6,6 +6,7 @@
 //! eq. 12 and then made orthonormal together by symmetric decorrelation
 //! W ← (W Wᵀ)^-1/2 W, the constraint of eq. 11.
 
+use super::blocks;
 use super::rng::SplitMix64;
 use super::tanh::tanh;
 use ndarray::linalg::general_mat_mul;
@@ -33,6 +34,9 @@ const BLOCK: usize = 2048;
 /// Random starts tried on a subsample before the full fit ([`fastica`]).
 pub const STARTS: u64 = 4;
 
+/// Most iterations of a start (the best is finished on all frames anyway).
+const START_ITERATIONS: usize = 200;
+
 /// About how many frames the starts are compared on.
 const SUBSAMPLE_FRAMES: usize = 4096;
 
@@ -55,18 +59,21 @@ pub fn fastica(x: ArrayView2<f64>, a1: f64, tol: f64, max_iter: usize, seed: u64
     let step = frames / SUBSAMPLE_FRAMES;
     let start = if step >= 2 {
         let sub = x.slice(s![.., ..;step]).as_standard_layout().into_owned();
+        // The starts run side by side, each on one thread.
+        let seeds: Vec<u64> = (0..STARTS).map(|k| seed.wrapping_add(k)).collect();
+        let runs = blocks::map(
+            &seeds,
+            || (),
+            |&s, _| {
+                let limit = max_iter.min(START_ITERATIONS);
+                let run = iterate(sub.view(), initial(m, s), a1, tol, limit, false);
+                (objective(sub.view(), run.unmixing.view()), run.unmixing)
+            },
+        );
         let mut best: Option<(f64, Array2<f64>)> = None;
-        for k in 0..STARTS {
-            let run = iterate(
-                sub.view(),
-                initial(m, seed.wrapping_add(k)),
-                a1,
-                tol,
-                max_iter,
-            );
-            let j = objective(sub.view(), run.unmixing.view());
+        for (j, w) in runs {
             if best.as_ref().is_none_or(|(b, _)| j > *b) {
-                best = Some((j, run.unmixing));
+                best = Some((j, w));
             }
         }
         best.map(|(_, w)| w.reversed_axes().as_standard_layout().into_owned())
@@ -74,7 +81,7 @@ pub fn fastica(x: ArrayView2<f64>, a1: f64, tol: f64, max_iter: usize, seed: u64
         None
     };
     let b = start.unwrap_or_else(|| initial(m, seed));
-    iterate(x.view(), b, a1, tol, max_iter)
+    iterate(x.view(), b, a1, tol, max_iter, true)
 }
 
 /// The orthonormalised Gaussian matrix of `seed` (rows act on whitened data).
@@ -103,53 +110,40 @@ fn log_cosh(y: f64) -> f64 {
 }
 
 /// The symmetric fixed-point iteration (eq. 12 and 11) from `b` (rows are
-/// the unmixing vectors, b = Wᵀ, as in sklearn).
-fn iterate(x: ArrayView2<f64>, mut b: Array2<f64>, a1: f64, tol: f64, max_iter: usize) -> FastIca {
+/// the unmixing vectors, b = Wᵀ, as in sklearn), on all cores when
+/// `parallel`.
+fn iterate(
+    x: ArrayView2<f64>,
+    mut b: Array2<f64>,
+    a1: f64,
+    tol: f64,
+    max_iter: usize,
+    parallel: bool,
+) -> FastIca {
     let (m, frames) = x.dim();
-    let blocks: Vec<(usize, usize)> = (0..frames)
-        .step_by(BLOCK)
-        .map(|s| (s, (s + BLOCK).min(frames)))
-        .collect();
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(blocks.len())
-        .max(1);
-    let mut partial = vec![(Array2::<f64>::zeros((m, m)), vec![0.0; m]); blocks.len()];
+    let ranges = blocks::ranges(frames, BLOCK);
     let mut change = f64::INFINITY;
     for iteration in 1..=max_iter {
-        let one = |(&(s0, s1), out): (&(usize, usize), &mut (Array2<f64>, Vec<f64>)),
-                   bx: &mut Array2<f64>| {
-            let xs = x.slice(s![.., s0..s1]);
-            let mut bx = bx.slice_mut(s![.., ..s1 - s0]);
+        // Per block: g(b·x) and its products with x, Σ tanh² per row.
+        let block = |rows: &std::ops::Range<usize>, bx: &mut Array2<f64>| {
+            let xs = x.slice(s![.., rows.clone()]);
+            let mut bx = bx.slice_mut(s![.., ..rows.len()]);
             general_mat_mul(1.0, &b, &xs, 0.0, &mut bx);
-            // bx becomes g(bx) in place; out.1 collects Σ tanh² per row.
-            for (row, sq) in bx.axis_iter_mut(Axis(0)).zip(out.1.iter_mut()) {
-                *sq = tanh_in_place(row.into_slice().expect("row-major"), a1);
-            }
-            general_mat_mul(1.0, &bx, &xs.t(), 0.0, &mut out.0);
+            let squares: Vec<f64> = bx
+                .axis_iter_mut(Axis(0))
+                .map(|row| tanh_in_place(row.into_slice().expect("row-major"), a1))
+                .collect();
+            let mut product = Array2::<f64>::zeros((m, m));
+            general_mat_mul(1.0, &bx, &xs.t(), 0.0, &mut product);
+            (product, squares)
         };
-        if threads == 1 {
-            let mut bx = Array2::<f64>::zeros((m, BLOCK.min(frames)));
-            for job in blocks.iter().zip(partial.iter_mut()) {
-                one(job, &mut bx);
-            }
+        let scratch = || Array2::<f64>::zeros((m, BLOCK.min(frames)));
+        let partial: Vec<(Array2<f64>, Vec<f64>)> = if parallel {
+            blocks::map(&ranges, scratch, block)
         } else {
-            let mut jobs: Vec<Vec<_>> = (0..threads).map(|_| Vec::new()).collect();
-            for (k, job) in blocks.iter().zip(partial.iter_mut()).enumerate() {
-                jobs[k % threads].push(job);
-            }
-            std::thread::scope(|scope| {
-                for list in jobs {
-                    let one = &one;
-                    scope.spawn(move || {
-                        let mut bx = Array2::<f64>::zeros((m, BLOCK));
-                        for job in list {
-                            one(job, &mut bx);
-                        }
-                    });
-                }
-            });
-        }
+            let mut bx = scratch();
+            ranges.iter().map(|r| block(r, &mut bx)).collect()
+        };
         // The blocks' sums, in block order.
         let mut next = Array2::<f64>::zeros((m, m));
         let mut squares = vec![0.0; m];

@@ -42,13 +42,12 @@ impl FeatureSpace {
     ) -> Result<Warned<FeatureSpace>, Diagnostics> {
         settings.validate().map_err(|d| vec![d])?;
         input::check(data).map_err(|d| vec![d])?;
-        let (pca, centred) = pca::fit(data).map_err(|d| vec![d])?;
+        let pca = pca::fit(data).map_err(|d| vec![d])?;
         let mut warnings = Vec::new();
         let (m, warning) = pca::choose_components(&pca.eigenvalues, settings.components);
         warnings.extend(warning);
         let whitening = pca::whitening(&pca, m);
-        let x = pca::whiten(&whitening, &centred);
-        drop(centred);
+        let x = pca::whiten(&whitening, data, &pca.mean);
         let ica = fastica::fastica(
             x.view(),
             settings.a1,
@@ -251,9 +250,26 @@ impl FeatureSpace {
     /// When `thetas` does not have n columns.
     pub fn project_all(&self, thetas: ArrayView2<f64>) -> Array2<f64> {
         assert_eq!(thetas.ncols(), self.params(), "posture length");
-        let centred = pca::centre(thetas, &self.mean);
-        let mut y = Array2::<f64>::zeros((thetas.nrows(), self.components()));
-        general_mat_mul(1.0, &centred, &self.separating.t(), 0.0, &mut y);
+        // By blocks of frames on all cores, each centred in a scratch buffer.
+        const BLOCK: usize = 4096;
+        let (frames, n) = thetas.dim();
+        let ranges = super::blocks::ranges(frames, BLOCK);
+        let parts = super::blocks::map(
+            &ranges,
+            || Array2::<f64>::zeros((BLOCK.min(frames), n)),
+            |rows, scratch| {
+                let mut centred = scratch.slice_mut(s![..rows.len(), ..]);
+                centred.assign(&thetas.slice(s![rows.clone(), ..]));
+                centred -= &self.mean;
+                let mut part = Array2::<f64>::zeros((rows.len(), self.components()));
+                general_mat_mul(1.0, &centred, &self.separating.t(), 0.0, &mut part);
+                part
+            },
+        );
+        let mut y = Array2::<f64>::zeros((frames, self.components()));
+        for (rows, part) in ranges.into_iter().zip(parts) {
+            y.slice_mut(s![rows, ..]).assign(&part);
+        }
         y
     }
 
@@ -275,7 +291,7 @@ impl FeatureSpace {
     /// When `thetas` does not have n columns.
     pub fn whiten_all(&self, thetas: ArrayView2<f64>) -> Array2<f64> {
         assert_eq!(thetas.ncols(), self.params(), "posture length");
-        pca::whiten(&self.whitening, &pca::centre(thetas, &self.mean)).reversed_axes()
+        pca::whiten(&self.whitening, thetas, &self.mean).reversed_axes()
     }
 }
 

@@ -11,6 +11,7 @@
 //! FastICA did not converge, W0602 fewer components than asked for,
 //! W0620–W0621 cache entry unreadable or unwritable (the space is fitted anyway).
 
+pub mod blocks;
 pub mod cache;
 pub mod fastica;
 pub mod feature_space;

@@ -1,6 +1,7 @@
 //! Principal component analysis of posture vectors: the mean C (paper eq. 1),
 //! the covariance and its eigendecomposition E, D, and the whitening V = D^-1/2 Eᵀ (eq. 4).
 
+use super::blocks;
 use super::settings::ComponentRule;
 use crate::diag::Diagnostic;
 use ndarray::linalg::general_mat_mul;
@@ -38,17 +39,43 @@ pub fn centre(data: ArrayView2<f64>, mean: &Array1<f64>) -> Array2<f64> {
     centred
 }
 
+/// Frames per block of the covariance and whitening products.
+const BLOCK: usize = 4096;
+
+/// The covariance (1/T) Σₜ θ′(t) θ′(t)ᵀ, summed over blocks of frames on
+/// all cores (each block centred in a scratch buffer, not the whole
+/// matrix), the blocks added in order.
+fn covariance(data: ArrayView2<f64>, mean: &Array1<f64>) -> Array2<f64> {
+    let (frames, n) = data.dim();
+    let parts = blocks::map(
+        &blocks::ranges(frames, BLOCK),
+        || Array2::<f64>::zeros((BLOCK.min(frames), n)),
+        |rows, scratch| {
+            let mut centred = scratch.slice_mut(ndarray::s![..rows.len(), ..]);
+            centred.assign(&data.slice(ndarray::s![rows.clone(), ..]));
+            centred -= mean;
+            let mut part = Array2::<f64>::zeros((n, n));
+            general_mat_mul(1.0, &centred.t(), &centred, 0.0, &mut part);
+            part
+        },
+    );
+    let mut cov = Array2::<f64>::zeros((n, n));
+    for p in &parts {
+        cov += p;
+    }
+    cov / frames as f64
+}
+
 /// Fits PCA on a checked T×n matrix (T ≥ 2, all values finite).
 ///
 /// Errors: E0604 when every frame is the same posture (zero variance),
 /// E0605 when values are so large that the covariance overflows,
 /// E0606 when the eigendecomposition does not converge.
-pub fn fit(data: ArrayView2<f64>) -> Result<(Pca, Array2<f64>), Diagnostic> {
-    let (frames, n) = data.dim();
+pub fn fit(data: ArrayView2<f64>) -> Result<Pca, Diagnostic> {
+    let frames = data.nrows();
+    let n = data.ncols();
     let mean = mean(data);
-    let centred = centre(data, &mean);
-    let mut cov = Array2::<f64>::zeros((n, n));
-    general_mat_mul(1.0 / frames as f64, &centred.t(), &centred, 0.0, &mut cov);
+    let mut cov = covariance(data, &mean);
     if cov.iter().any(|v| !v.is_finite()) {
         return Err(Diagnostic::error(
             "E0605",
@@ -76,14 +103,11 @@ pub fn fit(data: ArrayView2<f64>) -> Result<(Pca, Array2<f64>), Diagnostic> {
             "the eigendecomposition of the covariance did not converge",
         )
     })?;
-    Ok((
-        Pca {
-            mean,
-            eigenvalues,
-            eigenvectors,
-        },
-        centred,
-    ))
+    Ok(Pca {
+        mean,
+        eigenvalues,
+        eigenvectors,
+    })
 }
 
 /// Eigenvalues (descending, clamped at 0) and eigenvectors (columns, sign-fixed)
@@ -162,11 +186,28 @@ pub fn whitening(pca: &Pca, m: usize) -> Array2<f64> {
     v
 }
 
-/// x(t) = V θ′(t) (eq. 4) for every frame, as a row-major m×T matrix
-/// (one row per component, the layout the FastICA iteration reads fastest).
-pub fn whiten(v: &Array2<f64>, centred: &Array2<f64>) -> Array2<f64> {
-    let mut x = Array2::<f64>::zeros((v.nrows(), centred.nrows()));
-    general_mat_mul(1.0, v, &centred.t(), 0.0, &mut x);
+/// x(t) = V (θ(t) − C) (eq. 4) for every frame, as a row-major m×T matrix
+/// (one row per component, the layout the FastICA iteration reads fastest),
+/// by blocks of frames on all cores without centring the whole matrix.
+pub fn whiten(v: &Array2<f64>, data: ArrayView2<f64>, mean: &Array1<f64>) -> Array2<f64> {
+    let (frames, n) = data.dim();
+    let ranges = blocks::ranges(frames, BLOCK);
+    let parts = blocks::map(
+        &ranges,
+        || Array2::<f64>::zeros((BLOCK.min(frames), n)),
+        |rows, scratch| {
+            let mut centred = scratch.slice_mut(ndarray::s![..rows.len(), ..]);
+            centred.assign(&data.slice(ndarray::s![rows.clone(), ..]));
+            centred -= mean;
+            let mut part = Array2::<f64>::zeros((v.nrows(), rows.len()));
+            general_mat_mul(1.0, v, &centred.t(), 0.0, &mut part);
+            part
+        },
+    );
+    let mut x = Array2::<f64>::zeros((v.nrows(), frames));
+    for (rows, part) in ranges.into_iter().zip(parts) {
+        x.slice_mut(ndarray::s![.., rows]).assign(&part);
+    }
     x
 }
 
@@ -186,9 +227,9 @@ mod tests {
     #[test]
     fn whitened_data_has_identity_covariance() {
         let data = random_correlated(3000, 12, 1);
-        let (pca, centred) = fit(data.view()).unwrap();
+        let pca = fit(data.view()).unwrap();
         let v = whitening(&pca, 12);
-        let x = whiten(&v, &centred);
+        let x = whiten(&v, data.view(), &pca.mean);
         let cov = x.dot(&x.t()) / x.ncols() as f64;
         let err = (&cov - &Array2::<f64>::eye(12))
             .iter()
@@ -199,7 +240,7 @@ mod tests {
     #[test]
     fn eigenvectors_are_orthonormal_and_sorted() {
         let data = random_correlated(500, 8, 2);
-        let (pca, _) = fit(data.view()).unwrap();
+        let pca = fit(data.view()).unwrap();
         let e = &pca.eigenvectors;
         let err = (&e.t().dot(e) - &Array2::<f64>::eye(8))
             .iter()

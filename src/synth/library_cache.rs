@@ -298,3 +298,100 @@ fn warn(code: &'static str, path: &Path, e: &dyn std::fmt::Display) -> Diagnosti
         "the library is read from its BVH files instead; delete the cache folder if this persists",
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::source::SourceMap;
+
+    /// A folder library of four stdlib clips, and a board that names it.
+    fn folder_board(dir: &Path) -> crate::board::Board {
+        let clips = dir.join("clips");
+        std::fs::create_dir_all(&clips).unwrap();
+        for (name, text) in crate::stdlib::MOTIONS.iter().take(4) {
+            std::fs::write(clips.join(name), text).unwrap();
+        }
+        let text = format!(
+            "library \"{}\"\nfps 30\ncast {{\n  a: humanoid(height: 1.7m)\n}}\npanel 1s {{\n  a at (0m, 0m)\n}}\n",
+            clips.display()
+        );
+        crate::check::check_text(&dir.join("t.ekonte"), &text)
+            .result
+            .expect("checks")
+            .value
+    }
+
+    #[test]
+    fn a_folder_library_is_stored_then_read_back_and_a_damaged_entry_is_rebuilt() {
+        let dir = tempfile::tempdir().unwrap();
+        let board = folder_board(dir.path());
+        let cache = Cache::new(dir.path().join("cache"));
+        let load = || MotionLibrary::load(&board, Some(&cache), &mut SourceMap::new()).unwrap();
+        let first = load();
+        assert!(first.warnings.is_empty(), "{:?}", first.warnings);
+        let key = first.value.cache_key.clone().expect("stored");
+        let entry = LibraryCache::beside(&cache).path(&key);
+        assert!(entry.is_file());
+        let second = load();
+        assert!(second.warnings.is_empty());
+        assert_eq!(second.value.cache_key, Some(key.clone()));
+        assert_eq!(second.value.library.theta, first.value.library.theta);
+        assert_eq!(encode(&second.value), encode(&first.value));
+        // A truncated entry is a warning, and the library is loaded from its clips.
+        let bytes = std::fs::read(&entry).unwrap();
+        std::fs::write(&entry, &bytes[..bytes.len() / 2]).unwrap();
+        let third = load();
+        assert!(
+            third.warnings.iter().any(|w| w.code == "W0630"),
+            "{:?}",
+            third.warnings
+        );
+        assert_eq!(third.value.library.theta, first.value.library.theta);
+        // …and stored again whole.
+        assert_eq!(std::fs::read(&entry).unwrap(), bytes);
+        // A changed clip changes the key.
+        let clip = dir.path().join("clips").join(crate::stdlib::MOTIONS[0].0);
+        let mut text = std::fs::read_to_string(&clip).unwrap();
+        text.push('\n');
+        std::fs::write(&clip, text).unwrap();
+        assert_ne!(load().value.cache_key, Some(key));
+    }
+
+    #[test]
+    fn at_most_the_limit_of_libraries_is_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        let cache = LibraryCache {
+            dir: dir.path().to_path_buf(),
+        };
+        for i in 0..MAX_LIBRARY_CACHE_ENTRIES + 2 {
+            let path = dir.path().join(format!("{i:064}.{EXTENSION}"));
+            std::fs::write(&path, b"x").unwrap();
+            let age = std::time::Duration::from_secs(1000 - i as u64);
+            let file = std::fs::File::options().append(true).open(&path).unwrap();
+            file.set_modified(std::time::SystemTime::now() - age)
+                .unwrap();
+        }
+        let derived = dir.path().join(format!("{:064}-abc.{DERIVED}", 0));
+        std::fs::write(&derived, b"x").unwrap();
+        let keep = dir.path().join(format!("{:064}.{EXTENSION}", 99));
+        std::fs::write(&keep, b"x").unwrap();
+        cache.evict(&keep);
+        let left = std::fs::read_dir(dir.path())
+            .unwrap()
+            .filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .path()
+                    .extension()
+                    .is_some_and(|x| x == EXTENSION)
+            })
+            .count();
+        assert_eq!(left, MAX_LIBRARY_CACHE_ENTRIES);
+        assert!(keep.is_file());
+        assert!(
+            !derived.exists(),
+            "what was derived from a removed entry goes with it"
+        );
+        assert!(!dir.path().join(format!("{:064}.{EXTENSION}", 0)).exists());
+    }
+}
