@@ -46,7 +46,6 @@ fn main() {
     let mut pipeline = Pipeline::new(ekonte::synth::library::default_cache());
     let (mut check_ms, mut lift_ms_per_figure, mut compile_ms) = (vec![], vec![], vec![]);
     for file in &files {
-        // The dumped storyboards name the library they were made with; use ours.
         let text = std::fs::read_to_string(file).expect("a case");
         let text = replace_library(&text, &library);
         let path = file.with_extension("bench.ekonte");
@@ -86,17 +85,16 @@ fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1000.0
 }
 
-/// `text` with its `library "…"` line naming `library`.
+/// `text` naming `library` on its first line instead of any library it
+/// names (the dumped storyboards name none: eval passes the library).
 fn replace_library(text: &str, library: &Path) -> String {
-    text.lines()
-        .map(|l| {
-            if l.trim_start().starts_with("library ") {
-                format!("library \"{}\"", library.display())
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
-        + "\n"
+    let mut out = format!("library \"{}\"\n", library.display());
+    for l in text
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("library "))
+    {
+        out.push_str(l);
+        out.push('\n');
+    }
+    out
 }

@@ -35,7 +35,8 @@ PY
 lib="$(realpath "$work/train")"
 runs=()
 for f in $(ls "$work"/dump/*.ekonte | grep -v '\.bench\.' | head -n "$count"); do
-    sed "s|^library .*|library \"$lib\"|" "$f" > "${f%.ekonte}.bench.ekonte"
+    # The dumped storyboards name no library (eval passes it): name DEV-TRAIN.
+    { echo "library \"$lib\""; grep -v '^library ' "$f"; } > "${f%.ekonte}.bench.ekonte"
     runs+=("target/release/ekonte build ${f%.ekonte}.bench.ekonte -o $work/out.glb")
 done
 target/release/ekonte build "${runs[0]##* build }" > /dev/null 2>&1 || true   # fill the cache
