@@ -53,6 +53,16 @@ pub fn encode(lib: &MotionLibrary) -> Option<Vec<u8>> {
     }
     posture(&mut w, &library.posture);
     w.array2(&library.theta);
+    w.usize(library.proportions.bones.len());
+    for bone in &library.proportions.bones {
+        match bone {
+            None => w.u8(0),
+            Some(length) => {
+                w.u8(1);
+                w.f64(*length);
+            }
+        }
+    }
     w.usize(library.clips.len());
     for c in &library.clips {
         w.str(&c.name);
@@ -124,6 +134,16 @@ pub fn decode(
     };
     let lib_posture = read_posture(&mut r)?;
     let theta = r.array2()?;
+    let bone_count = r.count(1)?;
+    let mut bones = Vec::with_capacity(bone_count);
+    for _ in 0..bone_count {
+        bones.push(match r.u8()? {
+            0 => None,
+            1 => Some(r.f64()?).filter(|l| l.is_finite() && *l >= 0.0),
+            _ => return Err(Bad("a bone length is neither given nor absent")),
+        });
+    }
+    let proportions = crate::mocap::proportions::Proportions { bones };
     if theta.ncols() != lib_posture.dim() {
         return Err(Bad("θ does not have the posture space's width"));
     }
@@ -226,6 +246,7 @@ pub fn decode(
             clips,
             posture: lib_posture,
             theta,
+            proportions,
             warnings: Vec::new(),
         },
         all: MotionDatabase::from_parts(db_posture, features, db_clips, db_legs),
