@@ -17,6 +17,22 @@ pub struct Animation {
     pub frames: usize,
     /// One track per cast member, in cast order.
     pub tracks: Vec<Track>,
+    /// The storyboard camera at every frame, framing and following the
+    /// panels' subjects and moving as the panels say (`crate::framing`);
+    /// empty until framed: the panels' cameras then stand still.
+    #[serde(skip_serializing_if = "Vec::is_empty", default)]
+    pub camera: Vec<CameraFrame>,
+}
+
+/// The storyboard camera at one frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CameraFrame {
+    /// Index into `Board::panels` of the panel shown.
+    pub panel: usize,
+    /// Eye and the point looked at, stage metres.
+    pub eye: [f64; 3],
+    pub target: [f64; 3],
+    pub projection: crate::board::Projection,
 }
 
 /// One character's motion.

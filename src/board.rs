@@ -59,6 +59,14 @@ pub struct Panel {
     pub start_frame: u64,
     pub end_frame: u64,
     pub camera: Camera,
+    /// How the camera frames and follows its subjects through the panel,
+    /// for a preset camera (`camera medium three-quarter on aki`); `None`
+    /// for an explicit or named camera, which stays where it is put.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub framing: Option<Framing>,
+    /// The camera's moves inside the panel, in the order written.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub moves: Vec<CameraMove>,
     /// The size (width, height) in pixels of the picture the panel's
     /// drawings are drawn in (`canvas`): drawings are then read through the
     /// camera's own picture. `None`: each drawing is fitted to the stage.
@@ -106,6 +114,109 @@ pub struct Camera {
     /// The preset it came from, e.g. `full three-quarter`, if any.
     pub preset: Option<String>,
     pub span: Span,
+}
+
+/// A preset camera's framing: which shot size of which subjects, from
+/// which side, and how it follows them (issue 14).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Framing {
+    /// The shot size's name (`close-up`, `medium`, `full`, …).
+    pub shot: String,
+    /// The vertical extent (metres) and aim height (fraction of the
+    /// subjects' height) of the shot's definition, used for a shot that is
+    /// not one of the stdlib's body-framed sizes.
+    pub extent: [f64; 2],
+    /// Indices into [`Board::cast`] of the characters framed.
+    pub subjects: Vec<usize>,
+    /// The direction from the subjects to the camera on the stage (radians,
+    /// as [`StagePose::facing`]: 0 is towards +z, the audience) and its
+    /// elevation above the horizon.
+    pub azimuth: f64,
+    pub elevation: f64,
+    /// Vertical field of view, radians.
+    pub fov_y: f64,
+    /// How the camera keeps its subjects framed.
+    pub follow: Follow,
+    /// For an over-the-shoulder shot, the character whose shoulder is in
+    /// the foreground (framed with the subjects, at the frame's side).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shoulder: Option<usize>,
+}
+
+/// How a framed camera follows its subjects during a panel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Follow {
+    /// The camera travels alongside its subjects (the default): the shot
+    /// size stays, the gait's bob and sway filtered out.
+    Tracking,
+    /// The camera stays where the panel starts it and pans and tilts to
+    /// keep its subjects in the frame.
+    Panning,
+    /// A fixed camera framing everywhere its subjects go in the panel.
+    Locked,
+}
+
+/// A camera move inside a panel: what changes, when and how it eases.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CameraMove {
+    pub kind: MoveKind,
+    /// Start, seconds after the panel's start.
+    pub from: f64,
+    /// Duration, seconds (at least one frame).
+    pub over: f64,
+    pub easing: Easing,
+    pub span: Span,
+}
+
+/// What a camera move changes; angles in radians, lengths in metres.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum MoveKind {
+    /// Push in or pull out to another shot size of the same subjects.
+    Reframe { shot: String, extent: [f64; 2] },
+    /// Turn the view about the vertical through the eye (positive to the
+    /// left, counter-clockwise seen from above).
+    Pan { angle: f64 },
+    /// Turn the view up (positive) or down about the camera's right axis.
+    Tilt { angle: f64 },
+    /// Move the camera along its view by a distance (positive forward).
+    Dolly { distance: f64 },
+    /// Move the camera to a point, keeping its view direction.
+    DollyTo { point: [f64; 3] },
+    /// Move the camera sideways (positive to its right).
+    Truck { distance: f64 },
+    /// Raise (positive) or lower the camera, still looking at its target.
+    Crane { distance: f64 },
+    /// Change the vertical field of view to that of a focal length.
+    Zoom { fov_y: f64 },
+    /// Circle the target about the vertical (positive counter-clockwise
+    /// seen from above).
+    Orbit { angle: f64 },
+}
+
+/// How a move's progress runs from 0 to 1 over its duration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Easing {
+    Linear,
+    EaseIn,
+    EaseOut,
+    EaseInOut,
+}
+
+impl Easing {
+    /// The eased progress of a linear progress `x` (clamped to [0, 1]).
+    pub fn apply(self, x: f64) -> f64 {
+        let x = if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) };
+        match self {
+            Easing::Linear => x,
+            Easing::EaseIn => x * x,
+            Easing::EaseOut => 1.0 - (1.0 - x) * (1.0 - x),
+            // Smoothstep: zero velocity at both ends.
+            Easing::EaseInOut => x * x * (3.0 - 2.0 * x),
+        }
+    }
 }
 
 impl Board {

@@ -336,6 +336,36 @@ pub const CODES: &[Code] = &[
         explanation: "A canvas side is outside the allowed range of pixels.",
     },
     Code {
+        code: "E0430",
+        title: "angle names no character",
+        explanation: "A camera angle is followed by a character's name, but this angle takes none (only `over-the-shoulder` does).",
+    },
+    Code {
+        code: "E0431",
+        title: "character framed twice",
+        explanation: "A character is named twice after a camera's `on`; name each framed character once.",
+    },
+    Code {
+        code: "E0432",
+        title: "bad camera move",
+        explanation: "A camera move lacks its amount or has one of the wrong kind (pans, tilts and orbits take angles; dollies, trucks and cranes distances; zooms a lens).",
+    },
+    Code {
+        code: "E0433",
+        title: "move timing given twice",
+        explanation: "A camera move gives `from`, `over` or its easing more than once.",
+    },
+    Code {
+        code: "E0434",
+        title: "move outside its panel",
+        explanation: "A camera move starts outside its panel or takes no time.",
+    },
+    Code {
+        code: "E0435",
+        title: "push or pull without framing",
+        explanation: "A push in or pull out reframes the camera's subjects by another shot size, so the panel's camera must be a preset camera.",
+    },
+    Code {
         code: "E0501",
         title: "BVH file too large",
         explanation: "A BVH file is larger than the limit for one clip.",
@@ -759,6 +789,11 @@ pub const CODES: &[Code] = &[
         code: "W0407",
         title: "drawing faces away",
         explanation: "The drawing faces away from the facing the storyboard states.",
+    },
+    Code {
+        code: "W0430",
+        title: "move ends after its panel",
+        explanation: "A camera move runs past its panel's end, so the cut comes before the move reaches its end state.",
     },
     Code {
         code: "W0501",

@@ -253,15 +253,29 @@ impl Printer {
 
     fn panel_stmt(&mut self, s: &PanelStmt, d: usize) {
         match s {
-            PanelStmt::Camera(CameraSpec::Preset { shot, angle, on }) => {
+            PanelStmt::Camera(CameraSpec::Preset {
+                shot,
+                angle,
+                angle_of,
+                on,
+                more,
+                follow,
+            }) => {
                 let _ = write!(self.out, "camera {}", shot.name);
-                if let Some(a) = angle {
-                    let _ = write!(self.out, " {}", a.name);
+                for w in [angle, angle_of].into_iter().flatten() {
+                    let _ = write!(self.out, " {}", w.name);
                 }
                 if let Some(o) = on {
                     let _ = write!(self.out, " on {}", o.name);
+                    for m in more {
+                        let _ = write!(self.out, ", {}", m.name);
+                    }
+                }
+                if let Some(f) = follow {
+                    let _ = write!(self.out, " {}", f.name);
                 }
             }
+            PanelStmt::CameraMove(m) => self.camera_move(m),
             PanelStmt::Camera(CameraSpec::Explicit(b)) => {
                 self.word("camera ");
                 self.braced(b, d, |p, c, _| p.camera_prop(c));
@@ -340,6 +354,42 @@ impl Printer {
                     Some(ActionArg::Word(w)) => {
                         let _ = write!(self.out, " {}", w.name);
                     }
+                }
+            }
+        }
+    }
+
+    fn camera_move(&mut self, m: &MoveSpec) {
+        let _ = write!(self.out, "camera {}", m.verb.name);
+        if let Some(w) = &m.way {
+            let _ = write!(self.out, " {}", w.name);
+        }
+        if let Some(arg) = &m.arg {
+            self.word(if m.to { " to " } else { " " });
+            match arg {
+                MoveArg::Point(t) => self.tuple(t),
+                MoveArg::Amount(q) => self.quantity(q),
+                MoveArg::Word(w, q) => {
+                    self.word(&w.name);
+                    if let Some(q) = q {
+                        self.word(" ");
+                        self.quantity(q);
+                    }
+                }
+            }
+        }
+        for t in &m.timing {
+            match t {
+                MoveTiming::Over(q) => {
+                    self.word(" over ");
+                    self.quantity(q);
+                }
+                MoveTiming::From(q) => {
+                    self.word(" from ");
+                    self.quantity(q);
+                }
+                MoveTiming::Ease(e) => {
+                    let _ = write!(self.out, " {}", e.name);
                 }
             }
         }

@@ -35,6 +35,7 @@ pub mod disk;
 pub mod emit;
 pub mod eval;
 pub mod fmt;
+pub mod framing;
 pub mod ica;
 pub mod input_file;
 pub mod lift;

@@ -135,6 +135,7 @@ impl Pipeline {
         let mut animation = animation.value;
         stand_on_fitted_legs(&mut animation, board, &fitted);
         crate::synth::hinges::respect_hinges_and_floor(&mut animation, &fitted);
+        crate::framing::frame(&fitted, &mut animation);
         Ok(Warned {
             value: Animated {
                 board: fitted,

@@ -287,41 +287,51 @@ fn a_storyboard_without_panels_has_bodies_but_no_animation() {
 }
 
 #[test]
-fn the_camera_cuts_at_every_panel_start() {
+fn the_camera_follows_its_subjects_and_cuts_at_every_panel_start() {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/dialogue.ekonte");
     let board = board(&file);
     let anim = ekonte::pipeline::animate(&board).unwrap();
+    assert_eq!(anim.camera.len(), anim.frames, "a camera at every frame");
     let doc = ekonte::emit::gltf::document(&board, &anim);
     let dir = scratch("emit_gltf_camera");
     let out = dir.join("d.glb");
     std::fs::write(&out, doc.to_glb()).unwrap();
     let l = load(&out);
     let cam = l.gltf.nodes().find(|n| n.camera().is_some()).unwrap();
-    let anim = l.gltf.animations().next().unwrap();
-    let channels: Vec<_> = anim
+    let gltf_anim = l.gltf.animations().next().unwrap();
+    let channels: Vec<_> = gltf_anim
         .channels()
         .filter(|c| c.target().node().index() == cam.index())
         .collect();
     assert_eq!(channels.len(), 2);
+    let fps = f64::from(anim.fps);
     for ch in channels {
         assert_eq!(
             ch.sampler().interpolation(),
-            gltf::animation::Interpolation::Step
+            gltf::animation::Interpolation::Linear
         );
         let times: Vec<f32> = ch
             .reader(|_| Some(&l.buffer))
             .read_inputs()
             .unwrap()
             .collect();
-        let starts: Vec<f32> = board.panels.iter().map(|p| p.start as f32).collect();
-        assert_eq!(times, starts);
+        assert!(times.windows(2).all(|w| w[0] < w[1]));
+        for p in &board.panels {
+            assert!(times.contains(&((p.start_frame as f64 / fps) as f32)));
+        }
         if let Some(ReadOutputs::Translations(t)) = ch.reader(|_| Some(&l.buffer)).read_outputs() {
-            let eyes: Vec<[f32; 3]> = board
-                .panels
-                .iter()
-                .map(|p| p.camera.eye.map(|v| v as f32))
-                .collect();
-            assert_eq!(t.collect::<Vec<_>>(), eyes);
+            let t: Vec<[f32; 3]> = t.collect();
+            for (i, time) in times.iter().enumerate() {
+                let k = (f64::from(*time) * fps).round() as usize;
+                if (f64::from(*time) * fps - k as f64).abs() > 1e-3 {
+                    // The outgoing shot held just before a cut.
+                    assert_eq!(t[i], t[i - 1]);
+                    continue;
+                }
+                assert_eq!(t[i], anim.camera[k].eye.map(|v| v as f32));
+            }
+            // The camera moves inside a panel where Ren walks in.
+            assert_ne!(t[0], t[10]);
         }
     }
 }

@@ -38,6 +38,7 @@ fn standing(board: &Board) -> Animation {
             root: vec![pelvis; frames],
             rotations: vec![[0.0, 0.0, 0.0, 1.0]; frames * joints],
         }],
+        camera: Vec::new(),
     }
 }
 

@@ -3,7 +3,7 @@
 
 use super::defs::{Angle, NamedCamera, Shot};
 use super::Checker;
-use crate::board::{Camera, Projection, StagePose};
+use crate::board::{Camera, Follow, Framing, Projection, StagePose};
 use crate::diag::{did_you_mean, Diagnostic};
 use crate::source::Span;
 use crate::syntax::ast::{CameraSpec, Ident};
@@ -27,16 +27,23 @@ impl Checker<'_> {
         span: Span,
         subjects: &[Subject],
         stage: &[StagePose],
-    ) -> Option<Camera> {
+    ) -> Option<(Camera, Option<Framing>)> {
         match spec {
             CameraSpec::Explicit(props) => {
                 let c = self.camera_props(props, span)?;
-                Some(from_named(c, None, span))
+                Some((from_named(c, None, span), None))
             }
-            CameraSpec::Preset { shot, angle, on } => {
-                if angle.is_none() && on.is_none() {
+            CameraSpec::Preset {
+                shot,
+                angle,
+                angle_of,
+                on,
+                more,
+                follow,
+            } => {
+                if angle.is_none() && on.is_none() && follow.is_none() {
                     if let Some(c) = self.cameras.get(&shot.name) {
-                        return Some(from_named(c.clone(), Some(shot.name.clone()), span));
+                        return Some((from_named(c.clone(), Some(shot.name.clone()), span), None));
                     }
                 }
                 let Some(s) = self.shots.get(&shot.name).cloned() else {
@@ -48,43 +55,44 @@ impl Checker<'_> {
                         azimuth: 0.0,
                         elevation: 0.0,
                     },
-                    Some(a) => match self.angles.get(&a.name) {
-                        Some(a) => a.clone(),
-                        None => {
-                            let known: Vec<&str> = self.angles.keys().map(String::as_str).collect();
-                            let mut d = Diagnostic::error(
-                                "E0207",
-                                format!("unknown camera angle `{}`", a.name),
-                            )
-                            .at(a.span, "not an angle");
-                            d = match did_you_mean(&a.name, known.iter().copied()) {
-                                Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                                None => {
-                                    let mut k = known.clone();
-                                    k.sort_unstable();
-                                    d.with_help(format!(
-                                        "the angles are {}",
-                                        super::quoted_list(&k)
-                                    ))
-                                }
-                            };
-                            self.error(d);
+                    Some(a) => self.angle(a)?,
+                };
+                if let Some(extra) = angle_of {
+                    let d = Diagnostic::error(
+                        "E0430",
+                        format!("the angle `{}` names no character", angle.as_ref().map_or("", |a| a.name.as_str())),
+                    )
+                    .at(extra.span, "not expected here")
+                    .with_help("write the characters framed after `on`, like `camera medium three-quarter on aki, ren`");
+                    self.error(d);
+                    return None;
+                }
+                let chosen: Vec<Subject>;
+                let subjects = if let Some(first) = on {
+                    let mut v: Vec<Subject> = Vec::new();
+                    for who in std::iter::once(first).chain(more) {
+                        let i = self.character(who)?;
+                        if v.iter().any(|s| s.pose.character == i) {
+                            self.error(
+                                Diagnostic::error(
+                                    "E0431",
+                                    format!("`{}` is framed twice", who.name),
+                                )
+                                .at(who.span, "named again")
+                                .with_help("name each character once after `on`"),
+                            );
                             return None;
                         }
-                    },
-                };
-                let chosen: Vec<Subject>;
-                let subjects = match on {
-                    Some(who) => {
-                        let i = self.character(who)?;
                         let pose = stage.iter().find(|p| p.character == i)?.clone();
-                        chosen = vec![Subject {
+                        v.push(Subject {
                             pose,
                             height: self.cast[i].height,
-                        }];
-                        &chosen[..]
+                        });
                     }
-                    None => subjects,
+                    chosen = v;
+                    &chosen[..]
+                } else {
+                    subjects
                 };
                 let mut name = shot.name.clone();
                 if let Some(a) = angle {
@@ -92,9 +100,65 @@ impl Checker<'_> {
                 }
                 if let Some(o) = on {
                     name = format!("{name} on {}", o.name);
+                    for m in more {
+                        name = format!("{name}, {}", m.name);
+                    }
                 }
-                Some(preset(&s, &a, subjects, name, span))
+                let follow = match follow.as_ref().map(|f| f.name.as_str()) {
+                    Some("locked") => Follow::Locked,
+                    Some("panning") => Follow::Panning,
+                    _ => Follow::Tracking,
+                };
+                let framing = framing(&shot.name, &s, &a, subjects, follow);
+                let camera = self.start_camera(&framing, subjects, name, span);
+                Some((camera, Some(framing)))
             }
+        }
+    }
+
+    /// The angle called `a`, or E0207.
+    fn angle(&mut self, a: &Ident) -> Option<Angle> {
+        if let Some(a) = self.angles.get(&a.name) {
+            return Some(a.clone());
+        }
+        let known: Vec<&str> = self.angles.keys().map(String::as_str).collect();
+        let mut d = Diagnostic::error("E0207", format!("unknown camera angle `{}`", a.name))
+            .at(a.span, "not an angle");
+        d = match did_you_mean(&a.name, known.iter().copied()) {
+            Some(s) => d.with_help(format!("did you mean `{s}`?")),
+            None => {
+                let mut k = known.clone();
+                k.sort_unstable();
+                d.with_help(format!("the angles are {}", super::quoted_list(&k)))
+            }
+        };
+        self.error(d);
+        None
+    }
+
+    /// The camera at the panel's start: `framing` composed on its subjects
+    /// standing at their stage places (their arms left out), which the
+    /// drawings of the panel are read through.
+    fn start_camera(
+        &self,
+        framing: &Framing,
+        subjects: &[Subject],
+        name: String,
+        span: Span,
+    ) -> Camera {
+        let standing: Vec<(&crate::skeleton::Skeleton, f64, &StagePose)> = subjects
+            .iter()
+            .map(|s| (&self.cast[s.pose.character].skeleton, s.height, &s.pose))
+            .collect();
+        let (eye, target) = crate::framing::follow::standing_camera(framing, &standing);
+        Camera {
+            eye,
+            target,
+            projection: Projection::Perspective {
+                fov_y: framing.fov_y,
+            },
+            preset: Some(name),
+            span,
         }
     }
 
@@ -129,48 +193,28 @@ fn from_named(c: NamedCamera, preset: Option<String>, span: Span) -> Camera {
     }
 }
 
-/// Places a preset camera: aimed at the subjects' centre at the shot's share
-/// of their height, far enough to frame the shot (and all subjects), from the
-/// angle's azimuth relative to the subject's facing (or the audience's, for
-/// several subjects).
-fn preset(shot: &Shot, angle: &Angle, subjects: &[Subject], name: String, span: Span) -> Camera {
-    let n = subjects.len().max(1) as f64;
-    let (mut cx, mut cz, mut h) = (0.0, 0.0, 0.0);
-    for s in subjects {
-        cx += s.pose.position[0];
-        cz += s.pose.position[1];
-        h += s.height;
-    }
-    if subjects.is_empty() {
-        h = 1.7;
-    }
-    let (cx, cz, h) = (cx / n, cz / n, h / n);
-    let spread = subjects
-        .iter()
-        .map(|s| ((s.pose.position[0] - cx).powi(2) + (s.pose.position[1] - cz).powi(2)).sqrt())
-        .fold(0.0, f64::max);
+/// The framing of a preset: `shot` of `subjects` from `angle`'s azimuth
+/// relative to the subject's facing (or the audience's, for several
+/// subjects).
+fn framing(
+    name: &str,
+    shot: &Shot,
+    angle: &Angle,
+    subjects: &[Subject],
+    follow: Follow,
+) -> Framing {
     let heading = match subjects {
         [one] => one.pose.facing,
         _ => 0.0,
     };
-    // A 16:9 frame: the width framed must hold every subject.
-    let framed = shot.frames.max((2.0 * spread + 1.0) * 9.0 / 16.0);
-    let distance = (framed / 2.0) / (PRESET_FOV_Y / 2.0).tan();
-    let az = heading + angle.azimuth;
-    let el = angle.elevation;
-    let target = [cx, shot.height * h, cz];
-    let eye = [
-        target[0] + distance * el.cos() * az.sin(),
-        target[1] + distance * el.sin(),
-        target[2] + distance * el.cos() * az.cos(),
-    ];
-    Camera {
-        eye,
-        target,
-        projection: Projection::Perspective {
-            fov_y: PRESET_FOV_Y,
-        },
-        preset: Some(name),
-        span,
+    Framing {
+        shot: name.to_string(),
+        extent: [shot.frames, shot.height],
+        subjects: subjects.iter().map(|s| s.pose.character).collect(),
+        azimuth: heading + angle.azimuth,
+        elevation: angle.elevation,
+        fov_y: PRESET_FOV_Y,
+        follow,
+        shoulder: None,
     }
 }

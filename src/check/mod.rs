@@ -6,6 +6,7 @@
 //! Board with its warnings, or every diagnostic found.
 
 mod camera;
+mod camera_move;
 mod canvas;
 mod cast;
 mod defs;

@@ -127,6 +127,8 @@ impl Checker<'_> {
                     preset: None,
                     span,
                 },
+                framing: None,
+                moves: Vec::new(),
                 canvas: self.canvas,
                 directions: Vec::new(),
                 dialogue: Vec::new(),
@@ -138,6 +140,7 @@ impl Checker<'_> {
             };
             let mut involved: Vec<usize> = Vec::new();
             let mut own_camera: Option<(&CameraSpec, Span)> = None;
+            let mut moves: Vec<(&ast::MoveSpec, Span)> = Vec::new();
             let mut own_canvas: Option<Span> = None;
             // Placements apply at the panel's start, before anything else.
             for e in &p.body.entries {
@@ -198,6 +201,7 @@ impl Checker<'_> {
                             panel.canvas = self.canvas(c);
                         }
                     }
+                    PanelStmt::CameraMove(m) => moves.push((m, e.span)),
                     PanelStmt::Direction(s) => panel.directions.push(s.value.clone()),
                     PanelStmt::Say { speaker, line } => {
                         if let Some(c) = self.character(speaker) {
@@ -295,13 +299,20 @@ impl Checker<'_> {
                     CameraSpec::Preset {
                         shot: word("full"),
                         angle: Some(word("front")),
+                        angle_of: None,
                         on: None,
+                        more: Vec::new(),
+                        follow: None,
                     },
                     span,
                 )
             });
             match self.camera(&spec, sp, &subjects, &stage) {
-                Some(cam) => panel.camera = cam,
+                Some((cam, framing)) => {
+                    panel.camera = cam;
+                    panel.framing = framing;
+                    panel.moves = self.camera_moves(&moves, end - start, panel.framing.is_some());
+                }
                 // Reported here; the next panels do not inherit it and report it again.
                 None => camera_spec = None,
             }

@@ -48,6 +48,13 @@ pub enum EvalCommand {
     /// `ekonte eval artefacts examples/*.ekonte --suite --library
     /// ../shared/mocap/bandai-1`.
     Artefacts(super::eval_artefacts::ArtefactsArgs),
+    /// Shots framed by the body: storyboards built as `ekonte build` builds
+    /// them; for every panel whose camera frames subjects, the share of its
+    /// frames with every framed landmark inside the picture and the
+    /// headroom inside the shot's band (a panel passes at 99 %).
+    ///
+    /// `ekonte eval framing examples/*.ekonte --suite`.
+    Framing(super::eval_framing::FramingArgs),
     /// Storyboard benchmark cases made from any Bandai Namco clips by the
     /// protocol of `bench/storyboard-dev` (same format, schedule, truth,
     /// framing and sketch; its own seeded cameras and sketches), for tuning
@@ -104,6 +111,7 @@ pub fn run(args: EvalArgs) -> ExitCode {
         EvalCommand::Inbetween(args) => super::eval_inbetween::run_inbetween(args),
         EvalCommand::Storyboard(args) => super::eval_storyboard::run_storyboard(args),
         EvalCommand::Artefacts(args) => super::eval_artefacts::run_artefacts(args),
+        EvalCommand::Framing(args) => super::eval_framing::run_framing(args),
         EvalCommand::StoryboardCases(args) => {
             super::eval_storyboard_cases::run_storyboard_cases(args)
         }

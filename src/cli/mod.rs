@@ -7,6 +7,7 @@ mod stdio;
 mod compile;
 pub mod eval;
 pub mod eval_artefacts;
+pub mod eval_framing;
 pub mod eval_inbetween;
 pub mod eval_storyboard;
 pub mod eval_storyboard_cases;

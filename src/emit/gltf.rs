@@ -10,9 +10,13 @@
 //! character's joint nodes hang under an untransformed node named after the
 //! character.
 //!
-//! Core glTF cannot animate a camera's projection, so the one camera object
-//! has the first panel's projection; every cut's own eye, target and
-//! projection are listed in the camera node's `extras` (`cuts`).
+//! The framed camera track (`Animation::camera`) is written as one camera
+//! node keyed at every frame (linear, jumping at the cuts). Core glTF
+//! cannot animate a camera's projection, so where the projection changes
+//! between cuts there is one camera node per cut, each saying in its
+//! `extras` when it is the one to look through (`active`, seconds); a zoom
+//! inside a cut is listed there too (`yfov`). Every cut's eye, target and
+//! projection at its start are in the node's `extras` (`cuts`).
 
 use super::body::body;
 use super::buffer::{Bin, Usage};
@@ -77,9 +81,13 @@ pub fn document(board: &Board, anim: &Animation) -> Document {
         scene_nodes.push(armature);
         scene_nodes.push(body);
     }
-    if let Some(node) = add_camera(&mut root, &mut bin, &mut animation, board) {
-        scene_nodes.push(node);
-    }
+    scene_nodes.extend(add_cameras(
+        &mut root,
+        &mut bin,
+        &mut animation,
+        board,
+        anim,
+    ));
     if !animation.channels.is_empty() {
         root.push(gltf_json::Animation {
             extensions: None,
@@ -355,6 +363,68 @@ fn unit_f32(q: [f64; 4], previous: [f32; 4]) -> [f32; 4] {
     let dot: f64 = q.iter().zip(previous).map(|(a, b)| a * f64::from(b)).sum();
     let s = if dot < 0.0 { -1.0 } else { 1.0 };
     q.map(|v| (s * v) as f32)
+}
+
+/// Adds the camera nodes of the framed camera track (see
+/// [`camera::keyed`]), or without one the panels' fixed cameras.
+fn add_cameras(
+    root: &mut Root,
+    bin: &mut Bin,
+    animation: &mut AnimationParts,
+    board: &Board,
+    anim: &Animation,
+) -> Vec<Index<Node>> {
+    let keyed = camera::keyed(&anim.camera, anim.fps);
+    if keyed.is_empty() {
+        return add_camera(root, bin, animation, board)
+            .into_iter()
+            .collect();
+    }
+    let several = keyed.len() > 1;
+    let mut nodes = Vec::with_capacity(keyed.len());
+    for keys in &keyed {
+        let first = keys.panels[0];
+        let name = match (several, &board.panels[first].name) {
+            (false, _) => "storyboard camera".to_string(),
+            (true, Some(n)) => format!("camera {n}"),
+            (true, None) => format!("camera panel {}", first + 1),
+        };
+        let cam = root.push(camera::projection(&keys.projection, Some(name.clone())));
+        let cuts: Vec<serde_json::Value> = keys
+            .panels
+            .iter()
+            .map(|&i| {
+                let p = &board.panels[i];
+                serde_json::json!({"panel": i, "name": p.name, "start": p.start,
+                    "camera": extras::camera(&p.camera)})
+            })
+            .collect();
+        let zooms = keys.fov.windows(2).any(|w| w[0] != w[1]);
+        let mut extra = serde_json::json!({ "cuts": cuts, "active": keys.span });
+        if zooms {
+            extra["yfov"] = serde_json::json!({ "times": keys.times, "values": keys.fov });
+        }
+        let r0 = keys.rotations[0];
+        let node = root.push(Node {
+            name: Some(if several { name } else { "camera".into() }),
+            camera: Some(cam),
+            translation: Some(keys.translations[0]),
+            rotation: Some(NodeRotation(r0)),
+            extras: extras::raw(&extra),
+            ..Node::default()
+        });
+        if keys.times.len() > 1 {
+            let flat_t: Vec<f32> = keys.translations.iter().flatten().copied().collect();
+            let flat_r: Vec<f32> = keys.rotations.iter().flatten().copied().collect();
+            let input = bin.f32s(root, &keys.times, Type::Scalar, Usage::Other, true);
+            let t = bin.f32s(root, &flat_t, Type::Vec3, Usage::Other, false);
+            let r = bin.f32s(root, &flat_r, Type::Vec4, Usage::Other, false);
+            animation.add(node, Property::Translation, input, t, Interpolation::Linear);
+            animation.add(node, Property::Rotation, input, r, Interpolation::Linear);
+        }
+        nodes.push(node);
+    }
+    nodes
 }
 
 /// Adds the camera object and node, cut at every panel start (STEP).

@@ -11,6 +11,8 @@ pub mod artefacts_report;
 pub mod artefacts_suite;
 pub mod artefacts_verbs;
 pub mod clip_adapter;
+pub mod framing;
+pub mod framing_suite;
 pub mod inbetween;
 pub mod lift;
 pub mod lift_baselines;

@@ -198,6 +198,8 @@ pub struct Canvas {
 pub enum PanelStmt {
     Canvas(Canvas),
     Camera(CameraSpec),
+    /// `camera pans 30deg over 2s`.
+    CameraMove(MoveSpec),
     Direction(Str),
     Say {
         speaker: Ident,
@@ -238,10 +240,53 @@ pub enum CameraSpec {
     Preset {
         shot: Ident,
         angle: Option<Ident>,
+        /// The character an angle names (`over-the-shoulder ren`).
+        angle_of: Option<Ident>,
+        /// The first subject after `on`.
         on: Option<Ident>,
+        /// Further subjects (`on aki, ren`).
+        more: Vec<Ident>,
+        /// `locked`, `tracking` or `panning`.
+        follow: Option<Ident>,
     },
     /// `camera { eye (…) target (…) lens 35mm }`.
     Explicit(Block<CameraProp>),
+}
+
+/// A camera move inside a panel: `camera pushes in to close-up over 1s`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MoveSpec {
+    /// `pushes`, `pulls`, `pans`, `tilts`, `dollies`, `trucks`, `cranes`,
+    /// `zooms` or `orbits`.
+    pub verb: Ident,
+    /// `in` or `out`.
+    pub way: Option<Ident>,
+    /// Whether `to` was written before the argument.
+    pub to: bool,
+    pub arg: Option<MoveArg>,
+    /// `over 1s`, `from 0.5s` and easings, in the order written.
+    pub timing: Vec<MoveTiming>,
+}
+
+/// What a camera move goes to or by.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MoveArg {
+    /// A point `(x, y, z)`.
+    Point(Tuple),
+    /// An angle, a length or a focal length.
+    Amount(Quantity),
+    /// A word (a shot size, a direction), with an amount after a direction
+    /// (`right 1m`).
+    Word(Ident, Option<Quantity>),
+}
+
+/// A move's timing clause.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MoveTiming {
+    Over(Quantity),
+    From(Quantity),
+    /// `linear`, `ease-in`, `ease-out` or `ease-in-out`.
+    Ease(Ident),
 }
 
 /// One property of an explicit camera.

@@ -555,6 +555,100 @@ impl<'t> Builder<'t> {
         }
     }
 
+    fn camera_preset(&mut self, spec: Pair<'t, Rule>) -> Option<PanelStmt> {
+        let mut words = Vec::new();
+        let (mut on, mut more, mut follow) = (None, Vec::new(), None);
+        for c in spec.into_inner() {
+            match c.as_rule() {
+                Rule::ident => words.push(self.ident(c)),
+                Rule::camera_on => {
+                    for (i, who) in c
+                        .into_inner()
+                        .filter(|p| p.as_rule() == Rule::ident)
+                        .enumerate()
+                    {
+                        let who = self.ident(who);
+                        if i == 0 {
+                            on = Some(who);
+                        } else {
+                            more.push(who);
+                        }
+                    }
+                }
+                Rule::camera_follow => follow = Some(self.ident(c)),
+                _ => {}
+            }
+        }
+        let mut words = words.into_iter();
+        let shot = words.next()?;
+        Some(PanelStmt::Camera(CameraSpec::Preset {
+            shot,
+            angle: words.next(),
+            angle_of: words.next(),
+            on,
+            more,
+            follow,
+        }))
+    }
+
+    fn camera_move(&mut self, spec: Pair<'t, Rule>) -> Option<MoveSpec> {
+        let mut verb = None;
+        let (mut way, mut to, mut arg, mut timing) = (None, false, None, Vec::new());
+        for c in spec.into_inner() {
+            match c.as_rule() {
+                Rule::move_verb => verb = Some(self.ident(c)),
+                Rule::move_way => way = Some(self.ident(c)),
+                Rule::move_arg => {
+                    let mut word: Option<Ident> = None;
+                    for a in c.into_inner() {
+                        match a.as_rule() {
+                            Rule::kw_to => to = true,
+                            Rule::tuple => arg = Some(MoveArg::Point(self.tuple(a))),
+                            Rule::ident => word = Some(self.ident(a)),
+                            Rule::quantity => {
+                                let q = self.quantity(a);
+                                arg = Some(match word.take() {
+                                    Some(w) => MoveArg::Word(w, Some(q)),
+                                    None => MoveArg::Amount(q),
+                                });
+                            }
+                            _ => {}
+                        }
+                    }
+                    if let Some(w) = word {
+                        arg = Some(MoveArg::Word(w, None));
+                    }
+                }
+                Rule::move_timing => {
+                    let mut kw = None;
+                    for t in c.into_inner() {
+                        match t.as_rule() {
+                            Rule::kw_over | Rule::kw_from => kw = Some(t.as_rule()),
+                            Rule::move_ease => timing.push(MoveTiming::Ease(self.ident(t))),
+                            Rule::quantity => {
+                                let q = self.quantity(t);
+                                timing.push(if kw == Some(Rule::kw_over) {
+                                    MoveTiming::Over(q)
+                                } else {
+                                    MoveTiming::From(q)
+                                });
+                            }
+                            _ => {}
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        Some(MoveSpec {
+            verb: verb?,
+            way,
+            to,
+            arg,
+            timing,
+        })
+    }
+
     fn panel_stmt(&mut self, pair: Pair<'t, Rule>) -> Option<PanelStmt> {
         let rule = pair.as_rule();
         let mut inner = pair.into_inner().filter(|p| !is_keyword(p.as_rule()));
@@ -565,28 +659,8 @@ impl<'t> Builder<'t> {
                     Rule::camera_props => {
                         PanelStmt::Camera(CameraSpec::Explicit(self.camera_props(spec)))
                     }
-                    _ => {
-                        let (mut shot, mut angle, mut on) = (None, None, None);
-                        let mut after_on = false;
-                        for c in spec.into_inner() {
-                            match c.as_rule() {
-                                Rule::kw_on => after_on = true,
-                                Rule::ident => {
-                                    let id = self.ident(c);
-                                    if after_on {
-                                        on = Some(id);
-                                    } else if shot.is_none() {
-                                        shot = Some(id);
-                                    } else {
-                                        angle = Some(id);
-                                    }
-                                }
-                                _ => {}
-                            }
-                        }
-                        let shot = shot?;
-                        PanelStmt::Camera(CameraSpec::Preset { shot, angle, on })
-                    }
+                    Rule::camera_move => PanelStmt::CameraMove(self.camera_move(spec)?),
+                    _ => self.camera_preset(spec)?,
                 }
             }
             Rule::canvas => PanelStmt::Canvas(self.canvas(inner.next()?)),
@@ -710,6 +784,7 @@ pub(super) fn is_keyword(rule: Rule) -> bool {
             | Rule::kw_for
             | Rule::kw_camera
             | Rule::kw_on
+            | Rule::kw_over
             | Rule::kw_eye
             | Rule::kw_target
             | Rule::kw_lens

@@ -58,6 +58,7 @@ pub fn interpolate(board: &Board) -> Animation {
         fps: board.fps,
         frames,
         tracks,
+        camera: Vec::new(),
     }
 }
 

@@ -49,7 +49,9 @@ pub fn synthesize(
 /// motion library.
 pub fn interpolate(board: &Board) -> Result<Animation, Diagnostics> {
     check_size(board)?;
-    Ok(keyframes::interpolate(board))
+    let mut anim = keyframes::interpolate(board);
+    crate::framing::frame(board, &mut anim);
+    Ok(anim)
 }
 
 /// Refuses an animation too large to hold in memory ([`Board::check_size`]).

@@ -82,6 +82,7 @@ pub fn animate(
             fps: board.fps,
             frames,
             tracks,
+            camera: Vec::new(),
         },
         warnings,
     }

@@ -1,0 +1,166 @@
+//! `ekonte eval framing` (issue 14; brief, "What a viewer shows"): for every
+//! panel whose camera frames subjects by a body-framed shot size, in how
+//! many of its frames every framed landmark of the subjects is inside the
+//! picture, and whether the headroom above the highest is inside the
+//! shot's band. Frames while a move other than a push or pull runs (or
+//! after it) are left out: the move takes the camera where the user said;
+//! during a push or pull the frames are left out, after it they are judged
+//! by the shot it ends on.
+
+use crate::animation::{Animation, CameraFrame};
+use crate::board::{Board, Follow, MoveKind, Projection};
+use crate::framing::fit::View;
+use crate::framing::follow::subject_landmarks;
+use crate::framing::moves::progress;
+use crate::framing::shots::{body_shot, BodyShot};
+use serde::Serialize;
+
+/// The share of frames that must pass, for a panel to pass.
+pub const PASS_SHARE: f64 = 0.99;
+
+/// The framing of one panel.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PanelFraming {
+    /// The panel's name, or its number from 1.
+    pub panel: String,
+    /// The shot size (the last one, after a push or pull).
+    pub shot: String,
+    /// The names of the characters framed.
+    pub subjects: Vec<String>,
+    /// Frames judged.
+    pub frames: usize,
+    /// Frames with every framed landmark inside the picture.
+    pub inside: usize,
+    /// Frames whose headroom is inside the shot's band.
+    pub in_band: usize,
+    /// The smallest and largest headroom, fractions of the frame's height.
+    pub headroom: [f64; 2],
+    /// The band the headroom should keep to.
+    pub band: [f64; 2],
+    /// How the camera follows: only a tracking camera keeps the shot's
+    /// size (a panning or locked one holds its place, so the subject's
+    /// size and headroom change as it moves, by design).
+    pub follow: Follow,
+}
+
+impl PanelFraming {
+    /// Share of judged frames with every landmark inside (1 when none).
+    pub fn inside_share(&self) -> f64 {
+        share(self.inside, self.frames)
+    }
+
+    /// Share of judged frames with the headroom in its band.
+    pub fn band_share(&self) -> f64 {
+        share(self.in_band, self.frames)
+    }
+
+    /// Whether the landmarks are inside in [`PASS_SHARE`] of the frames,
+    /// and for a tracking camera the headroom in its band too.
+    pub fn passes(&self) -> bool {
+        self.inside_share() >= PASS_SHARE
+            && (self.follow != Follow::Tracking || self.band_share() >= PASS_SHARE)
+    }
+}
+
+fn share(n: usize, of: usize) -> f64 {
+    if of == 0 {
+        1.0
+    } else {
+        n as f64 / of as f64
+    }
+}
+
+/// Where a frame's landmarks are in its camera's picture: whether all are
+/// inside and the headroom above the highest (`None` without landmarks or
+/// with one behind the camera).
+pub fn judge(camera: &CameraFrame, points: &[nalgebra::Vector3<f64>]) -> Option<(bool, f64)> {
+    let Projection::Perspective { fov_y } = camera.projection else {
+        return None;
+    };
+    let eye = nalgebra::Vector3::from(camera.eye);
+    let view = View::looking(nalgebra::Vector3::from(camera.target) - eye, fov_y);
+    let mut inside = true;
+    let mut top = f64::NEG_INFINITY;
+    for p in points {
+        let [x, y] = view.project(&eye, p)?;
+        inside &= x.abs() <= 1.0 && y.abs() <= 1.0;
+        top = top.max(y);
+    }
+    top.is_finite().then_some((inside, (1.0 - top) / 2.0))
+}
+
+/// The framing of every framed panel of `board` in `anim`.
+pub fn measure(board: &Board, anim: &Animation) -> Vec<PanelFraming> {
+    let fps = board.fps.max(1) as f64;
+    let mut out = Vec::new();
+    for (p, panel) in board.panels.iter().enumerate() {
+        let Some(framing) = &panel.framing else {
+            continue;
+        };
+        let Some(first) = body_shot(&framing.shot) else {
+            continue;
+        };
+        let mut result = PanelFraming {
+            panel: panel.name.clone().unwrap_or_else(|| format!("{}", p + 1)),
+            shot: first.name.to_string(),
+            subjects: framing
+                .subjects
+                .iter()
+                .filter_map(|&c| board.cast.get(c).map(|c| c.name.clone()))
+                .collect(),
+            frames: 0,
+            inside: 0,
+            in_band: 0,
+            headroom: [f64::INFINITY, f64::NEG_INFINITY],
+            band: first.band,
+            follow: framing.follow,
+        };
+        for k in panel.start_frame as usize..(panel.end_frame as usize).min(anim.frames) {
+            let Some(camera) = anim.camera.get(k) else {
+                continue;
+            };
+            if camera.panel != p {
+                continue;
+            }
+            let t = k as f64 / fps - panel.start;
+            let Some(shot) = shot_at(panel, first, t) else {
+                continue;
+            };
+            let marks = subject_landmarks(board, anim, framing, shot, k);
+            let Some((inside, headroom)) = judge(camera, &marks.framed) else {
+                result.frames += 1;
+                continue;
+            };
+            result.shot = shot.name.to_string();
+            result.band = shot.band;
+            result.frames += 1;
+            result.inside += usize::from(inside);
+            result.in_band += usize::from(shot.band[0] <= headroom && headroom <= shot.band[1]);
+            result.headroom[0] = result.headroom[0].min(headroom);
+            result.headroom[1] = result.headroom[1].max(headroom);
+        }
+        out.push(result);
+    }
+    out
+}
+
+/// The shot in effect `t` seconds into `panel`: `None` while a move runs
+/// or after a move that is not a push or pull has begun.
+fn shot_at(
+    panel: &crate::board::Panel,
+    first: &'static BodyShot,
+    t: f64,
+) -> Option<&'static BodyShot> {
+    let mut shot = first;
+    for m in &panel.moves {
+        let p = progress(m, t);
+        if t < m.from {
+            continue;
+        }
+        match &m.kind {
+            MoveKind::Reframe { shot: s, .. } if p >= 1.0 => shot = body_shot(s)?,
+            _ => return None,
+        }
+    }
+    Some(shot)
+}
