@@ -155,3 +155,21 @@ fn a_canvas_is_written_width_x_height() {
     assert_eq!(once, "canvas 640x480\n\npanel 1s {\n  canvas 1280x720\n}\n");
     assert_eq!(format(&once), once);
 }
+
+#[test]
+fn camera_framing_and_moves_round_trip() {
+    let text = "cast {\n  aki: humanoid(height: 1.62m)\n  ren: humanoid(height: 1.8m)\n}\n\n\
+        panel 3s {\n  camera medium three-quarter on aki, ren locked\n  aki at (-1m, 0m)\n  ren at (1m, 0m)\n\
+        \x20 camera pushes in to close-up over 1s from 0.5s ease-in\n  camera pans left 30deg linear\n\
+        \x20 camera tilts -5deg over 1s\n  camera dollies to (0m, 1.6m, 4m) over 2s\n  camera dollies out 1m\n\
+        \x20 camera trucks right 1m ease-out\n  camera cranes up 0.5m\n  camera zooms in to 85mm from 1s\n\
+        \x20 camera orbits 90deg over 3s ease-in-out\n}\n\n\
+        panel 1s {\n  camera full side on aki panning\n}\n";
+    let once = format(text);
+    assert_eq!(once, text, "already canonical");
+    let path = Path::new("moves.ekonte");
+    let checked = ekonte::check::check_text(path, text);
+    let board = checked.result.unwrap_or_else(|d| panic!("{d:?}")).value;
+    assert_eq!(board.panels[0].moves.len(), 9);
+    assert_eq!(meaning(path, &once), meaning(path, text));
+}

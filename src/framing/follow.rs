@@ -81,7 +81,8 @@ fn extent_landmarks(framing: &Framing, root: [f64; 3], height: f64) -> Landmarks
 
 /// The camera of panel `p` framed by `framing`, one per frame from the
 /// panel's first frame to its last (none when the animation has no frames
-/// there).
+/// there). A panning camera stands where a locked one would and turns to
+/// look where a tracking one looks.
 pub fn framed_track(
     board: &Board,
     anim: &Animation,
@@ -140,7 +141,15 @@ pub fn framed_track(
                     .map(|(e, t)| frame(*e, *t))
                     .collect()
             } else {
-                looks.iter().map(|t| frame(eyes[0], *t)).collect()
+                // From where a locked camera would frame the whole panel,
+                // turned towards where the tracking camera looks.
+                let pooled: Vec<Bound> = marks
+                    .iter()
+                    .flat_map(|m| bounds(shot, m, Tightness::Composed))
+                    .collect();
+                let place = compose(&view, &pooled);
+                let eye = view.eye(place.s, place.v, place.d);
+                looks.iter().map(|t| frame(eye, *t)).collect()
             }
         }
     }
@@ -177,7 +186,29 @@ fn tracking(view: &View, shot: &BodyShot, marks: &[Landmarks], fps: f64) -> Vec<
         .zip(&acceptable)
         .map(|(c, a)| required_distance(view, c).max(required_distance(view, a)))
         .collect();
-    let d = gaussian(&sliding_max(&needed, half), sigma, half);
+    let least: Vec<f64> = acceptable
+        .iter()
+        .map(|a| required_distance(view, a))
+        .collect();
+    // The distance is filtered relative to the subjects' (filtered) depth,
+    // so that a subject walking towards or away from the camera is
+    // followed, not waited for.
+    let depth: Vec<f64> = composed
+        .iter()
+        .map(|b| {
+            let n = b.len().max(1) as f64;
+            b.iter().map(|b| b.point.dot(&view.forward)).sum::<f64>() / n
+        })
+        .collect();
+    let depth_smooth = local_linear(&depth, sigma, half);
+    let relative: Vec<f64> = needed.iter().zip(&depth).map(|(n, c)| n + c).collect();
+    let relative = gaussian(&sliding_max(&relative, half), sigma, half);
+    let d: Vec<f64> = relative
+        .iter()
+        .zip(&depth_smooth)
+        .zip(&least)
+        .map(|((r, c), l)| (r - c).max(*l))
+        .collect();
     let (mut vs, mut ss) = (Vec::new(), Vec::new());
     for (k, b) in composed.iter().enumerate() {
         let (v, _) = vertical_range(view, b, d[k]);
