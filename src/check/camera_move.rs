@@ -78,7 +78,7 @@ impl Checker<'_> {
             }
         }
         let from = from.unwrap_or(0.0);
-        if !(0.0..duration.max(0.0)).contains(&from) && !(from == 0.0 && duration == 0.0) {
+        if !((0.0..duration.max(0.0)).contains(&from) || from == 0.0 && duration == 0.0) {
             self.error(
                 Diagnostic::error("E0434", "the move starts outside its panel")
                     .at(span, format!("starts {from}s into a panel of {duration}s"))

@@ -10,6 +10,10 @@ use nalgebra::{Rotation3, Unit, Vector3};
 /// The steepest a tilt may turn the view, radians from the horizon.
 const STEEPEST: f64 = 89.0 * std::f64::consts::PI / 180.0;
 
+/// The panel's camera framed by another shot size (name, extent), frame by
+/// frame.
+pub type Reframe<'a> = &'a dyn Fn(&str, [f64; 2]) -> Option<Vec<CameraFrame>>;
+
 /// Applies `moves` to `track`, whose frame `i` is at `start + i / fps`
 /// seconds after the panel's start. `reframe(shot, extent)` gives the
 /// panel's camera framed by another shot size, frame by frame (`None`:
@@ -19,7 +23,7 @@ pub fn apply(
     moves: &[CameraMove],
     start: f64,
     fps: f64,
-    reframe: &dyn Fn(&str, [f64; 2]) -> Option<Vec<CameraFrame>>,
+    reframe: Reframe,
 ) {
     for m in moves {
         let other = match &m.kind {
