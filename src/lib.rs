@@ -36,6 +36,7 @@ pub mod emit;
 pub mod eval;
 pub mod export;
 pub mod fmt;
+pub mod framing;
 pub mod ica;
 pub mod input_file;
 pub mod lift;
