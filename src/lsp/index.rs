@@ -232,13 +232,20 @@ impl Index {
 
     fn statement(&mut self, stmt: &PanelStmt, path: &Path) {
         match stmt {
-            PanelStmt::Canvas(_) | PanelStmt::Direction(_) => {}
-            PanelStmt::Camera(CameraSpec::Preset { shot, angle, on }) => {
+            PanelStmt::Canvas(_) | PanelStmt::Direction(_) | PanelStmt::CameraMove(_) => {}
+            PanelStmt::Camera(CameraSpec::Preset {
+                shot,
+                angle,
+                angle_of,
+                on,
+                more,
+                ..
+            }) => {
                 self.refer(Kind::Camera, shot);
                 if let Some(a) = angle {
                     self.refer(Kind::Angle, a);
                 }
-                if let Some(who) = on {
+                for who in angle_of.iter().chain(on).chain(more) {
                     self.refer(Kind::Character, who);
                 }
             }
