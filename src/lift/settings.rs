@@ -121,7 +121,11 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
         "2 mm floor with the length fit (b828c04), judged on `eval lift` DEV-TEST; to be retuned on DEV-TRAIN validation",
     ),
     ("figure.refine.prior", "weight per squared Mahalanobis distance", LIFTER),
-    ("figure.refine.temporal_sigma", "unit-direction distance", LIFTER),
+    (
+        "figure.refine.temporal_sigma",
+        "unit-direction distance",
+        "0.6: chosen on the DEV-TRAIN validation split (held-out sad/old/active), fixed exact+sketch N15+N30, mean panel + in-between MPJPE (0.15/0.3/0.6/1.2/2.4 tried)",
+    ),
     ("figure.refine.limit_sigma", "radians over a joint limit", LIFTER),
     (
         "figure.refine.length_sigma",

@@ -77,7 +77,10 @@ impl Default for LiftOptions {
             refine: RefineWeights {
                 reprojection_sigma: 0.002,
                 prior: 1.0,
-                temporal_sigma: 0.3,
+                // Chosen on the DEV-TRAIN validation split (fixed, exact
+                // and sketch, N15 and N30, mean panel + in-between MPJPE):
+                // 0.3 gave 706.2 mm summed, 0.6 691.1, 1.2 704.1.
+                temporal_sigma: 0.6,
                 limit_sigma: 0.05,
                 length_sigma: 0.0,
                 stature_sigma: 0.0,
