@@ -60,7 +60,12 @@ fn main() {
             let prior = pipeline.prior(&lib);
             let options = pipeline.settings().lift.board_options();
             let t = Instant::now();
-            let lifted = lift_board_fitted(&board, Some(&prior), &options);
+            let lifted = lift_board_fitted(
+                &board,
+                Some(&prior),
+                Some(&lib.library.proportions),
+                &options,
+            );
             let figures = lifted.value.keys.len().max(1);
             l.push(ms(t) / figures as f64);
             let t = Instant::now();
