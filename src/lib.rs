@@ -52,6 +52,7 @@ pub mod sheet;
 pub mod skeleton;
 pub mod sketch;
 pub mod source;
+pub mod stats;
 pub mod stdlib;
 pub mod syntax;
 pub mod synth;

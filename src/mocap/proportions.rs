@@ -13,6 +13,7 @@ use super::clip::{Clip, GlobalPose};
 use super::retarget::resolve;
 use super::retarget_map::RetargetMap;
 use crate::skeleton::Skeleton;
+use crate::stats::median;
 
 /// Bone lengths per humanoid joint in units of the humanoid's height (as
 /// [`Skeleton::bone_lengths`] at height 1), `None` where the library does not
@@ -66,16 +67,7 @@ impl Proportions {
                     .iter()
                     .filter_map(|c| c.get(h).copied().flatten())
                     .collect();
-                if values.is_empty() {
-                    return None;
-                }
-                values.sort_by(f64::total_cmp);
-                let k = values.len();
-                Some(if k % 2 == 1 {
-                    values[k / 2]
-                } else {
-                    (values[k / 2 - 1] + values[k / 2]) / 2.0
-                })
+                (!values.is_empty()).then(|| median(&mut values))
             })
             .collect();
         Proportions { bones }

@@ -14,6 +14,7 @@
 use super::KeyPose;
 use crate::board::Board;
 use crate::skeleton::Skeleton;
+use crate::stats::{median, quantile};
 
 /// Smallest and largest ratio of a fitted bone to the declared one: wider
 /// than any real body differs from the stdlib's proportions, narrow enough
@@ -143,24 +144,6 @@ fn fit_skeleton(
         }
     }
     Some(out)
-}
-
-/// The `q` quantile of `values` (not empty), the nearest rank.
-fn quantile(values: &mut [f64], q: f64) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let rank = (q * (values.len() - 1) as f64).round() as usize;
-    values[rank.min(values.len() - 1)]
-}
-
-/// The median of `values` (not empty).
-fn median(values: &mut [f64]) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        (values[n / 2 - 1] + values[n / 2]) / 2.0
-    }
 }
 
 #[cfg(test)]
