@@ -4,6 +4,8 @@
 //! drawing under (scaled) orthography, both centred on their centroids.
 //! The image of a yawed pose is linear in (cos α, sin α), so the squared
 //! error is a quadratic form in them: five sums per pose, then a scan over α.
+//! A stated facing adds λ·|f(α) − f★|² = λ·(2 − 2 cos(α − θ★)), linear in
+//! (cos α, sin α), so it folds into the same sums.
 
 use super::camera::LiftCamera;
 use super::prior::PosePrior;
@@ -23,14 +25,27 @@ pub struct Neighbour {
 /// Yaw samples of the scan.
 const YAW_STEPS: usize = 24;
 
+/// A stated facing as the neighbour search weighs it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FacingPrior {
+    /// The stated heading θ★ (radians about +Y, 0 facing +Z, world frame).
+    pub heading: f64,
+    /// Weight per squared distance of the unit forward directions, in
+    /// squared hundredths of the figure's summed bone length (with 4, being
+    /// turned about costs as much as a mean 2D error of 4 % of it per joint).
+    pub weight: f64,
+}
+
 /// The `k` library poses of `prior` closest to the drawn `points` of a
-/// figure whose bones sum to `size` metres, best first.
+/// figure whose bones sum to `size` metres, best first; with a `facing`,
+/// poses turned away from it cost more.
 pub fn nearest(
     prior: &PosePrior,
     size: f64,
     camera: &LiftCamera,
     points: &[Option<Vector2<f64>>],
     k: usize,
+    facing: Option<FacingPrior>,
 ) -> Vec<Neighbour> {
     let metric = camera.metres_per_unit();
     let drawn: Vec<(usize, Vector2<f64>)> = points
@@ -49,6 +64,10 @@ pub fn nearest(
         .map(|i| (i as f64 * std::f64::consts::TAU / YAW_STEPS as f64).sin_cos())
         .map(|(s, c)| (c, s))
         .collect();
+    // The facing term per drawn joint: λ·(2 − 2c·cos θ★ − 2s·sin θ★).
+    let (lambda, toward) = facing.map_or((0.0, (0.0, 0.0)), |f| {
+        (f.weight * (0.01 * size).powi(2), f.heading.sin_cos())
+    });
     let mut best: Vec<Neighbour> = Vec::with_capacity(k + 1);
     for (index, pose) in prior.library.iter().enumerate() {
         let lib_centre = drawn.iter().map(|&(j, _)| pose[j]).sum::<Vector3<f64>>() / count * size;
@@ -68,6 +87,9 @@ pub fn nearest(
                 s[5] += kk * kk;
             }
         }
+        s[3] -= lambda * count * toward.1;
+        s[4] -= lambda * count * toward.0;
+        s[5] += 2.0 * lambda * count;
         let f = |c: f64, sn: f64| {
             c * c * s[0] + sn * sn * s[1] + 2.0 * (c * sn * s[2] + c * s[3] + sn * s[4])
         };

@@ -107,6 +107,11 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
         "library poses",
         "6: same accuracy, half the time on `eval lift` DEV-TEST (24e5162); to be retuned on DEV-TRAIN validation",
     ),
+    (
+        "figure.neighbour_facing",
+        "weight per squared unit-direction distance, in squared hundredths of the summed bone length",
+        "4: chosen on the DEV-TRAIN validation split (held-out sad/old/active), fixed exact+sketch N15+N30, summed panel + in-between MPJPE 691.1/692.2/686.1/692.1 mm for 0/1/4/16 (sketch N30 facing 14.0/13.4/12.1/12.5°)",
+    ),
     ("figure.signs.rules", "weight per squared rule violation", LIFTER),
     ("figure.signs.prior", "weight per squared Mahalanobis distance", LIFTER),
     ("figure.signs.temporal", "weight per squared unit-direction distance", LIFTER),

@@ -2,7 +2,7 @@
 //! (brief, "Lifting"; paper section 2.2, the geometric-constraint method).
 
 use super::camera::LiftCamera;
-use super::knn::nearest;
+use super::knn::{nearest, FacingPrior};
 use super::lm::{minimise, LmOptions, LmReport, Problem};
 use super::pose::PoseState;
 use super::prior::{heading, yaw, PosePrior};
@@ -38,6 +38,9 @@ pub struct LiftInput<'a> {
 pub struct LiftOptions {
     /// Library poses the sign search starts from.
     pub candidates: usize,
+    /// Weight of the stated facing in the search for those poses (see
+    /// [`FacingPrior::weight`]); 0 leaves the search to the drawing alone.
+    pub neighbour_facing: f64,
     /// Weights of the sign score.
     pub signs: SignWeights,
     /// Weights of the refinement; `reprojection_sigma` is a floor when
@@ -68,6 +71,7 @@ impl Default for LiftOptions {
     fn default() -> LiftOptions {
         LiftOptions {
             candidates: 6,
+            neighbour_facing: NEIGHBOUR_FACING,
             signs: SignWeights {
                 rules: 20.0,
                 prior: 1.0,
@@ -94,6 +98,13 @@ impl Default for LiftOptions {
         }
     }
 }
+
+/// Weight of the stated facing in the search for the library poses that
+/// seed the signs and place undrawn bones (a figure drawn with its hips or
+/// shoulders on one point shows no facing of its own). Chosen on the
+/// DEV-TRAIN validation split: summed panel + in-between MPJPE of fixed exact
+/// and sketch N15+N30 691.1 mm with 0, 692.2 with 1, 686.1 with 4, 692.1 with 16.
+pub const NEIGHBOUR_FACING: f64 = 4.0;
 
 /// Weight of the stated facing in the sign score, per squared distance of
 /// the unit forward directions (4 for a figure turned about): set by hand
@@ -178,7 +189,7 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
         weights,
     );
     let unscaled = vec![0.0; skeleton.len()];
-    let (mut starts, fallback) = starts(input, skeleton, options.candidates);
+    let (mut starts, fallback) = starts(input, skeleton, options);
     let mut search = SignProblem {
         skeleton,
         camera,
@@ -287,14 +298,31 @@ fn pass(
 fn starts(
     input: &LiftInput,
     skeleton: &LiftSkeleton,
-    candidates: usize,
+    options: &LiftOptions,
 ) -> (Vec<Vec<i8>>, Vec<Vector3<f64>>) {
     let camera = input.camera;
     let n = skeleton.len();
     let size: f64 = skeleton.lengths().iter().sum();
     let to_camera = camera.rotation;
+    let facing = input
+        .facing
+        .filter(|_| options.neighbour_facing > 0.0)
+        .map(|f| {
+            let world = camera.rotation.transpose() * f;
+            FacingPrior {
+                heading: world.x.atan2(world.z),
+                weight: options.neighbour_facing,
+            }
+        });
     let neighbours = input.prior.map_or_else(Vec::new, |prior| {
-        nearest(prior, size, camera, input.points, candidates)
+        nearest(
+            prior,
+            size,
+            camera,
+            input.points,
+            options.candidates,
+            facing,
+        )
     });
     let candidate_dirs: Vec<Vec<Vector3<f64>>> = neighbours
         .iter()
