@@ -87,3 +87,32 @@ fn the_stdlib_humanoid_has_every_part() {
     let knee = h.joint("shin.l").unwrap();
     assert_eq!(h.joints[knee].limits[0].0, 0.0, "knees bend one way");
 }
+
+#[test]
+fn every_example_builds_without_a_warning() {
+    // Lifting and synthesis warnings (a drawing turned from its stated
+    // facing, a bone drawn too long) come only with `build`.
+    let out = std::env::temp_dir().join(format!("ekonte-examples-{}", std::process::id()));
+    std::fs::create_dir_all(&out).unwrap();
+    for entry in std::fs::read_dir("examples").unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "ekonte") {
+            continue;
+        }
+        let glb = out.join(path.file_stem().unwrap()).with_extension("glb");
+        let built = Command::new(env!("CARGO_BIN_EXE_ekonte"))
+            .args(["build", "--format", "json", "-o"])
+            .arg(&glb)
+            .arg(&path)
+            .output()
+            .unwrap();
+        assert_eq!(built.status.code(), Some(0), "{}", path.display());
+        assert_eq!(
+            String::from_utf8_lossy(&built.stdout).trim(),
+            "[]",
+            "{}",
+            path.display()
+        );
+    }
+    std::fs::remove_dir_all(&out).unwrap();
+}
