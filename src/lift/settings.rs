@@ -118,7 +118,7 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
     (
         "figure.signs.facing",
         "weight per squared unit-direction distance (4 = turned about)",
-        "hand-set, not tuned: turning about costs two broken rules (1191968, FACING_WEIGHT)",
+        "hand-set: turning about costs two broken rules (1191968, FACING_WEIGHT); kept on the DEV-TRAIN validation split, fixed exact+sketch N15+N30, summed panel + in-between MPJPE 686.6/686.1/687.0 mm for 3/10/30 (no effect beyond noise)",
     ),
     (
         "figure.refine.reprojection_sigma",
