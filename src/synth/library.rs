@@ -135,15 +135,17 @@ impl MotionLibrary {
                 Some(cache),
             ) => {
                 let paths: Vec<PathBuf> = files.iter().map(|f| f.0.clone()).collect();
-                LibraryKey::of_folder(
-                    path,
-                    &paths,
-                    humanoid,
-                    options.height,
-                    board.fps,
-                    &IcaSettings::default(),
-                )
-                .map(|key| (LibraryCache::beside(cache), key, *span))
+                let libraries = LibraryCache::beside(cache);
+                libraries
+                    .key_of_folder(
+                        path,
+                        &paths,
+                        humanoid,
+                        options.height,
+                        board.fps,
+                        &IcaSettings::default(),
+                    )
+                    .map(|key| (libraries, key, *span))
             }
             _ => None,
         };

@@ -10,17 +10,22 @@
 //! regular files up to [`MAX_LIBRARY_CACHE_ENTRY_BYTES`] and checked as
 //! they are decoded ([`super::library_codec`]); at most
 //! [`MAX_LIBRARY_CACHE_ENTRIES`] are kept, the least recently used removed.
+//! A warm build finds the key without reading the clips through a manifest
+//! of their file-system identity ([`super::library_cache_manifest`]), and
+//! reads the entry on two threads.
 //!
 //! Codes: W0630 an entry cannot be read (it is rebuilt), W0631 an entry
 //! cannot be written.
 
+#[cfg(not(unix))]
 use super::bytes::roomy;
 use super::library::{LibraryOrigin, MotionLibrary};
+use super::library_cache_manifest::Manifest;
 use super::library_codec::{decode, encode};
 use crate::diag::Diagnostic;
 use crate::disk::write_with;
 use crate::ica::{Cache, IcaSettings};
-use crate::input_file::{read_regular, read_regular_into, ReadError};
+use crate::input_file::{open_regular, read_regular, read_regular_into, ReadError};
 use crate::limits::{MAX_FILE_BYTES, MAX_LIBRARY_CACHE_ENTRIES, MAX_LIBRARY_CACHE_ENTRY_BYTES};
 use crate::skeleton::Skeleton;
 use std::io::Write;
@@ -42,7 +47,9 @@ impl LibraryKey {
     /// The key of the library in folder `dir` whose files are `files` (as
     /// [`LibraryOrigin::of`] lists them), retargeted onto `humanoid` of
     /// `height` metres at `fps`; `None` when a file cannot be read (the
-    /// library is then loaded without the cache, which reports why).
+    /// library is then loaded without the cache, which reports why). Reads
+    /// and hashes every file: [`LibraryCache::key_of_folder`] avoids that
+    /// when a manifest of the files matches.
     pub fn of_folder(
         dir: &Path,
         files: &[PathBuf],
@@ -51,16 +58,15 @@ impl LibraryKey {
         fps: u32,
         ica: &IcaSettings,
     ) -> Option<LibraryKey> {
+        let context = key_context(dir, humanoid, height, fps, ica)?;
+        LibraryKey::of_contents(&context, files)
+    }
+
+    /// The hash of `context` ([`key_context`]) and of every file's name and contents.
+    fn of_contents(context: &[u8], files: &[PathBuf]) -> Option<LibraryKey> {
         let digests = file_digests(files)?;
         let mut h = blake3::Hasher::new();
-        h.update(MAGIC);
-        h.update(env!("CARGO_PKG_VERSION").as_bytes());
-        h.update(&executable_identity());
-        h.update(dir.as_os_str().as_encoded_bytes());
-        h.update(serde_json::to_string(humanoid).ok()?.as_bytes());
-        h.update(serde_json::to_string(ica).ok()?.as_bytes());
-        h.update(&height.to_le_bytes());
-        h.update(&fps.to_le_bytes());
+        h.update(context);
         for (file, digest) in files.iter().zip(&digests) {
             let name = file.file_name().unwrap_or_default().as_encoded_bytes();
             h.update(&(name.len() as u64).to_le_bytes());
@@ -70,9 +76,45 @@ impl LibraryKey {
         Some(LibraryKey(*h.finalize().as_bytes()))
     }
 
+    /// The key with these 32 bytes (as a manifest records it).
+    pub fn from_bytes(bytes: [u8; 32]) -> LibraryKey {
+        LibraryKey(bytes)
+    }
+
+    /// The key's 32 bytes.
+    pub fn as_bytes(&self) -> &[u8; 32] {
+        &self.0
+    }
+
     fn file_name(&self) -> String {
         format!("{}.{EXTENSION}", blake3::Hash::from(self.0).to_hex())
     }
+}
+
+/// Everything but the files that goes into a library's key: the layout
+/// version, the ekonte executable, the folder, the humanoid, the ICA
+/// settings, the height and the frame rate.
+fn key_context(
+    dir: &Path,
+    humanoid: &Skeleton,
+    height: f64,
+    fps: u32,
+    ica: &IcaSettings,
+) -> Option<Vec<u8>> {
+    let mut out = Vec::new();
+    let mut part = |bytes: &[u8]| {
+        out.extend_from_slice(&(bytes.len() as u64).to_le_bytes());
+        out.extend_from_slice(bytes);
+    };
+    part(MAGIC);
+    part(env!("CARGO_PKG_VERSION").as_bytes());
+    part(&executable_identity());
+    part(dir.as_os_str().as_encoded_bytes());
+    part(serde_json::to_string(humanoid).ok()?.as_bytes());
+    part(serde_json::to_string(ica).ok()?.as_bytes());
+    part(&height.to_le_bytes());
+    part(&fps.to_le_bytes());
+    Some(out)
 }
 
 /// The BLAKE3 hash of each file, read on two threads.
@@ -133,6 +175,51 @@ impl LibraryCache {
         self.dir.join(key.file_name())
     }
 
+    /// The key of a folder library, as [`LibraryKey::of_folder`] computes
+    /// it, but found without reading the files when a manifest of their
+    /// names, lengths, inodes and change times was recorded for an entry
+    /// that still exists ([`super::library_cache_manifest`]); otherwise the
+    /// files are hashed and, once they have settled, the manifest recorded.
+    pub fn key_of_folder(
+        &self,
+        dir: &Path,
+        files: &[PathBuf],
+        humanoid: &Skeleton,
+        height: f64,
+        fps: u32,
+        ica: &IcaSettings,
+    ) -> Option<LibraryKey> {
+        let context = key_context(dir, humanoid, height, fps, ica)?;
+        self.key_of_files(&context, files, std::time::SystemTime::now())
+    }
+
+    /// [`Self::key_of_folder`] with the key's `context`, at time `now`.
+    fn key_of_files(
+        &self,
+        context: &[u8],
+        files: &[PathBuf],
+        now: std::time::SystemTime,
+    ) -> Option<LibraryKey> {
+        let manifest = Manifest::of(context, files);
+        if let Some(key) = manifest.as_ref().and_then(|m| m.lookup(&self.dir)) {
+            if self.path(&key).is_file() {
+                return Some(key);
+            }
+        }
+        let key = LibraryKey::of_contents(context, files)?;
+        // Recorded only for files that were not changed just before they
+        // were looked at, nor while they were hashed.
+        if let Some(m) = manifest {
+            if m.settled(now)
+                && Manifest::of(context, files).as_ref() == Some(&m)
+                && std::fs::create_dir_all(&self.dir).is_ok()
+            {
+                m.record(&self.dir, &key);
+            }
+        }
+        Some(key)
+    }
+
     /// The library stored under `key`, given `origin`; `Ok(None)` when there
     /// is none, a warning W0630 when the entry cannot be used (not a regular
     /// file, too large, damaged).
@@ -142,17 +229,11 @@ impl LibraryCache {
         origin: LibraryOrigin,
     ) -> Result<Option<MotionLibrary>, Diagnostic> {
         let path = self.path(key);
-        let mut bytes = Vec::new();
-        if let Ok(meta) = std::fs::metadata(&path) {
-            bytes = roomy(
-                usize::try_from(meta.len().min(MAX_LIBRARY_CACHE_ENTRY_BYTES)).unwrap_or(0) + 1,
-            );
-        }
-        match read_regular_into(&path, MAX_LIBRARY_CACHE_ENTRY_BYTES, &mut bytes) {
-            Ok(()) => {}
+        let bytes = match read_entry(&path) {
+            Ok(bytes) => bytes,
             Err(ReadError::NotFound) => return Ok(None),
             Err(e) => return Err(warn("W0630", &path, &e)),
-        }
+        };
         if bytes.len() < MAGIC.len() + 32 || &bytes[..MAGIC.len()] != MAGIC {
             return Err(warn("W0630", &path, &"it is not a library cache entry"));
         }
@@ -278,6 +359,46 @@ impl LibraryCache {
     }
 }
 
+/// The bytes of the regular file at `path` (at most
+/// [`MAX_LIBRARY_CACHE_ENTRY_BYTES`]), read in two halves on two threads
+/// into a buffer the kernel backs with huge pages where it can: a library
+/// entry holds some 45 MB, whose copying and page faults are then shared
+/// by two cores.
+fn read_entry(path: &Path) -> Result<Vec<u8>, ReadError> {
+    let file = open_regular(path)?;
+    let len = file.metadata().map_err(ReadError::Io)?.len();
+    if len > MAX_LIBRARY_CACHE_ENTRY_BYTES {
+        return Err(ReadError::TooLarge(len));
+    }
+    let len = usize::try_from(len).map_err(|_| ReadError::TooLarge(len))?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileExt;
+        // Zeroed memory from the allocator is not touched until read into.
+        let mut bytes = vec![0u8; len];
+        super::bytes::advise_huge_pages(&mut bytes);
+        let (first, second) = bytes.split_at_mut(len / 2);
+        let offset = first.len() as u64;
+        std::thread::scope(|scope| {
+            let other = scope.spawn(|| file.read_exact_at(second, offset));
+            let here = file.read_exact_at(first, 0);
+            let there = other
+                .join()
+                .unwrap_or_else(|_| Err(std::io::Error::other("the reading thread stopped")));
+            here.and(there)
+        })
+        .map_err(ReadError::Io)?;
+        Ok(bytes)
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = file;
+        let mut bytes = roomy(len + 1);
+        read_regular_into(path, MAX_LIBRARY_CACHE_ENTRY_BYTES, &mut bytes)?;
+        Ok(bytes)
+    }
+}
+
 /// Marks an entry as just used, for eviction (failure only makes it older).
 fn touch(path: &Path) {
     if let Ok(file) = std::fs::File::options().append(true).open(path) {
@@ -355,6 +476,51 @@ mod tests {
         text.push('\n');
         std::fs::write(&clip, text).unwrap();
         assert_ne!(load().value.cache_key, Some(key));
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_manifest_gives_the_key_without_hashing_and_an_edit_is_noticed() {
+        let dir = tempfile::tempdir().unwrap();
+        let clip = dir.path().join("a.bvh");
+        std::fs::write(&clip, "HIERARCHY 1").unwrap();
+        let files = vec![clip.clone()];
+        let cache = LibraryCache {
+            dir: dir.path().join("cache"),
+        };
+        let context = b"context".to_vec();
+        let now = std::time::SystemTime::now;
+        let later = || now() + 10 * super::super::library_cache_manifest::SETTLED;
+        // Just written: hashed, and not recorded.
+        let key = cache.key_of_files(&context, &files, now()).unwrap();
+        assert_eq!(Some(key.clone()), LibraryKey::of_contents(&context, &files));
+        let manifest = Manifest::of(&context, &files).unwrap();
+        assert_eq!(manifest.lookup(&cache.dir), None);
+        // Settled: recorded.
+        assert_eq!(
+            cache.key_of_files(&context, &files, later()),
+            Some(key.clone())
+        );
+        assert_eq!(manifest.lookup(&cache.dir), Some(key.clone()));
+        // A manifest is trusted only while its entry exists; then the files
+        // are not read (a manifest naming another key, with an entry, wins).
+        let other = LibraryKey([9; 32]);
+        manifest.record(&cache.dir, &other);
+        assert_eq!(
+            cache.key_of_files(&context, &files, later()),
+            Some(key.clone())
+        );
+        std::fs::write(cache.path(&other), b"entry").unwrap();
+        assert_eq!(cache.key_of_files(&context, &files, later()), Some(other));
+        // The same length and the modification time set back: still noticed.
+        let mtime = std::fs::metadata(&clip).unwrap().modified().unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        std::fs::write(&clip, "HIERARCHY 2").unwrap();
+        let file = std::fs::File::options().append(true).open(&clip).unwrap();
+        file.set_modified(mtime).unwrap();
+        let edited = cache.key_of_files(&context, &files, later()).unwrap();
+        assert_ne!(edited, key);
+        assert_eq!(Some(edited), LibraryKey::of_contents(&context, &files));
     }
 
     #[test]

@@ -18,6 +18,7 @@ pub mod inbetween;
 pub mod keyframes;
 pub mod library;
 pub mod library_cache;
+pub mod library_cache_manifest;
 pub mod library_codec;
 pub mod matching;
 pub mod root;
