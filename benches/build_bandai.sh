@@ -10,6 +10,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ -n "${NO_BUILD:-}" ] || cargo build --release --quiet
+# EKONTE_BIN=path times another build of ekonte (a peer, e.g. main's) the same way.
+exe="${EKONTE_BIN:-target/release/ekonte}"
 work=target/bench-bandai
 mkdir -p "$work"
 cat > "$work/bandai.ekonte" <<EOS
@@ -29,7 +31,7 @@ panel 2s {
 }
 EOS
 export EKONTE_CACHE_DIR="$PWD/$work/cache"
-build="target/release/ekonte build $work/bandai.ekonte -o $work/out.glb"
+build="$exe build $work/bandai.ekonte -o $work/out.glb"
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
 hyperfine --runs 3 --prepare "rm -rf $EKONTE_CACHE_DIR" --export-json "$work/cold.json" "$build" > /dev/null
 hyperfine --warmup 3 --runs 10 --export-json "$work/warm.json" "$build" > /dev/null

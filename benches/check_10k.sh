@@ -9,6 +9,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 panels="${1:-10000}"
 [ -n "${NO_BUILD:-}" ] || cargo build --release --quiet
+# EKONTE_BIN=path times another build of ekonte (a peer, e.g. main's) the same way.
+exe="${EKONTE_BIN:-target/release/ekonte}"
 board="target/bench-check-${panels}.ekonte"
 python3 - "$panels" > "$board" <<'PY'
 import sys
@@ -27,6 +29,6 @@ for i in range(n):
 sys.stdout.write("".join(out))
 PY
 echo "$(wc -c < "$board") bytes, $panels panels; load: $(cut -d' ' -f1-3 /proc/loadavg)"
-target/release/ekonte check "$board" > /dev/null
-hyperfine --warmup 3 --runs 10 --export-json target/bench-check.json "target/release/ekonte check $board"
+$exe check "$board" > /dev/null
+hyperfine --warmup 3 --runs 10 --export-json target/bench-check.json "$exe check $board"
 python3 -c "import json,statistics; r=json.load(open('target/bench-check.json'))['results'][0]; print(f\"median {statistics.median(r['times'])*1000:.1f} ms\")"

@@ -140,17 +140,25 @@ impl Checker<'_> {
     /// standing at their stage places (their arms left out), which the
     /// drawings of the panel are read through.
     fn start_camera(
-        &self,
+        &mut self,
         framing: &Framing,
         subjects: &[Subject],
         name: String,
         span: Span,
     ) -> Camera {
-        let standing: Vec<(&crate::skeleton::Skeleton, f64, &StagePose)> = subjects
-            .iter()
-            .map(|s| (&self.cast[s.pose.character].skeleton, s.height, &s.pose))
-            .collect();
-        let (eye, target) = crate::framing::follow::standing_camera(framing, &standing);
+        let key = standing_key(framing, subjects);
+        let (eye, target) = match self.standing_cameras.get(&key) {
+            Some(&placed) => placed,
+            None => {
+                let standing: Vec<(&crate::skeleton::Skeleton, f64, &StagePose)> = subjects
+                    .iter()
+                    .map(|s| (&self.cast[s.pose.character].skeleton, s.height, &s.pose))
+                    .collect();
+                let placed = crate::framing::follow::standing_camera(framing, &standing);
+                self.standing_cameras.insert(key, placed);
+                placed
+            }
+        };
         Camera {
             eye,
             target,
@@ -181,6 +189,20 @@ impl Checker<'_> {
         };
         self.error(d);
     }
+}
+
+/// What [`crate::framing::follow::standing_camera`] depends on, as text:
+/// every field of the framing and of each subject's stage pose and height
+/// (`{:?}` writes each float exactly), the character by its index (the
+/// cast, and so each character's skeleton, is fixed before panels are
+/// checked).
+pub(crate) fn standing_key(framing: &Framing, subjects: &[Subject]) -> String {
+    use std::fmt::Write;
+    let mut key = format!("{framing:?}");
+    for s in subjects {
+        let _ = write!(key, "|{:?} {:?}", s.pose, s.height);
+    }
+    key
 }
 
 fn from_named(c: NamedCamera, preset: Option<String>, span: Span) -> Camera {

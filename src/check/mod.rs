@@ -190,6 +190,10 @@ pub(crate) struct Checker<'a> {
     /// read (syntax errors, `E00xx`), gathered once: asking the diagnostics
     /// for every unknown name made a flood of them quadratic.
     unreadable_lines: Vec<&'a str>,
+    /// The start cameras composed so far, by their framing and subjects
+    /// ([`camera::standing_key`]): panels that repeat a setup (most do, in
+    /// a long board) compose it once.
+    pub(crate) standing_cameras: HashMap<String, ([f64; 3], [f64; 3])>,
 }
 
 impl<'a> Checker<'a> {
@@ -227,6 +231,7 @@ impl<'a> Checker<'a> {
             used: Vec::new(),
             broken: Default::default(),
             inputs: Vec::new(),
+            standing_cameras: HashMap::new(),
         }
     }
 

@@ -8,6 +8,7 @@ mod explain;
 mod grammar;
 mod parse;
 pub mod prelex;
+pub mod split;
 
 pub use explain::{ITEM_KEYWORDS, PANEL_KEYWORDS};
 pub use grammar::Rule;

@@ -23,9 +23,18 @@ pub fn parse(file: FileId, text: &str) -> (File, Diagnostics) {
             pre,
         );
     }
+    if let Some(items) = parse_in_parts(file, text) {
+        return (File { items }, Vec::new());
+    }
+    parse_whole(file, text)
+}
+
+/// [`parse`] of the whole text at once, after the pre-lexer found nothing.
+pub(crate) fn parse_whole(file: FileId, text: &str) -> (File, Diagnostics) {
     let mut builder = Builder {
         file,
         text,
+        base: 0,
         diags: Vec::new(),
         unexplained: None,
     };
@@ -54,9 +63,67 @@ pub fn parse(file: FileId, text: &str) -> (File, Diagnostics) {
     (File { items }, builder.diags)
 }
 
+/// The items of a large file parsed in parts on all cores: the text is cut
+/// just after a `}` that closes a top-level item and ends its line
+/// ([`super::split::cut_points`]), each part is parsed as a file of its own
+/// with its spans moved to where it stands, and the parts' items are put
+/// together. Each part starts a fresh item, as the whole file's parse
+/// would at that point, so the tree is the same. `None` (parse the whole
+/// file instead) for a small file, when a part has any syntax error (its
+/// messages and their count are the whole file's to give), or when a part
+/// does not end in an item that closes at the cut.
+fn parse_in_parts(file: FileId, text: &str) -> Option<Block<Item>> {
+    let cuts = super::split::cut_points(
+        text,
+        std::thread::available_parallelism().map_or(1, |n| n.get().min(4)),
+    )?;
+    let parts: Vec<(usize, usize)> = std::iter::once(0)
+        .chain(cuts.iter().copied())
+        .zip(cuts.iter().copied().chain(std::iter::once(text.len())))
+        .collect();
+    let one = |&(start, end): &(usize, usize)| -> Option<Block<Item>> {
+        let part = &text[start..end];
+        let mut builder = Builder {
+            file,
+            text: part,
+            base: start,
+            diags: Vec::new(),
+            unexplained: None,
+        };
+        let root = EkonteParser::parse(Rule::file, part).ok()?.next()?;
+        let block = builder.block(root, Rule::file, |b, p| b.item(p));
+        let closes_at_cut = end == text.len()
+            || block
+                .entries
+                .last()
+                .is_some_and(|e| e.span.end as usize == end && block.end_comments.is_empty());
+        (builder.diags.is_empty() && builder.unexplained.is_none() && closes_at_cut)
+            .then_some(block)
+    };
+    let blocks: Vec<Option<Block<Item>>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = parts[1..]
+            .iter()
+            .map(|p| scope.spawn(move || one(p)))
+            .collect();
+        let mut out = vec![one(&parts[0])];
+        out.extend(handles.into_iter().map(|h| h.join().ok().flatten()));
+        out
+    });
+    let mut items = Block::default();
+    for block in blocks {
+        let block = block?;
+        items.entries.extend(block.entries);
+        items.end_comments = block.end_comments;
+    }
+    Some(items)
+}
+
 struct Builder<'t> {
     file: FileId,
     text: &'t str,
+    /// Where `text` starts in the file (a part of a large file parsed on
+    /// its own, [`parse_in_parts`]): added to every span.
+    base: usize,
     diags: Diagnostics,
     /// Bad lines past [`MAX_DIAGNOSTICS`], counted but not explained (a file
     /// of millions of bad lines must not build millions of diagnostics),
@@ -67,7 +134,7 @@ struct Builder<'t> {
 impl<'t> Builder<'t> {
     fn span(&self, pair: &Pair<Rule>) -> Span {
         let s = pair.as_span();
-        Span::new(self.file, s.start(), s.end())
+        Span::new(self.file, self.base + s.start(), self.base + s.end())
     }
 
     /// Whether the text between two offsets holds an empty line.
@@ -116,7 +183,12 @@ impl<'t> Builder<'t> {
                 }
                 Rule::bad_line | Rule::bad_item => {
                     if self.diags.len() + 1 < MAX_DIAGNOSTICS {
-                        let d = explain_bad_line(self.file, span.start(), child.as_str(), context);
+                        let d = explain_bad_line(
+                            self.file,
+                            self.base + span.start(),
+                            child.as_str(),
+                            context,
+                        );
                         self.diags.push(d);
                     } else {
                         let first = self.unexplained.map_or(self.span(&child), |(_, s)| s);
@@ -303,7 +375,11 @@ impl<'t> Builder<'t> {
             }
             Rule::panel => {
                 let mut panel = Panel {
-                    keyword: Span::new(self.file, start, start + "panel".len()),
+                    keyword: Span::new(
+                        self.file,
+                        self.base + start,
+                        self.base + start + "panel".len(),
+                    ),
                     name: None,
                     start: None,
                     duration: None,

@@ -510,6 +510,9 @@ mod tests {
             cache.key_of_files(&context, &files, later()),
             Some(key.clone())
         );
+        // (that fallback recorded the hashed key again)
+        assert_eq!(manifest.lookup(&cache.dir), Some(key.clone()));
+        manifest.record(&cache.dir, &other);
         std::fs::write(cache.path(&other), b"entry").unwrap();
         assert_eq!(cache.key_of_files(&context, &files, later()), Some(other));
         // The same length and the modification time set back: still noticed.
