@@ -4,10 +4,11 @@
 //! turned (the limb's plane is mirrored about the line from its root to its
 //! end); and toes that bend up where their tips would go into the floor.
 
+use super::track_pose::Pose;
 use crate::animation::{Animation, Track};
 use crate::board::Board;
 use crate::skeleton::Skeleton;
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{UnitQuaternion, Vector3};
 
 /// A hinge joint: the joint whose rotation about one axis bends the limb,
 /// and which sign of that rotation bends it the natural way.
@@ -65,15 +66,51 @@ pub fn euler_xyz(q: &UnitQuaternion<f64>) -> [f64; 3] {
     [a, b, c]
 }
 
-/// Unfolds the backward hinges and lifts the toe tips out of the floor
-/// (y = 0) of every track of `animation`, each on its character's skeleton
-/// in `board`.
+/// The final passes over every track of `animation`, each on its
+/// character's skeleton in `board`: waiting characters held near their
+/// place ([`super::waiting`]), planted feet locked ([`super::foot_lock`]),
+/// backward hinges unfolded and toe tips lifted out of the floor (y = 0),
+/// and the body raised onto its soles ([`super::floor`]). Hinges, toes and
+/// floor are done once before the feet are locked too, so that the plants
+/// are found at the height the feet will stand at.
 pub fn respect_hinges_and_floor(animation: &mut Animation, board: &Board) {
+    let fps = animation.fps as f64;
     for track in &mut animation.tracks {
         if let Some(character) = board.cast.get(track.character) {
-            respect_track(track, &character.skeleton, character.height);
+            let (skeleton, height) = (&character.skeleton, character.height);
+            if track.joints != skeleton.joints.len() {
+                continue;
+            }
+            super::waiting::hold_waiting(track, board);
+            respect_track(track, skeleton, height);
+            super::floor::stand_on_floor(track, skeleton, height, fps);
+            let floor = toe_floor(track, skeleton, height);
+            super::foot_lock::lock_feet(track, skeleton, height, fps, floor);
+            respect_track(track, skeleton, height);
+            super::floor::stand_on_floor(track, skeleton, height, fps);
         }
     }
+}
+
+/// Where a track's toes meet its floor: the 2nd percentile of both toe
+/// joints' heights over every frame, m (0 without toes).
+fn toe_floor(track: &Track, skeleton: &Skeleton, height: f64) -> f64 {
+    let toes: Vec<usize> = ["toe.l", "toe.r"]
+        .iter()
+        .filter_map(|n| skeleton.joint(n))
+        .collect();
+    let mut heights: Vec<f64> = (0..track.root.len())
+        .flat_map(|k| {
+            let pose = Pose::of(track, skeleton, height, k);
+            toes.iter()
+                .map(|&t| pose.positions[t].y)
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    if heights.is_empty() {
+        return 0.0;
+    }
+    crate::stats::quantile(&mut heights, 0.02)
 }
 
 /// [`respect_hinges_and_floor`] for one track on `skeleton` at `height`.
@@ -98,74 +135,6 @@ pub fn respect_track(track: &mut Track, skeleton: &Skeleton, height: f64) {
             lift_toe(&mut pose, toe, tip);
         }
         pose.write(track, k);
-    }
-}
-
-/// One frame of a track: local rotations, and world positions and
-/// rotations recomputed from them.
-struct Pose<'a> {
-    skeleton: &'a Skeleton,
-    height: f64,
-    root: Vector3<f64>,
-    local: Vec<UnitQuaternion<f64>>,
-    world: Vec<UnitQuaternion<f64>>,
-    positions: Vec<Vector3<f64>>,
-}
-
-impl<'a> Pose<'a> {
-    fn of(track: &Track, skeleton: &'a Skeleton, height: f64, k: usize) -> Pose<'a> {
-        let local = (0..skeleton.joints.len())
-            .map(|j| {
-                let [x, y, z, w] = track.rotation(k, j);
-                UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z))
-            })
-            .collect();
-        let mut pose = Pose {
-            skeleton,
-            height,
-            root: Vector3::from(track.root[k]),
-            local,
-            world: Vec::new(),
-            positions: Vec::new(),
-        };
-        pose.forward();
-        pose
-    }
-
-    /// Recomputes the world rotations and positions.
-    fn forward(&mut self) {
-        self.world.clear();
-        self.positions.clear();
-        for (j, joint) in self.skeleton.joints.iter().enumerate() {
-            match joint.parent {
-                None => {
-                    self.world.push(self.local[j]);
-                    self.positions.push(self.root);
-                }
-                Some(p) => {
-                    let offset = Vector3::from(joint.offset) * self.height;
-                    self.positions
-                        .push(self.positions[p] + self.world[p] * offset);
-                    self.world.push(self.world[p] * self.local[j]);
-                }
-            }
-        }
-    }
-
-    /// Sets joint `j`'s world rotation to `g` (its children's locals kept).
-    fn set_world(&mut self, j: usize, g: UnitQuaternion<f64>) {
-        let parent = self.skeleton.joints[j]
-            .parent
-            .map_or(UnitQuaternion::identity(), |p| self.world[p]);
-        self.local[j] = parent.inverse() * g;
-        self.forward();
-    }
-
-    fn write(&self, track: &mut Track, k: usize) {
-        for (j, q) in self.local.iter().enumerate() {
-            let q = q.into_inner();
-            track.rotations[k * track.joints + j] = [q.i, q.j, q.k, q.w];
-        }
     }
 }
 

@@ -12,6 +12,8 @@ pub mod baseline;
 pub mod bytes;
 pub mod contact;
 pub mod displacement;
+pub mod floor;
+pub mod foot_lock;
 pub mod hermite;
 pub mod hinges;
 pub mod inbetween;
@@ -26,6 +28,8 @@ pub mod settings;
 pub mod storyboard;
 pub mod style;
 pub mod timewarp;
+pub mod track_pose;
+pub mod waiting;
 
 use crate::animation::Animation;
 use crate::board::Board;
