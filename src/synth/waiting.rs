@@ -79,7 +79,7 @@ mod tests {
             .result
             .expect("checks")
             .value;
-        assert_eq!(waiting_frames(&board, 0), [0..10]);
+        assert_eq!(waiting_frames(&board, 0), vec![(0..10)]);
         let n = board.cast[0].skeleton.joints.len();
         let mut track = Track {
             character: 0,
