@@ -366,6 +366,21 @@ pub const CODES: &[Code] = &[
         explanation: "A push in or pull out reframes the camera's subjects by another shot size, so the panel's camera must be a preset camera.",
     },
     Code {
+        code: "E0436",
+        title: "over-the-shoulder without a shoulder",
+        explanation: "`over-the-shoulder` frames its subjects past the shoulder of another character in the foreground: name that character after the angle (`camera medium over-the-shoulder ren on aki`), and not one of the characters framed.",
+    },
+    Code {
+        code: "E0437",
+        title: "two-shot of fewer than two",
+        explanation: "A `two-shot` frames two characters from one side of the line of action between them, so the panel must frame two characters (`camera two-shot on aki, ren`, or a panel about both).",
+    },
+    Code {
+        code: "E0438",
+        title: "reverse without a partner",
+        explanation: "A `reverse` angle looks at its subject from the side of the character it is talking to, on the side of the line of action established: name that character after the angle (`camera medium reverse ren on aki`) unless the cast has only two characters.",
+    },
+    Code {
         code: "E0501",
         title: "BVH file too large",
         explanation: "A BVH file is larger than the limit for one clip.",
@@ -794,6 +809,11 @@ pub const CODES: &[Code] = &[
         code: "W0430",
         title: "move ends after its panel",
         explanation: "A camera move runs past its panel's end, so the cut comes before the move reaches its end state.",
+    },
+    Code {
+        code: "W0431",
+        title: "cut crosses the line of action",
+        explanation: "Two consecutive panels are staged on the same two characters, and their cameras stand on opposite sides of the line joining them: screen direction flips at the cut (who looked right now looks left). Put both cameras on one side, for example with `two-shot`, `over-the-shoulder` or `reverse`, which keep to the side established.",
     },
     Code {
         code: "W0501",

@@ -1,9 +1,13 @@
 //! Panel cameras: presets (shot size and angle aimed at characters), named
 //! cameras and explicit eye, target and lens.
 
+use super::camera_line::{
+    beside_azimuth, established_side, two_shot_azimuth, BEHIND, REVERSE_X, SHOULDER_X,
+    STAGED_ANGLES,
+};
 use super::defs::{Angle, NamedCamera, Shot};
 use super::Checker;
-use crate::board::{Camera, Follow, Framing, Projection, StagePose};
+use crate::board::{Camera, Follow, Framing, Panel, Projection, StagePose};
 use crate::diag::{did_you_mean, Diagnostic};
 use crate::source::Span;
 use crate::syntax::ast::{CameraSpec, Ident};
@@ -27,6 +31,7 @@ impl Checker<'_> {
         span: Span,
         subjects: &[Subject],
         stage: &[StagePose],
+        before: &[Panel],
     ) -> Option<(Camera, Option<Framing>)> {
         match spec {
             CameraSpec::Explicit(props) => {
@@ -46,18 +51,33 @@ impl Checker<'_> {
                         return Some((from_named(c.clone(), Some(shot.name.clone()), span), None));
                     }
                 }
-                let Some(s) = self.shots.get(&shot.name).cloned() else {
+                // `camera two-shot` is a cowboy two-shot.
+                let alias = shot.name == "two-shot" && angle.is_none();
+                let shot_name = if alias { "cowboy" } else { shot.name.as_str() };
+                let staged = if alias {
+                    Some("two-shot")
+                } else {
+                    angle
+                        .as_ref()
+                        .map(|a| a.name.as_str())
+                        .filter(|a| STAGED_ANGLES.contains(a))
+                };
+                let Some(s) = self.shots.get(shot_name).cloned() else {
                     self.unknown_camera(shot);
                     return None;
                 };
                 let a = match angle {
+                    _ if staged.is_some() => Angle {
+                        azimuth: 0.0,
+                        elevation: 0.0,
+                    },
                     None => Angle {
                         azimuth: 0.0,
                         elevation: 0.0,
                     },
                     Some(a) => self.angle(a)?,
                 };
-                if let Some(extra) = angle_of {
+                if let (Some(extra), None) = (angle_of, staged.filter(|s| *s != "two-shot")) {
                     let d = Diagnostic::error(
                         "E0430",
                         format!("the angle `{}` names no character", angle.as_ref().map_or("", |a| a.name.as_str())),
@@ -98,6 +118,9 @@ impl Checker<'_> {
                 if let Some(a) = angle {
                     name = format!("{name} {}", a.name);
                 }
+                if let Some(w) = angle_of {
+                    name = format!("{name} {}", w.name);
+                }
                 if let Some(o) = on {
                     name = format!("{name} on {}", o.name);
                     for m in more {
@@ -109,11 +132,134 @@ impl Checker<'_> {
                     Some("panning") => Follow::Panning,
                     _ => Follow::Tracking,
                 };
-                let framing = framing(&shot.name, &s, &a, subjects, follow);
+                let mut framing = framing(shot_name, &s, &a, subjects, follow);
+                if let Some(kind) = staged {
+                    let partner = match angle_of {
+                        Some(who) => Some(self.character(who)?),
+                        None => None,
+                    };
+                    self.stage_framing(
+                        &mut framing,
+                        kind,
+                        partner,
+                        angle_of.as_ref(),
+                        span,
+                        stage,
+                        before,
+                    )?;
+                }
                 let camera = self.start_camera(&framing, subjects, name, span);
                 Some((camera, Some(framing)))
             }
         }
+    }
+
+    /// Places a staged angle (`two-shot`, `over-the-shoulder X`,
+    /// `reverse [X]`) on the line of action, on the side `before` has
+    /// established: sets `framing`'s azimuth, and for the two shots past a
+    /// partner its lens (lengthened so that the camera stands behind the
+    /// partner) and shoulder. E0436–E0438 when the characters do not make
+    /// a line.
+    #[allow(clippy::too_many_arguments)]
+    fn stage_framing(
+        &mut self,
+        framing: &mut Framing,
+        kind: &str,
+        partner: Option<usize>,
+        partner_name: Option<&Ident>,
+        span: Span,
+        stage: &[StagePose],
+        before: &[Panel],
+    ) -> Option<()> {
+        let at = |c: usize| stage.iter().find(|p| p.character == c).map(|p| p.position);
+        let cast = self.cast.len();
+        if kind == "two-shot" {
+            let [a, b, ..] = framing.subjects[..] else {
+                self.error(
+                    Diagnostic::error("E0437", "a two-shot needs two characters")
+                        .at(span, "this camera frames one")
+                        .with_help("name both after `on`, like `camera two-shot on aki, ren`"),
+                );
+                return None;
+            };
+            let line = (a.min(b), a.max(b));
+            let sign = established_side(before, cast, line, stage);
+            framing.azimuth =
+                two_shot_azimuth(at(line.0)?, at(line.1)?, sign).unwrap_or(framing.azimuth);
+            return Some(());
+        }
+        let subject = *framing.subjects.first()?;
+        let partner = match partner {
+            Some(p) => p,
+            None if kind == "reverse" && cast == 2 => 1 - subject.min(1),
+            None => {
+                let (code, what, example) = if kind == "reverse" {
+                    (
+                        "E0438",
+                        "`reverse` needs the character it is the reverse of",
+                        "camera medium reverse ren on aki",
+                    )
+                } else {
+                    ("E0436", "`over-the-shoulder` needs the character whose shoulder is in the foreground", "camera medium over-the-shoulder ren on aki")
+                };
+                self.error(
+                    Diagnostic::error(code, what)
+                        .at(span, "no character named after the angle")
+                        .with_help(format!("name them after the angle, like `{example}`")),
+                );
+                return None;
+            }
+        };
+        if framing.subjects.contains(&partner) {
+            let who = partner_name.map_or(span, |w| w.span);
+            self.error(
+                Diagnostic::error(
+                    "E0436",
+                    format!("`{kind}` past a character who is framed"),
+                )
+                .at(who, "also framed after `on`")
+                .with_help("the shoulder (or partner) is another character than those framed, like `camera medium over-the-shoulder ren on aki`"),
+            );
+            return None;
+        }
+        let line = (subject.min(partner), subject.max(partner));
+        let sign = established_side(before, cast, line, stage);
+        let (y, x) = (at(subject)?, at(partner)?);
+        let (a, b) = (at(line.0)?, at(line.1)?);
+        let l = (x[0] - y[0]).hypot(x[1] - y[1]);
+        // The distance the shot needs with the preset lens, straight along
+        // the line; a longer lens when that would stand before the partner.
+        framing.azimuth = (x[0] - y[0]).atan2(x[1] - y[1]);
+        let standing = |f: &Framing| {
+            let who = [(
+                &self.cast[subject].skeleton,
+                self.cast[subject].height,
+                stage.iter().find(|p| p.character == subject)?,
+            )];
+            Some(crate::framing::follow::standing_camera(f, &who).0)
+        };
+        let eye = standing(framing)?;
+        let d0 = (eye[0] - y[0]).hypot(eye[2] - y[1]).max(0.3);
+        let need = l + BEHIND;
+        let distance = if d0 < need {
+            let t = (framing.fov_y / 2.0).tan() * d0 / need;
+            framing.fov_y = 2.0 * t.atan();
+            need
+        } else {
+            d0
+        };
+        let tan_x = (framing.fov_y / 2.0).tan() * crate::framing::fit::ASPECT;
+        let x_at = if kind == "reverse" {
+            REVERSE_X
+        } else {
+            SHOULDER_X
+        };
+        framing.azimuth =
+            beside_azimuth(y, x, (a, b), sign, distance, tan_x * x_at).unwrap_or(framing.azimuth);
+        if kind == "over-the-shoulder" {
+            framing.shoulder = Some(partner);
+        }
+        Some(())
     }
 
     /// The angle called `a`, or E0207.

@@ -6,6 +6,7 @@
 //! Board with its warnings, or every diagnostic found.
 
 mod camera;
+mod camera_line;
 mod camera_move;
 mod canvas;
 mod cast;
@@ -284,6 +285,7 @@ impl<'a> Checker<'a> {
         // the errors kept from being checked.
         if !has_errors(&self.diags) {
             self.unused_characters();
+            self.line_crossings(&panels);
             if panels.is_empty() {
                 self.diags.push(
                     Diagnostic::warning("W0103", "the storyboard has no panel")

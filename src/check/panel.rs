@@ -307,7 +307,7 @@ impl Checker<'_> {
                     span,
                 )
             });
-            match self.camera(&spec, sp, &subjects, &stage) {
+            match self.camera(&spec, sp, &subjects, &stage, &out) {
                 Some((cam, framing)) => {
                     panel.camera = cam;
                     panel.framing = framing;

@@ -112,6 +112,7 @@ pub fn run_framing(args: FramingArgs) -> ExitCode {
                     "panel": p.panel, "shot": p.shot, "subjects": p.subjects,
                     "frames": p.frames, "inside": p.inside, "in_band": p.in_band,
                     "headroom": p.headroom, "band": p.band, "follow": p.follow,
+                    "front_frames": p.front_frames, "facing": p.facing,
                     "passes": p.passes(),
                 })).collect::<Vec<_>>(),
             })).collect::<Vec<_>>(),
@@ -132,25 +133,28 @@ pub fn run_framing(args: FramingArgs) -> ExitCode {
 /// One line per storyboard and the totals.
 fn table(measured: &[Measured]) -> String {
     let mut out = String::from(
-        "| storyboard | framed panels | passing | frames | landmarks inside | headroom in band |\n|---|---|---|---|---|---|\n",
+        "| storyboard | framed panels | passing | frames | landmarks inside | headroom in band | seen from the front |\n|---|---|---|---|---|---|---|\n",
     );
     let line = |name: &str, panels: &[&PanelFraming]| {
         let frames: usize = panels.iter().map(|p| p.frames).sum();
         let inside: usize = panels.iter().map(|p| p.inside).sum();
         let band: usize = panels.iter().map(|p| p.in_band).sum();
-        let pct = |n: usize| {
-            if frames == 0 {
+        let front: usize = panels.iter().map(|p| p.front_frames).sum();
+        let facing: usize = panels.iter().map(|p| p.facing).sum();
+        let pct = |n: usize, of: usize| {
+            if of == 0 {
                 "-".to_string()
             } else {
-                format!("{:.2} %", 100.0 * n as f64 / frames as f64)
+                format!("{:.2} %", 100.0 * n as f64 / of as f64)
             }
         };
         format!(
-            "| {name} | {} | {} | {frames} | {} | {} |\n",
+            "| {name} | {} | {} | {frames} | {} | {} | {} |\n",
             panels.len(),
             panels.iter().filter(|p| p.passes()).count(),
-            pct(inside),
-            pct(band)
+            pct(inside, frames),
+            pct(band, frames),
+            pct(facing, front)
         )
     };
     for m in measured {
@@ -167,7 +171,7 @@ fn panel_lines(measured: &[Measured]) -> String {
     for m in measured {
         for p in &m.panels {
             out += &format!(
-                "{} | \"{}\" {} on {} {:?} | {} frames | inside {:.1} % | headroom {:.3}..{:.3} (band {:.2}..{:.2}) in band {:.1} % | {}\n",
+                "{} | \"{}\" {} on {} {:?} | {} frames | inside {:.1} % | headroom {:.3}..{:.3} (band {:.2}..{:.2}) in band {:.1} % | from the front {:.1} % of {} | {}\n",
                 m.name,
                 p.panel,
                 p.shot,
@@ -180,6 +184,8 @@ fn panel_lines(measured: &[Measured]) -> String {
                 p.band[0],
                 p.band[1],
                 100.0 * p.band_share(),
+                100.0 * p.facing_share(),
+                p.front_frames,
                 if p.passes() { "ok" } else { "FAILS" }
             );
         }

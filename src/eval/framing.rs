@@ -13,10 +13,42 @@ use crate::framing::fit::View;
 use crate::framing::follow::subject_landmarks;
 use crate::framing::moves::progress;
 use crate::framing::shots::{body_shot, BodyShot};
+use crate::skeleton::Skeleton;
+use nalgebra::Vector3;
 use serde::Serialize;
 
 /// The share of frames that must pass, for a panel to pass.
 pub const PASS_SHARE: f64 = 0.99;
+
+/// A subject is framed from the front when the camera's azimuth is within
+/// this of the facing the subject is staged with (radians, 75°): `front`,
+/// the three-quarters, `high`, `low`, an over-the-shoulder or reverse on
+/// someone facing its partner — not a profile.
+pub const FRONT_ANGLE: f64 = 75.0 * std::f64::consts::PI / 180.0;
+
+/// The horizontal direction the body of a character of `skeleton` faces
+/// with its joints at `positions`: across its shoulders and hips, from
+/// right to left, turned a quarter about the vertical (`None` without
+/// those joints).
+pub fn body_forward(skeleton: &Skeleton, positions: &[[f64; 3]]) -> Option<Vector3<f64>> {
+    let at = |n: &str| {
+        skeleton
+            .joint(n)
+            .and_then(|j| positions.get(j))
+            .map(|p| Vector3::from(*p))
+    };
+    let across = (at("shoulder.l")? - at("shoulder.r")?) + (at("thigh.l")? - at("thigh.r")?);
+    // Facing +z, a character's left is at +x: forward = left × up.
+    let f = across.cross(&Vector3::y());
+    let f = Vector3::new(f.x, 0.0, f.z);
+    f.try_normalize(1e-9)
+}
+
+/// The smallest angle between two azimuths, radians.
+fn angle_between(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(std::f64::consts::TAU);
+    d.min(std::f64::consts::TAU - d)
+}
 
 /// The framing of one panel.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -37,6 +69,13 @@ pub struct PanelFraming {
     pub headroom: [f64; 2],
     /// The band the headroom should keep to.
     pub band: [f64; 2],
+    /// Subject-frames judged for facing: those of subjects the camera is
+    /// meant to see from the front (the angle within [`FRONT_ANGLE`] of
+    /// the facing they are staged with), over the panel's frames.
+    pub front_frames: usize,
+    /// Of those, the subject-frames whose body faces the camera (the eye
+    /// on the side the chest points to), so the face is seen.
+    pub facing: usize,
     /// How the camera follows: only a tracking camera keeps the shot's
     /// size (a panning or locked one holds its place, so the subject's
     /// size and headroom change as it moves, by design).
@@ -54,11 +93,18 @@ impl PanelFraming {
         share(self.in_band, self.frames)
     }
 
+    /// Share of the front subject-frames seen from the front.
+    pub fn facing_share(&self) -> f64 {
+        share(self.facing, self.front_frames)
+    }
+
     /// Whether the landmarks are inside in [`PASS_SHARE`] of the frames,
-    /// and for a tracking camera the headroom in its band too.
+    /// for a tracking camera the headroom in its band too, and a subject
+    /// framed from the front faces the camera in as many.
     pub fn passes(&self) -> bool {
         self.inside_share() >= PASS_SHARE
             && (self.follow != Follow::Tracking || self.band_share() >= PASS_SHARE)
+            && self.facing_share() >= PASS_SHARE
     }
 }
 
@@ -113,14 +159,47 @@ pub fn measure(board: &Board, anim: &Animation) -> Vec<PanelFraming> {
             in_band: 0,
             headroom: [f64::INFINITY, f64::NEG_INFINITY],
             band: first.band,
+            front_frames: 0,
+            facing: 0,
             follow: framing.follow,
         };
+        let front: Vec<usize> = framing
+            .subjects
+            .iter()
+            .copied()
+            .filter(|&c| {
+                panel.stage.iter().any(|s| {
+                    s.character == c && angle_between(framing.azimuth, s.facing) < FRONT_ANGLE
+                })
+            })
+            .collect();
         for k in panel.start_frame as usize..(panel.end_frame as usize).min(anim.frames) {
             let Some(camera) = anim.camera.get(k) else {
                 continue;
             };
             if camera.panel != p {
                 continue;
+            }
+            for &c in &front {
+                let (Some(track), Some(ch)) = (
+                    anim.tracks.iter().find(|t| t.character == c),
+                    board.cast.get(c),
+                ) else {
+                    continue;
+                };
+                if k >= track.root.len() {
+                    continue;
+                }
+                let positions = track.world_positions(&ch.skeleton, ch.height, k);
+                let (Some(forward), Some(neck)) = (
+                    body_forward(&ch.skeleton, &positions),
+                    ch.skeleton.joint("neck").and_then(|j| positions.get(j)),
+                ) else {
+                    continue;
+                };
+                let to_eye = Vector3::from(camera.eye) - Vector3::from(*neck);
+                result.front_frames += 1;
+                result.facing += usize::from(forward.dot(&to_eye) > 0.0);
             }
             let t = k as f64 / fps - panel.start;
             let Some(shot) = shot_at(panel, first, t) else {
@@ -163,4 +242,36 @@ fn shot_at(
         }
     }
     Some(shot)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_character_standing_at_rest_faces_the_audience_and_turned_faces_its_facing() {
+        let humanoid = crate::stdlib::humanoid().clone();
+        for facing in [0.0, 1.0, -2.0, 3.0] {
+            let pose = crate::board::StagePose {
+                character: 0,
+                position: [0.5, -1.0],
+                facing,
+                facing_stated: true,
+            };
+            let p = crate::framing::follow::standing_positions(&humanoid, 1.7, &pose);
+            let f = body_forward(&humanoid, &p).unwrap();
+            // Facing 0 is towards +z; the facing angle is measured as the
+            // azimuth (sin, cos).
+            assert!(
+                (f.x - facing.sin()).abs() < 1e-6 && (f.z - facing.cos()).abs() < 1e-6,
+                "{facing}: {f:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn angles_between_azimuths_wrap_round() {
+        assert!((angle_between(3.0, -3.0) - (std::f64::consts::TAU - 6.0)).abs() < 1e-12);
+        assert!((angle_between(0.5, 0.2) - 0.3).abs() < 1e-12);
+    }
 }

@@ -3,7 +3,7 @@
 //! the dialogue with its times.
 
 use crate::animation::Animation;
-use crate::board::Board;
+use crate::board::{Board, Projection};
 use serde::Serialize;
 
 /// The whole document.
@@ -16,6 +16,21 @@ struct Document<'a> {
     panels: Vec<PanelTimes<'a>>,
     dialogue: Vec<Cue<'a>>,
     characters: Vec<CharacterMotion<'a>>,
+    /// The storyboard's camera at every frame, seen through by default.
+    camera: Vec<LensFrame>,
+}
+
+/// The camera at one frame: eye and target (metres, rounded to 0.1 mm)
+/// and the lens: a vertical field of view (radians) for a perspective
+/// camera, or the vertical extent (metres) of an orthographic one.
+#[derive(Debug, Serialize)]
+struct LensFrame {
+    eye: [f64; 3],
+    target: [f64; 3],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    fov_y: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ortho: Option<f64>,
 }
 
 /// A panel on the timeline.
@@ -26,6 +41,11 @@ struct PanelTimes<'a> {
     end: f64,
     start_frame: u64,
     end_frame: u64,
+    /// The camera's shot and angle, as written (`medium over-the-shoulder
+    /// ren on aki`), or `camera` for an explicit one.
+    shot: String,
+    /// The camera's moves, in words (`pushes in to close-up`).
+    moves: Vec<String>,
 }
 
 /// A line of dialogue with the time it is shown (the panel's time shared
@@ -65,6 +85,29 @@ pub fn animation_json(board: &Board, anim: &Animation) -> String {
                 end: p.end,
                 start_frame: p.start_frame,
                 end_frame: p.end_frame,
+                shot: p.camera.preset.clone().unwrap_or_else(|| "camera".into()),
+                moves: p
+                    .moves
+                    .iter()
+                    .map(|m| crate::sheet::camera_marks::move_words(&m.kind))
+                    .collect(),
+            })
+            .collect(),
+        camera: anim
+            .camera
+            .iter()
+            .map(|c| {
+                let r = |v: [f64; 3]| v.map(|x| (x * 1e4).round() / 1e4);
+                let (fov_y, ortho) = match c.projection {
+                    Projection::Perspective { fov_y } => (Some(fov_y), None),
+                    Projection::Orthographic { height } => (None, Some(height)),
+                };
+                LensFrame {
+                    eye: r(c.eye),
+                    target: r(c.target),
+                    fov_y,
+                    ortho,
+                }
             })
             .collect(),
         dialogue: cues(board),
@@ -130,6 +173,10 @@ mod tests {
         assert_eq!(v["dialogue"][1]["text"], "two");
         let a = &v["characters"][0];
         assert_eq!(a["positions"].as_array().unwrap().len(), 20);
+        // A camera per frame, through the preset's lens.
+        assert_eq!(v["camera"].as_array().unwrap().len(), 20);
+        assert!(v["camera"][0]["fov_y"].as_f64().unwrap() > 0.1);
+        assert_eq!(v["panels"][0]["shot"], "full front");
         // The pelvis stands at its height above the floor.
         let y = a["positions"][0][1].as_f64().unwrap();
         assert!(y > 0.5 && y < 1.5, "{y}");

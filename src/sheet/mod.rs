@@ -1,11 +1,13 @@
 //! The storyboard sheet: an SVG with one row per panel showing its name and
 //! time range, the drawing, the synthesised pose of every character at the
-//! panel's first frame seen through the panel camera and from the side, and
-//! the dialogue and directions.
+//! panel's first frame seen through the panel camera (with its shot and
+//! angle named and its moves drawn as arrows, [`camera_marks`]) and from the
+//! side, and the dialogue and directions.
 //!
 //! The output depends only on the Board and the Animation, with numbers
 //! printed at a fixed precision, so it is deterministic.
 
+pub mod camera_marks;
 mod layout;
 pub mod project;
 pub mod svg;
@@ -103,12 +105,25 @@ fn row(out: &mut String, board: &Board, anim: &Animation, i: usize, panel: &Pane
         panel.start_frame,
         panel.end_frame
     );
+    for (k, l) in layout::wrap(&camera_marks::shot_words(panel), 130.0)
+        .iter()
+        .take(4)
+        .enumerate()
+    {
+        let _ = writeln!(
+            out,
+            r##"<text class="shot" x="8" y="{}" fill="#2471a3">{}</text>"##,
+            num(top + 76.0 + 15.0 * k as f64),
+            escape(l)
+        );
+    }
     let boxes = layout::boxes(top);
     drawing(out, board, panel, boxes[0]);
     let frame = (panel.start_frame as usize).min(anim.frames.saturating_sub(1));
     let poses = project::poses(board, anim, frame);
     let camera = project::through_camera(&panel.camera, &poses, BOX_W / BOX_H);
     figures(out, &camera, boxes[1], "camera");
+    camera_marks::moves(out, panel, i, anim, board.fps.max(1) as f64, boxes[1]);
     let side = project::from_side(&poses);
     figures(out, &side, boxes[2], "side");
     texts(out, board, panel, boxes[3].x, top);
