@@ -1,6 +1,8 @@
 // Driven by tests/preview_browser.rs: opens the preview of a running
 // `ekonte watch --serve` in headless Chromium and checks that the first
-// frame is drawn, that the player plays and scrubs, that an edit of the
+// frame is drawn through the storyboard's camera with the figure inside the
+// frame, that orbiting is a toggle that stays above the floor, that the
+// player plays and scrubs, that an edit of the
 // storyboard reloads the page keeping the camera, the time and the play
 // state, and that a broken edit shows the banner.
 //
@@ -54,20 +56,51 @@ try {
   const response = await page.goto(url);
   if (!response || response.status() !== 200) fail("the page did not load: " + (response && response.status()));
 
-  // The first frame is drawn: the script marks it, and the canvas has
-  // pixels other than its background.
+  // The first frame is drawn, through the storyboard's camera (a full
+  // shot of aki): her figure's pixels (red, the first character's colour;
+  // the background and the floor grid are dark grey) lie inside the
+  // frame, not touching its edges, and fill a full shot's height.
   await poll(page, () => document.getElementById("view")?.dataset.frame !== undefined, null, "no frame drawn");
-  const drawn = await page.evaluate(() => {
+  await page.evaluate(() => { const s = document.getElementById("scrub"); s.value = "0"; s.dispatchEvent(new Event("input")); });
+  const lensView = await page.evaluate(() => {
     const c = document.getElementById("view");
     const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
-    let figure = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      // The figures are bright; the background and the floor grid are dark.
-      if (d[i] + d[i + 1] + d[i + 2] > 300) figure++;
+    let n = 0, x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
+    for (let y = 0; y < c.height; y++) {
+      for (let x = 0; x < c.width; x++) {
+        const i = 4 * (y * c.width + x);
+        if (d[i] > 120 && d[i] - d[i + 1] > 50) {
+          n++;
+          x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+        }
+      }
     }
-    return figure;
+    return { n, box: [x0, y0, x1, y1], w: c.width, h: c.height, mode: c.dataset.mode, hud: document.getElementById("hud").textContent };
   });
-  if (drawn < 50) fail("the canvas shows no figure (" + drawn + " bright pixels)");
+  const [bx0, by0, bx1, by1] = lensView.box;
+  if (lensView.mode !== "lens") fail("the page does not start through the lens: " + lensView.mode);
+  if (lensView.n < 2000) fail("the lens view shows no figure (" + lensView.n + " figure pixels)");
+  if (!(bx0 > 0 && by0 > 0 && bx1 < lensView.w - 1 && by1 < lensView.h - 1)) fail("the figure is not inside the frame: " + lensView.box);
+  if (!((by1 - by0) > 0.6 * lensView.h)) fail("the full shot's figure is " + (by1 - by0) + " px tall in a " + lensView.h + " px frame");
+  if (Math.abs((bx0 + bx1) / 2 - lensView.w / 2) > lensView.w / 4) fail("the figure is not framed near the centre: " + lensView.box);
+  if (!lensView.hud.includes("One") || !lensView.hud.includes("full three-quarter")) fail("the panel and shot are not on screen: " + lensView.hud);
+  const drawn = lensView.n;
+
+  // Orbit is a toggle, and never looks from below the floor.
+  await page.click("#orbit");
+  if ((await page.evaluate(() => document.getElementById("view").dataset.mode)) !== "orbit") fail("the Orbit button does not orbit");
+  {
+    const b = await page.locator("#view").boundingBox();
+    await page.mouse.move(b.x + b.width / 2, b.y + b.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(b.x + b.width / 2, b.y + 5, { steps: 6 });
+    await page.mouse.move(b.x + b.width / 2, b.y - 400, { steps: 6 });
+    await page.mouse.up();
+    const low = await page.evaluate(() => [document.getElementById("view").dataset.view, document.getElementById("view").dataset.eye]);
+    if (!(Number(low[0].split(" ")[1]) >= 0.05) || !(Number(low[1].split(" ")[1]) > 0)) fail("the orbit went below the floor: " + low);
+  }
+  await page.click("#orbit");
+  if ((await page.evaluate(() => document.getElementById("view").dataset.mode)) !== "lens") fail("the toggle does not come back to the lens");
 
   // Scrubbing shows the frame asked for and pauses; the subtitle follows.
   await page.evaluate(() => {
@@ -89,7 +122,8 @@ try {
   await page.click("#play");
   await poll(page, () => document.getElementById("view").dataset.frame !== "5", null, "play does not advance");
 
-  // Paused at frame 30, orbited and zoomed: kept across the reload below.
+  // Paused at frame 30, orbited (a drag leaves the lens) and zoomed: kept
+  // across the reload below.
   await page.evaluate(() => { const s = document.getElementById("scrub"); s.value = "30"; s.dispatchEvent(new Event("input")); });
   const initialView = await page.evaluate(() => document.getElementById("view").dataset.view);
   const box = await page.locator("#view").boundingBox();
@@ -121,6 +155,7 @@ try {
     document.getElementById("view").dataset.frame,
     document.getElementById("play").textContent,
   ]);
+  if ((await page.evaluate(() => document.getElementById("view").dataset.mode)) !== "orbit") fail("the reload did not keep the orbit");
   if (kept[0] !== view || kept[1] !== "30" || kept[2] !== "Play") {
     fail("the reload did not keep the view (" + view + ", 30, Play): " + kept);
   }

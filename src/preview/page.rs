@@ -33,11 +33,13 @@ pub fn page(snap: &Snapshot) -> String {
     let body = match &snap.build {
         Some(b) => format!(
             "<main id=\"player\">\n<canvas id=\"view\" width=\"960\" height=\"540\"></canvas>\n\
+             <div id=\"hud\"></div>\n\
              <div id=\"subtitle\" aria-live=\"polite\"></div>\n\
              <div id=\"controls\"><button id=\"play\" type=\"button\">Pause</button>\
+             <button id=\"orbit\" type=\"button\" aria-pressed=\"false\">Orbit</button>\
              <div id=\"timeline\"><input id=\"scrub\" type=\"range\" min=\"0\" max=\"0\" value=\"0\">\
              <div id=\"markers\"></div></div><span id=\"clock\">0.00 s</span></div>\n\
-             <p class=\"hint\">Drag to orbit, wheel to zoom, space to play or pause.</p>\n</main>\n\
+             <p class=\"hint\">Seen through the storyboard's camera; Orbit (or O, or a drag) to look around, wheel to zoom, space to play or pause.</p>\n</main>\n\
              <section id=\"sheet\">\n{}</section>\n",
             b.sheet
         ),

@@ -1,8 +1,11 @@
-// The ekonte preview player: draws the stick figures of /animation.json on a
-// canvas with a small orbiting perspective camera, plays, scrubs, shows the
-// dialogue, and reloads the page when /events announces a new build. The
-// orbit, the zoom, the time and whether it plays are kept across reloads in
-// sessionStorage (this tab only).
+// The ekonte preview player: draws the characters of /animation.json as
+// shaded figures (a capsule per bone, a ball for the head, nearest drawn
+// last) on a canvas, by default through the storyboard's own camera, panel
+// by panel (the "lens"); "Orbit" toggles a free camera orbiting the cast,
+// which never goes below the floor. It plays, scrubs, shows the panel's
+// name, its shot and the current line, and reloads the page when /events
+// announces a new build. The mode, the orbit, the zoom, the time and whether
+// it plays are kept across reloads in sessionStorage (this tab only).
 "use strict";
 (function () {
   const STATE_KEY = "ekonte-preview-view";
@@ -26,7 +29,14 @@
   const clock = document.getElementById("clock");
   const subtitle = document.getElementById("subtitle");
   const markers = document.getElementById("markers");
-  const colors = ["#e74c3c", "#5dade2", "#58d68d", "#af7ac5", "#f5b041", "#48c9b0"];
+  const orbitButton = document.getElementById("orbit");
+  const hud = document.getElementById("hud");
+  const colors = [[231, 76, 60], [93, 173, 226], [88, 214, 141], [175, 122, 197], [245, 176, 65], [72, 201, 176]];
+  // The lowest the orbit looks from: just above the horizon, so the eye
+  // stays above the floor (the orbit's centre is above it).
+  const LOWEST_PITCH = 0.05;
+  // Through the storyboard's camera (true) or orbiting (false).
+  let lens = true;
 
   let data = null;
   let frame = 0;
@@ -54,7 +64,7 @@
     if (s.moved && finite(s.yaw) && finite(s.pitch) && finite(s.distance) &&
         Array.isArray(s.center) && s.center.length === 3 && s.center.every(finite)) {
       view.yaw = s.yaw;
-      view.pitch = Math.max(-1.4, Math.min(1.4, s.pitch));
+      view.pitch = Math.max(LOWEST_PITCH, Math.min(1.4, s.pitch));
       view.distance = Math.max(1, s.distance);
       view.center = s.center.slice();
       moved = true;
@@ -63,6 +73,7 @@
       frame = Math.min(Math.floor(s.time * data.fps + 1e-6), Math.max(0, data.frames - 1));
     }
     if (typeof s.playing === "boolean") playing = s.playing;
+    if (typeof s.lens === "boolean") setLens(s.lens);
     play.textContent = playing ? "Pause" : "Play";
     clockTime = frame / data.fps;
   }
@@ -71,7 +82,7 @@
     try {
       sessionStorage.setItem(STATE_KEY, JSON.stringify({
         yaw: view.yaw, pitch: view.pitch, distance: view.distance, center: view.center,
-        moved: moved, time: frame / data.fps, playing: playing,
+        moved: moved, time: frame / data.fps, playing: playing, lens: lens,
       }));
     } catch (e) {
       // Storage disabled or full: the next page starts afresh.
@@ -116,26 +127,61 @@
       }
     }
     if (!isFinite(lo[0])) return;
-    view.center = [(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2];
+    view.center = [(lo[0] + hi[0]) / 2, Math.max(0.5, (lo[1] + hi[1]) / 2), (lo[2] + hi[2]) / 2];
     const size = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 2);
     view.distance = size * 1.8 + 2;
   }
 
-  function project(p) {
-    const cy = Math.cos(view.yaw), sy = Math.sin(view.yaw);
+  // The camera drawn through: the storyboard's at this frame, or the orbit.
+  // Returns { eye, right, up, forward, tan } (tan: of half the vertical
+  // field of view; ortho: half the vertical extent, for an orthographic one).
+  function eyeNow() {
+    const c = data.camera && data.camera[Math.min(frame, data.camera.length - 1)];
+    if (lens && c) return basis(c.eye, c.target, c.fov_y ? Math.tan(c.fov_y / 2) : null, c.ortho ? c.ortho / 2 : null);
     const cp = Math.cos(view.pitch), sp = Math.sin(view.pitch);
-    const x = p[0] - view.center[0], y = p[1] - view.center[1], z = p[2] - view.center[2];
-    // Rotate the world about Y by -yaw, then about X by pitch.
-    const x1 = cy * x - sy * z, z1 = sy * x + cy * z;
-    const y2 = cp * y - sp * z1, z2 = sp * y + cp * z1;
-    const depth = view.distance - z2;
-    if (depth < 0.05) return null;
-    const f = canvas.height / (2 * Math.tan(Math.PI / 8));
-    return [canvas.width / 2 + f * x1 / depth, canvas.height / 2 - f * y2 / depth];
+    const eye = [
+      view.center[0] + view.distance * cp * Math.sin(view.yaw),
+      view.center[1] + view.distance * sp,
+      view.center[2] + view.distance * cp * Math.cos(view.yaw),
+    ];
+    return basis(eye, view.center, Math.tan(Math.PI / 8), null);
   }
 
-  function line(a, b) {
-    const pa = project(a), pb = project(b);
+  function sub(a, b) { return [a[0] - b[0], a[1] - b[1], a[2] - b[2]]; }
+  function dot(a, b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+  function cross(a, b) { return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]; }
+  function unit(a) { const n = Math.hypot(a[0], a[1], a[2]) || 1; return [a[0] / n, a[1] / n, a[2] / n]; }
+
+  function basis(eye, target, tan, ortho) {
+    const forward = unit(sub(target, eye));
+    const up0 = Math.abs(forward[1]) > 0.999 ? [0, 0, -1] : [0, 1, 0];
+    const right = unit(cross(forward, up0));
+    return { eye: eye, right: right, up: cross(right, forward), forward: forward, tan: tan, ortho: ortho };
+  }
+
+  // Pixel position, depth and pixels per metre of world point `p`, or null
+  // behind the eye.
+  function project(cam, p) {
+    const d = sub(p, cam.eye);
+    const z = dot(d, cam.forward);
+    const half = canvas.height / 2;
+    let scale;
+    if (cam.ortho) scale = half / cam.ortho;
+    else if (z < 0.05) return null;
+    else scale = half / (z * cam.tan);
+    return [canvas.width / 2 + dot(d, cam.right) * scale, half - dot(d, cam.up) * scale, z, scale];
+  }
+
+  // A floor line, cut where it passes behind the eye.
+  function floorLine(cam, a, b) {
+    const za = dot(sub(a, cam.eye), cam.forward), zb = dot(sub(b, cam.eye), cam.forward);
+    const near = 0.06;
+    if (!cam.ortho) {
+      if (za < near && zb < near) return;
+      if (za < near) a = a.map(function (x, k) { return x + (b[k] - x) * (near - za) / (zb - za); });
+      else if (zb < near) b = b.map(function (x, k) { return x + (a[k] - x) * (near - zb) / (za - zb); });
+    }
+    const pa = project(cam, a), pb = project(cam, b);
     if (!pa || !pb) return;
     ctx.beginPath();
     ctx.moveTo(pa[0], pa[1]);
@@ -143,32 +189,114 @@
     ctx.stroke();
   }
 
-  function draw() {
-    ctx.fillStyle = "#1e1f26";
-    ctx.fillRect(0, 0, canvas.width, canvas.height);
-    ctx.lineWidth = 1;
-    ctx.strokeStyle = "#3a3c48";
-    const cx = Math.round(view.center[0]), cz = Math.round(view.center[2]);
-    for (let i = -6; i <= 6; i++) {
-      line([cx + i, 0, cz - 6], [cx + i, 0, cz + 6]);
-      line([cx - 6, 0, cz + i], [cx + 6, 0, cz + i]);
-    }
-    ctx.lineWidth = 3;
-    ctx.lineCap = "round";
+  // Body part radii (metres) by joint name.
+  function radius(name) {
+    if (/^(spine|chest|pelvis|neck)/.test(name)) return 0.09;
+    if (/^(thigh)/.test(name)) return 0.075;
+    if (/^(shin|upper_arm)/.test(name)) return 0.055;
+    if (/^(foot|toe|forearm)/.test(name)) return 0.045;
+    if (/^(hand)/.test(name)) return 0.04;
+    if (/^(shoulder)/.test(name)) return 0.06;
+    return 0.05;
+  }
+
+  function shade(rgb, k) {
+    return "rgb(" + rgb.map(function (x) { return Math.round(Math.min(255, x * k)); }).join(",") + ")";
+  }
+
+  // Every bone of every character as a capsule, and heads as balls,
+  // sorted far to near and lit from above the camera.
+  function drawFigures(cam) {
+    const parts = [];
     data.characters.forEach(function (c, n) {
       const f = c.positions[Math.min(frame, c.positions.length - 1)];
       if (!f) return;
       const at = function (j) { return [f[3 * j], f[3 * j + 1], f[3 * j + 2]]; };
-      ctx.strokeStyle = colors[n % colors.length];
-      for (const [p, j] of c.bones) line(at(p), at(j));
+      const rgb = colors[n % colors.length];
+      for (const [p, j] of c.bones) {
+        const a = at(p), b = at(j);
+        const name = c.joints[p] || "";
+        if (name === "head") {
+          const centre = [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2];
+          const r = Math.max(0.09, Math.hypot(b[0] - a[0], b[1] - a[1], b[2] - a[2]) / 2);
+          const q = project(cam, centre);
+          if (q) parts.push({ z: q[2], ball: [q[0], q[1], r * q[3]], rgb: rgb });
+          continue;
+        }
+        const pa = project(cam, a), pb = project(cam, b);
+        if (!pa || !pb) continue;
+        // Lit by how much the bone faces the light (up, towards the eye).
+        const dir = unit(sub(b, a));
+        const light = 0.75 + 0.35 * (1 - Math.abs(dot(dir, cam.forward)));
+        parts.push({ z: (pa[2] + pb[2]) / 2, from: pa, to: pb, width: 2 * radius(name) * (pa[3] + pb[3]) / 2, rgb: rgb, light: light });
+      }
     });
+    parts.sort(function (a, b) { return b.z - a.z; });
+    ctx.lineCap = "round";
+    for (const s of parts) {
+      if (s.ball) {
+        const [x, y, r] = s.ball;
+        const g = ctx.createRadialGradient(x - r / 3, y - r / 3, r / 6, x, y, r);
+        g.addColorStop(0, shade(s.rgb, 1.35));
+        g.addColorStop(1, shade(s.rgb, 0.7));
+        ctx.fillStyle = g;
+        ctx.beginPath();
+        ctx.arc(x, y, Math.max(1.5, r), 0, 2 * Math.PI);
+        ctx.fill();
+        continue;
+      }
+      const w = Math.max(2, s.width);
+      ctx.strokeStyle = shade(s.rgb, 0.45);
+      ctx.lineWidth = w + 2;
+      ctx.beginPath(); ctx.moveTo(s.from[0], s.from[1]); ctx.lineTo(s.to[0], s.to[1]); ctx.stroke();
+      ctx.strokeStyle = shade(s.rgb, s.light);
+      ctx.lineWidth = w;
+      ctx.beginPath(); ctx.moveTo(s.from[0], s.from[1]); ctx.lineTo(s.to[0], s.to[1]); ctx.stroke();
+    }
+  }
+
+  function panelAt(f) {
+    let found = null;
+    for (const p of data.panels) if (p.start_frame <= f && f < p.end_frame) found = p;
+    return found;
+  }
+
+  function draw() {
+    const cam = eyeNow();
+    // Sky and floor: the horizon where the camera sees it.
+    ctx.fillStyle = "#1e1f26";
+    ctx.fillRect(0, 0, canvas.width, canvas.height);
+    ctx.lineWidth = 1;
+    ctx.strokeStyle = "#3a3c48";
+    const cx = Math.round(cam.eye[0]), cz = Math.round(cam.eye[2]);
+    for (let i = -12; i <= 12; i++) {
+      floorLine(cam, [cx + i, 0, cz - 12], [cx + i, 0, cz + 12]);
+      floorLine(cam, [cx - 12, 0, cz + i], [cx + 12, 0, cz + i]);
+    }
+    drawFigures(cam);
     const t = frame / data.fps;
     clock.textContent = t.toFixed(2) + " s";
     scrub.value = String(frame);
     canvas.dataset.view = [view.yaw, view.pitch, view.distance].map(function (x) { return x.toFixed(4); }).join(" ");
+    canvas.dataset.mode = lens ? "lens" : "orbit";
+    canvas.dataset.eye = cam.eye.map(function (x) { return x.toFixed(3); }).join(" ");
     const cue = data.dialogue.find(function (d) { return d.start <= t && t < d.end; });
     subtitle.textContent = cue ? cue.speaker + ": " + cue.text : "";
+    const p = panelAt(frame);
+    if (hud) {
+      hud.textContent = p ? (p.name ? "\u201c" + p.name + "\u201d \u2014 " : "") + p.shot +
+        (p.moves && p.moves.length ? "; camera " + p.moves.join(", then ") : "") +
+        (lens ? "" : " (orbiting)") : "";
+    }
     canvas.dataset.frame = String(frame);
+  }
+
+  function setLens(on) {
+    lens = on;
+    if (orbitButton) {
+      orbitButton.textContent = on ? "Orbit" : "Through the lens";
+      orbitButton.setAttribute("aria-pressed", on ? "false" : "true");
+    }
   }
 
   function tick(now) {
@@ -188,8 +316,10 @@
   }
 
   play.addEventListener("click", function () { if (data) setPlaying(!playing); });
+  if (orbitButton) orbitButton.addEventListener("click", function () { if (data) { setLens(!lens); draw(); } });
   document.addEventListener("keydown", function (e) {
     if (e.key === " " && data && e.target === document.body) { e.preventDefault(); setPlaying(!playing); }
+    if (e.key === "o" && data && e.target === document.body) { setLens(!lens); draw(); }
   });
   scrub.addEventListener("input", function () {
     if (!data) return;
@@ -205,8 +335,10 @@
   });
   canvas.addEventListener("pointermove", function (e) {
     if (!drag || !data) return;
+    // Dragging looks around: it leaves the lens for the orbit.
+    if (lens) setLens(false);
     view.yaw -= (e.clientX - drag[0]) * 0.01;
-    view.pitch = Math.max(-1.4, Math.min(1.4, view.pitch + (e.clientY - drag[1]) * 0.01));
+    view.pitch = Math.max(LOWEST_PITCH, Math.min(1.4, view.pitch + (e.clientY - drag[1]) * 0.01));
     moved = true;
     drag = [e.clientX, e.clientY];
     draw();
@@ -215,6 +347,7 @@
   canvas.addEventListener("wheel", function (e) {
     if (!data) return;
     e.preventDefault();
+    if (lens) setLens(false);
     view.distance = Math.max(1, view.distance * Math.exp(e.deltaY * 0.001));
     moved = true;
     draw();
