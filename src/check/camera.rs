@@ -2,8 +2,8 @@
 //! cameras and explicit eye, target and lens.
 
 use super::camera_line::{
-    beside_azimuth, established_side, two_shot_azimuth, BEHIND, REVERSE_X, SHOULDER_X,
-    STAGED_ANGLES,
+    beside_azimuth, established_side, two_shot_azimuth, BEHIND, REVERSE_TURN, REVERSE_X,
+    SHOULDER_TURN, SHOULDER_X, STAGED_ANGLES,
 };
 use super::defs::{Angle, NamedCamera, Shot};
 use super::Checker;
@@ -240,7 +240,9 @@ impl Checker<'_> {
         };
         let eye = standing(framing)?;
         let d0 = (eye[0] - y[0]).hypot(eye[2] - y[1]).max(0.3);
-        let need = l + BEHIND;
+        // A reverse keeps the preset lens: the partner is out of frame
+        // (often behind the camera), not in the foreground.
+        let need = if kind == "reverse" { 0.0 } else { l + BEHIND };
         let distance = if d0 < need {
             let t = (framing.fov_y / 2.0).tan() * d0 / need;
             framing.fov_y = 2.0 * t.atan();
@@ -249,13 +251,13 @@ impl Checker<'_> {
             d0
         };
         let tan_x = (framing.fov_y / 2.0).tan() * crate::framing::fit::ASPECT;
-        let x_at = if kind == "reverse" {
-            REVERSE_X
+        let (x_at, least) = if kind == "reverse" {
+            (REVERSE_X, REVERSE_TURN)
         } else {
-            SHOULDER_X
+            (SHOULDER_X, SHOULDER_TURN)
         };
-        framing.azimuth =
-            beside_azimuth(y, x, (a, b), sign, distance, tan_x * x_at).unwrap_or(framing.azimuth);
+        framing.azimuth = beside_azimuth(y, x, (a, b), sign, distance, tan_x * x_at, least)
+            .unwrap_or(framing.azimuth);
         if kind == "over-the-shoulder" {
             framing.shoulder = Some(partner);
         }

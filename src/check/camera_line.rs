@@ -22,8 +22,14 @@ pub const ON_THE_LINE: f64 = 0.25;
 /// Where the foreground shoulder of an over-the-shoulder shot appears:
 /// the centre of that character at this normalised horizontal position.
 pub const SHOULDER_X: f64 = 0.8;
-/// Where the partner of a reverse (clean single) is: just out of frame.
+/// Where the partner of a reverse (clean single) is: out of frame.
 pub const REVERSE_X: f64 = 1.7;
+/// The least angle a reverse turns off the line, radians (30°): with the
+/// preset lens the camera often stands between the two, the partner
+/// behind it.
+pub const REVERSE_TURN: f64 = std::f64::consts::PI / 6.0;
+/// The least angle an over-the-shoulder camera turns off the line.
+pub const SHOULDER_TURN: f64 = 0.05;
 /// How far behind the foreground character an over-the-shoulder camera
 /// stands at least, metres (the lens is lengthened to keep the shot size).
 pub const BEHIND: f64 = 0.8;
@@ -134,7 +140,7 @@ pub fn two_shot_azimuth(a: [f64; 2], b: [f64; 2], sign: f64) -> Option<f64> {
 /// line just enough for `partner` to appear at `x` (normalised device
 /// coordinates, positive or negative alike) when the camera stands
 /// `distance` metres from `subject` with `tan_x` the tangent of half the
-/// horizontal field of view.
+/// horizontal field of view; turned at least `least` radians.
 pub fn beside_azimuth(
     subject: [f64; 2],
     partner: [f64; 2],
@@ -142,6 +148,7 @@ pub fn beside_azimuth(
     sign: f64,
     distance: f64,
     tan_x: f64,
+    least: f64,
 ) -> Option<f64> {
     let n = normal(line.0, line.1)?;
     let d = [partner[0] - subject[0], partner[1] - subject[1]];
@@ -154,7 +161,7 @@ pub fn beside_azimuth(
     let k = tan_x;
     let phi = k.atan();
     let s = (k * distance / (l * (1.0 + k * k).sqrt())).min(1.0);
-    let theta = (s.asin() - phi).clamp(0.05, 1.2);
+    let theta = (s.asin() - phi).clamp(least, 1.2);
     // Turned towards side `sign` of the line.
     let across = if (d[0] * n[0] + d[1] * n[1]).abs() > 0.99 {
         n
@@ -266,7 +273,16 @@ mod tests {
         let (distance, tan_x) = (3.0, 0.4);
         for sign in [1.0, -1.0] {
             // On `a`, over `b`'s shoulder.
-            let az = beside_azimuth(a, b, (a, b), sign, distance, tan_x * SHOULDER_X).unwrap();
+            let az = beside_azimuth(
+                a,
+                b,
+                (a, b),
+                sign,
+                distance,
+                tan_x * SHOULDER_X,
+                SHOULDER_TURN,
+            )
+            .unwrap();
             let eye = [a[0] + distance * az.sin(), 1.6, a[1] + distance * az.cos()];
             assert_eq!(side(&s, (0, 1), eye).unwrap().signum(), sign);
             // The angle at the eye between the subject and the partner.

@@ -1,7 +1,9 @@
 //! The generated storyboards `ekonte eval framing --suite` builds (issue
 //! 14): a walking and a running subject under every shot size, one panel
 //! per angle, the camera `on` the subject; two characters in dialogue under
-//! every shot size (both framed, then each alone); and each follow mode.
+//! every shot size (both framed, then each alone), and staged on one side
+//! of their line of action (two-shot, over the shoulder, reverse); and each
+//! follow mode.
 
 use crate::framing::shots::BODY_SHOTS;
 
@@ -71,6 +73,20 @@ fn dialogue(shot: &str) -> String {
     )
 }
 
+/// Two characters staged on one side of the line of action under `shot`:
+/// a two-shot, over each one's shoulder, a reverse, and a two-shot as one
+/// walks away.
+fn staged(shot: &str) -> String {
+    format!(
+        "fps 30\ncast {{\n  aki: humanoid(height: 1.62m)\n  ren: humanoid(height: 1.80m)\n}}\n\n\
+         panel \"Both\" 2s {{\n  camera {shot} two-shot on aki, ren\n  aki at (-1m, 0.5m) facing right\n  ren at (1m, -0.5m) facing left\n  say aki \"Hello.\"\n}}\n\n\
+         panel \"Aki\" 2s {{\n  camera {shot} over-the-shoulder ren on aki\n  say aki \"You came.\"\n  aki waves\n}}\n\n\
+         panel \"Ren\" 2s {{\n  camera {shot} over-the-shoulder aki on ren\n  say ren \"I did.\"\n  ren bows\n}}\n\n\
+         panel \"Aki again\" 2s {{\n  camera {shot} reverse on aki\n  say aki \"Good.\"\n}}\n\n\
+         panel \"Walk off\" 2s {{\n  camera {shot} two-shot on aki, ren\n  ren walks to (2.5m, -1m)\n}}\n"
+    )
+}
+
 /// Every case of the suite.
 pub fn suite() -> Vec<FramingCase> {
     let mut out = Vec::new();
@@ -84,6 +100,10 @@ pub fn suite() -> Vec<FramingCase> {
         out.push(FramingCase {
             name: format!("dialogue-{}", shot.name),
             text: dialogue(shot.name),
+        });
+        out.push(FramingCase {
+            name: format!("staged-{}", shot.name),
+            text: staged(shot.name),
         });
     }
     for follow in ["locked", "panning"] {
@@ -111,6 +131,11 @@ mod tests {
                 checked.diagnostics(),
                 case.text
             );
+            if case.name.starts_with("staged") {
+                // Staged on one side: no cut crosses the line.
+                let codes: Vec<&str> = checked.diagnostics().iter().map(|d| d.code).collect();
+                assert!(!codes.contains(&"W0431"), "{}: {codes:?}", case.name);
+            }
         }
     }
 }
