@@ -89,7 +89,12 @@ pub fn animation_json(board: &Board, anim: &Animation) -> String {
                 moves: p
                     .moves
                     .iter()
-                    .map(|m| crate::sheet::camera_marks::move_words(&m.kind))
+                    .map(|m| {
+                        crate::sheet::camera_marks::move_words_from(
+                            &m.kind,
+                            p.framing.as_ref().map(|f| f.shot.as_str()),
+                        )
+                    })
                     .collect(),
             })
             .collect(),

@@ -15,7 +15,26 @@ use std::fmt::Write;
 /// The colour of the move marks.
 const MARK: &str = "#c0392b";
 
-/// A move in words, as written: `pushes in to close-up`, `pans 30°`.
+/// A move in words, as written: `pushes in to close-up`, `pans left 30°`;
+/// a reframing is a push in when it goes to a tighter shot than `from`
+/// (the panel's), a pull out when to a looser one.
+pub fn move_words_from(kind: &MoveKind, from: Option<&str>) -> String {
+    let rank = |s: &str| {
+        crate::framing::shots::BODY_SHOTS
+            .iter()
+            .position(|b| b.name == s)
+    };
+    match (kind, from.and_then(rank)) {
+        (MoveKind::Reframe { shot, .. }, Some(a)) => match rank(shot) {
+            Some(b) if b < a => format!("pushes in to {shot}"),
+            Some(b) if b > a => format!("pulls out to {shot}"),
+            _ => move_words(kind),
+        },
+        _ => move_words(kind),
+    }
+}
+
+/// A move in words without the shot it starts from.
 pub fn move_words(kind: &MoveKind) -> String {
     let deg = |a: f64| format!("{}°", num(a.to_degrees()));
     let m = |d: f64| format!("{} m", num(d));
@@ -131,6 +150,12 @@ fn as_camera(c: &CameraFrame) -> Camera {
     }
 }
 
+/// The animation's camera at frame `k` as a [`Camera`], if it shows
+/// panel `p`.
+pub fn camera_at(anim: &Animation, k: usize, p: usize) -> Option<Camera> {
+    anim.camera.get(k).filter(|c| c.panel == p).map(as_camera)
+}
+
 /// The camera of panel `p` when move `k` of it has ended (its last frame
 /// inside the panel), from the animation's camera track.
 fn after_move(
@@ -147,15 +172,23 @@ fn after_move(
     anim.camera.get(frame).copied().filter(|c| c.panel == p)
 }
 
-/// Draws panel `p`'s camera moves over `rect` (the picture through its
-/// camera, `aspect` wide), each as the outline of the frame it ends on and
-/// an arrow, with the moves in words along the box's foot.
-pub fn moves(out: &mut String, panel: &Panel, p: usize, anim: &Animation, fps: f64, rect: Rect) {
+/// Draws panel `p`'s camera moves over `rect` (the picture through
+/// `start`, its camera at its first frame), each as the outline of the
+/// frame it ends on and an arrow, with the moves in words along the box's
+/// foot.
+pub fn moves(
+    out: &mut String,
+    panel: &Panel,
+    p: usize,
+    start: &Camera,
+    anim: &Animation,
+    fps: f64,
+    rect: Rect,
+) {
     if panel.moves.is_empty() {
         return;
     }
     let aspect = rect.w / rect.h;
-    let start = &panel.camera;
     rect.open(out);
     let _ = writeln!(
         out,
@@ -206,7 +239,12 @@ pub fn moves(out: &mut String, panel: &Panel, p: usize, anim: &Animation, fps: f
             }
         }
     }
-    let words: Vec<String> = panel.moves.iter().map(|m| move_words(&m.kind)).collect();
+    let from = panel.framing.as_ref().map(|f| f.shot.as_str());
+    let words: Vec<String> = panel
+        .moves
+        .iter()
+        .map(|m| move_words_from(&m.kind, from))
+        .collect();
     let _ = writeln!(
         out,
         r##"<text class="move-words" x="4" y="{}" font-size="10" fill="{MARK}">camera {}</text>"##,
@@ -238,6 +276,18 @@ mod tests {
                 extent: [0.5, 0.88]
             }),
             "reframes to close-up"
+        );
+        let push = MoveKind::Reframe {
+            shot: "close-up".into(),
+            extent: [0.5, 0.88],
+        };
+        assert_eq!(
+            move_words_from(&push, Some("medium")),
+            "pushes in to close-up"
+        );
+        assert_eq!(
+            move_words_from(&push, Some("extreme-close-up")),
+            "pulls out to close-up"
         );
     }
 

@@ -121,9 +121,20 @@ fn row(out: &mut String, board: &Board, anim: &Animation, i: usize, panel: &Pane
     drawing(out, board, panel, boxes[0]);
     let frame = (panel.start_frame as usize).min(anim.frames.saturating_sub(1));
     let poses = project::poses(board, anim, frame);
-    let camera = project::through_camera(&panel.camera, &poses, BOX_W / BOX_H);
+    // Through the camera the animation has at the panel's first frame
+    // (the framed one, following its subjects), else the panel's own.
+    let lens = camera_marks::camera_at(anim, frame, i).unwrap_or_else(|| panel.camera.clone());
+    let camera = project::through_camera(&lens, &poses, BOX_W / BOX_H);
     figures(out, &camera, boxes[1], "camera");
-    camera_marks::moves(out, panel, i, anim, board.fps.max(1) as f64, boxes[1]);
+    camera_marks::moves(
+        out,
+        panel,
+        i,
+        &lens,
+        anim,
+        board.fps.max(1) as f64,
+        boxes[1],
+    );
     let side = project::from_side(&poses);
     figures(out, &side, boxes[2], "side");
     texts(out, board, panel, boxes[3].x, top);
