@@ -26,6 +26,10 @@ pub const PASS_SHARE: f64 = 0.99;
 /// someone facing its partner — not a profile.
 pub const FRONT_ANGLE: f64 = 75.0 * std::f64::consts::PI / 180.0;
 
+/// A subject whose pelvis ends its panel this far (metres) from where it
+/// began travels: it faces its way, and is not judged for facing.
+pub const TRAVELS: f64 = 0.5;
+
 /// The horizontal direction the body of a character of `skeleton` faces
 /// with its joints at `positions`: across its shoulders and hips, from
 /// right to left, turned a quarter about the vertical (`None` without
@@ -71,7 +75,8 @@ pub struct PanelFraming {
     pub band: [f64; 2],
     /// Subject-frames judged for facing: those of subjects the camera is
     /// meant to see from the front (the angle within [`FRONT_ANGLE`] of
-    /// the facing they are staged with), over the panel's frames.
+    /// the facing they are staged with) and who stay where they stand
+    /// (within [`TRAVELS`]), over the panel's frames.
     pub front_frames: usize,
     /// Of those, the subject-frames whose body faces the camera (the eye
     /// on the side the chest points to), so the face is seen.
@@ -163,14 +168,29 @@ pub fn measure(board: &Board, anim: &Animation) -> Vec<PanelFraming> {
             facing: 0,
             follow: framing.follow,
         };
+        // Subjects meant to be seen from the front, and staying where they
+        // stand (one who travels faces where it goes, not its stated facing).
+        let stays = |c: usize| {
+            anim.tracks
+                .iter()
+                .find(|t| t.character == c)
+                .is_some_and(|t| {
+                    let at = |k: u64| t.root.get((k as usize).min(t.root.len().saturating_sub(1)));
+                    match (at(panel.start_frame), at(panel.end_frame.saturating_sub(1))) {
+                        (Some(a), Some(b)) => (a[0] - b[0]).hypot(a[2] - b[2]) < TRAVELS,
+                        _ => false,
+                    }
+                })
+        };
         let front: Vec<usize> = framing
             .subjects
             .iter()
             .copied()
             .filter(|&c| {
-                panel.stage.iter().any(|s| {
-                    s.character == c && angle_between(framing.azimuth, s.facing) < FRONT_ANGLE
-                })
+                stays(c)
+                    && panel.stage.iter().any(|s| {
+                        s.character == c && angle_between(framing.azimuth, s.facing) < FRONT_ANGLE
+                    })
             })
             .collect();
         for k in panel.start_frame as usize..(panel.end_frame as usize).min(anim.frames) {

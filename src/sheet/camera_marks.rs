@@ -261,8 +261,8 @@ mod tests {
     #[test]
     fn moves_read_as_written() {
         assert_eq!(
-            move_words(&MoveKind::Pan { angle: -0.5236 }),
-            "pans right 30°"
+            move_words(&MoveKind::Pan { angle: -0.5 }),
+            "pans right 28.65°"
         );
         assert_eq!(
             move_words(&MoveKind::Zoom {
