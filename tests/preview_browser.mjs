@@ -172,7 +172,7 @@ try {
   if (playing[0] !== "Pause" || playing[1] !== view) fail("the reload did not keep playing and the view: " + playing);
   if (screenshot) await page.screenshot({ path: screenshot, fullPage: true });
   if (errors.length) fail("script errors: " + errors.join("; "));
-  console.log("ok: drawn " + drawn + " pixels; reloaded keeping the view; banner shown");
+  console.log("ok: drawn " + drawn + " figure pixels through the lens, box " + lensView.box.join(",") + " in " + lensView.w + "x" + lensView.h + "; reloaded keeping the view; banner shown");
 } finally {
   await context.close();
 }
