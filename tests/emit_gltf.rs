@@ -305,6 +305,21 @@ fn the_camera_follows_its_subjects_and_cuts_at_every_panel_start() {
         .collect();
     assert_eq!(channels.len(), 2);
     let fps = f64::from(anim.fps);
+    // Every panel starts with a key on the camera node that shows it (one
+    // node per run of cuts through one lens).
+    let all: Vec<f32> = gltf_anim
+        .channels()
+        .filter(|c| c.target().node().camera().is_some())
+        .flat_map(|c| {
+            c.reader(|_| Some(&l.buffer))
+                .read_inputs()
+                .unwrap()
+                .collect::<Vec<f32>>()
+        })
+        .collect();
+    for p in &board.panels {
+        assert!(all.contains(&((p.start_frame as f64 / fps) as f32)));
+    }
     for ch in channels {
         assert_eq!(
             ch.sampler().interpolation(),
@@ -316,9 +331,6 @@ fn the_camera_follows_its_subjects_and_cuts_at_every_panel_start() {
             .unwrap()
             .collect();
         assert!(times.windows(2).all(|w| w[0] < w[1]));
-        for p in &board.panels {
-            assert!(times.contains(&((p.start_frame as f64 / fps) as f32)));
-        }
         if let Some(ReadOutputs::Translations(t)) = ch.reader(|_| Some(&l.buffer)).read_outputs() {
             let t: Vec<[f32; 3]> = t.collect();
             for (i, time) in times.iter().enumerate() {

@@ -25,7 +25,7 @@ panel "二人😀" 2s {
 }
 
 panel "Aki" 2.5s {
-  camera medium three-quarter on aki
+  camera medium three-quarter.r on aki
   aki sketch "panels/aki.svg#aki"
   ren pose salute
   style ren shy
