@@ -721,6 +721,41 @@ pub const CODES: &[Code] = &[
         explanation: "The settings file could not be read or is not JSON.",
     },
     Code {
+        code: "E0880",
+        title: "unreadable script",
+        explanation: "`ekonte import` could not read the screenplay: it is missing, a folder, a FIFO or a device, or not readable.",
+    },
+    Code {
+        code: "E0881",
+        title: "script not UTF-8",
+        explanation: "A Fountain screenplay must be UTF-8 text; a Final Draft or PDF file must be exported to Fountain first.",
+    },
+    Code {
+        code: "E0882",
+        title: "nothing to import",
+        explanation: "The screenplay has no scene heading, action paragraph or dialogue to make panels of.",
+    },
+    Code {
+        code: "E0883",
+        title: "script too large",
+        explanation: "The screenplay is larger than the 8 MiB limit; import it in parts.",
+    },
+    Code {
+        code: "E0884",
+        title: "import output exists",
+        explanation: "`ekonte import` does not replace an existing storyboard (it may have been edited) unless `--force` is given.",
+    },
+    Code {
+        code: "E0885",
+        title: "script too long for a storyboard",
+        explanation: "The screenplay makes more panels or speaking characters than a storyboard may hold; import it in parts.",
+    },
+    Code {
+        code: "E0886",
+        title: "imported storyboard does not check",
+        explanation: "The storyboard written by `ekonte import` would not pass `ekonte check`; nothing was written. This is a bug of the importer.",
+    },
+    Code {
         code: "E0901",
         title: "output is an input",
         explanation: "An output path names a file the compile reads (the storyboard, an include, a sketch, a clip); choose another path.",
@@ -869,6 +904,21 @@ pub const CODES: &[Code] = &[
         code: "W0860",
         title: "missing validation clip",
         explanation: "No clip has one of the requested content and style pairs; the others are generated.",
+    },
+    Code {
+        code: "W0880",
+        title: "character without a Latin name",
+        explanation: "A character's name has no letter that can be written in ASCII; it is given a made-up name (`character_N`) and the script's name is kept as a comment.",
+    },
+    Code {
+        code: "W0881",
+        title: "unclosed boneyard",
+        explanation: "A `/*` in the screenplay is never closed by `*/`; the rest of the script is left out.",
+    },
+    Code {
+        code: "W0882",
+        title: "unclosed note",
+        explanation: "A `[[` in the screenplay is never closed by `]]` (or the note holds a blank line); it is read as text.",
     },
 ];
 

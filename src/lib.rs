@@ -38,6 +38,7 @@ pub mod export;
 pub mod fmt;
 pub mod framing;
 pub mod ica;
+pub mod import;
 pub mod input_file;
 pub mod lift;
 pub mod limits;

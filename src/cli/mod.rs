@@ -14,6 +14,7 @@ pub mod eval_storyboard_cases;
 pub mod explain;
 pub mod export;
 pub mod ica;
+pub mod import;
 pub mod learn_style;
 pub mod library;
 mod library_svg;
@@ -97,6 +98,10 @@ pub enum Command {
     /// Write the animatic's cut for an NLE: an OpenTimelineIO timeline
     /// (`--otio`) and/or a CMX 3600 EDL (`--edl`), one clip per panel.
     Export(export::ExportArgs),
+    /// Turn a Fountain screenplay into a storyboard skeleton: a cast of the
+    /// speaking characters, a panel per scene heading and action paragraph,
+    /// dialogue as `say`, action as `direction`, durations from the dialogue.
+    Import(import::ImportArgs),
     /// Run the Language Server on stdin and stdout, for editors
     /// (diagnostics, completion, hover, definitions, references, outline,
     /// formatting, quick fixes).
@@ -204,6 +209,7 @@ pub fn main() -> ExitCode {
         Command::Explain(args) => explain::run(args),
         Command::Settings(args) => settings::run(args),
         Command::Export(args) => export::run(args),
+        Command::Import(args) => import::run(args),
         Command::Lsp => match crate::lsp::run() {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
