@@ -10,6 +10,7 @@ mod camera_move;
 mod canvas;
 mod cast;
 mod defs;
+pub mod library;
 mod load;
 mod panel;
 mod skeleton;

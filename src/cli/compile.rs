@@ -97,7 +97,8 @@ pub fn check(args: CheckArgs) -> ExitCode {
         if let Err(code) = readable(path) {
             return code;
         }
-        let checked = check_file(path);
+        let mut checked = check_file(path);
+        crate::check::library::inspect_library_folder(&mut checked);
         match args.format {
             Format::Human => report(&checked.sources, checked.diagnostics(), Format::Human),
             Format::Json => {

@@ -309,6 +309,40 @@ pub fn load_library(
     sources: &mut SourceMap,
 ) -> Result<Library, Diagnostics> {
     let (files, mut warnings) = bvh_files(dir, options.max_clips).map_err(|d| vec![d])?;
+    let (labelled, mut errors) = read_labels(dir, &files, &mut warnings, sources);
+    let files: Vec<(PathBuf, Option<&str>)> = files.into_iter().map(|f| (f, None)).collect();
+    if files.is_empty() {
+        errors.insert(
+            0,
+            Diagnostic::error("E0534", format!("no .bvh clips in `{}`", dir.display())),
+        );
+        errors.extend(warnings);
+        return Err(errors);
+    }
+    let labelled = labelled.into_iter().map(|(k, (l, _))| (k, l)).collect();
+    let mut library =
+        assemble(&files, labelled, errors, humanoid, options, sources).map_err(|mut d| {
+            d.append(&mut warnings);
+            crate::diag::limit(&mut d, MAX_DIAGNOSTICS);
+            d
+        })?;
+    warnings.append(&mut library.warnings);
+    library.warnings = warnings;
+    Ok(library)
+}
+
+/// The labels of `labels.txt`, by clip name, with the line of each.
+type LabelLines = std::collections::BTreeMap<String, (Labels, crate::source::Span)>;
+
+/// Reads the `labels.txt` beside the clips `files` of `dir`, if there is
+/// one: its labels, and its errors; warnings W0533 (not a regular file) and
+/// W0532 (a line naming no clip) are added to `warnings`.
+fn read_labels(
+    dir: &Path,
+    files: &[PathBuf],
+    warnings: &mut Diagnostics,
+    sources: &mut SourceMap,
+) -> (LabelLines, Diagnostics) {
     let sidecar = dir.join("labels.txt");
     let mut labelled = Default::default();
     let mut errors: Diagnostics = Vec::new();
@@ -340,25 +374,50 @@ pub fn load_library(
             .with_help("remove the line or restore the clip"),
         );
     }
-    let files: Vec<(PathBuf, Option<&str>)> = files.into_iter().map(|f| (f, None)).collect();
+    (labelled, errors)
+}
+
+/// What [`load_library`] would report about the folder `dir`, without
+/// retargeting the clips or fitting anything: entries that are not regular
+/// files (W0531), `labels.txt` problems (W0532, W0533 and its errors),
+/// clips that cannot be used (W0530: each is parsed, normalised and given
+/// a retarget map, as loading does) and a folder with no usable clip
+/// (E0534). For `ekonte check`, which writes nothing and should say what
+/// `build` would.
+pub fn inspect_library(
+    dir: &Path,
+    options: &LibraryOptions,
+    sources: &mut SourceMap,
+) -> Diagnostics {
+    let (files, mut warnings) = match bvh_files(dir, options.max_clips) {
+        Ok(found) => found,
+        Err(d) => return vec![d],
+    };
+    let (_, mut errors) = read_labels(dir, &files, &mut warnings, sources);
     if files.is_empty() {
         errors.insert(
             0,
             Diagnostic::error("E0534", format!("no .bvh clips in `{}`", dir.display())),
         );
-        errors.extend(warnings);
-        return Err(errors);
+    } else {
+        let mut usable = 0;
+        for path in &files {
+            match import(path, None, options, sources) {
+                Ok(_) => usable += 1,
+                Err(d) => warnings.push(skipped_clip(path, d)),
+            }
+        }
+        if usable == 0 {
+            errors.insert(
+                0,
+                Diagnostic::error("E0534", "no clip of the motion library could be used")
+                    .with_help("the warnings below say what is wrong with each clip"),
+            );
+        }
     }
-    let labelled = labelled.into_iter().map(|(k, (l, _))| (k, l)).collect();
-    let mut library =
-        assemble(&files, labelled, errors, humanoid, options, sources).map_err(|mut d| {
-            d.append(&mut warnings);
-            crate::diag::limit(&mut d, MAX_DIAGNOSTICS);
-            d
-        })?;
-    warnings.append(&mut library.warnings);
-    library.warnings = warnings;
-    Ok(library)
+    errors.append(&mut warnings);
+    crate::diag::limit(&mut errors, MAX_DIAGNOSTICS);
+    errors
 }
 
 /// The names `labels.txt` labels that are not among `files`, with their lines.
