@@ -28,6 +28,11 @@ use crate::mocap::Clip;
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use ndarray::{s, Array1, Array2, Axis};
 
+/// Panels examined to find the panel holding a frame, since the program
+/// started: a work counter that tests/synth_scaling.rs reads to keep
+/// synthesis linear in the panels (issue 15, defect 17).
+pub static PANELS_EXAMINED: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
 /// A pose drawn for a character in a panel and lifted to 3D.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DrawnPose {
@@ -369,8 +374,15 @@ impl<'a> CharacterMotion<'a> {
         // key made 99,999 one-frame panels quadratic (issue 15, defect 17).
         let after = panels.partition_point(|p| p.start_frame <= f);
         match after.checked_sub(1) {
-            Some(i) if holds(&panels[i]) => Some(i),
-            _ => panels.iter().position(holds),
+            Some(i) if holds(&panels[i]) => {
+                PANELS_EXAMINED.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                Some(i)
+            }
+            _ => {
+                PANELS_EXAMINED
+                    .fetch_add(panels.len() as u64, std::sync::atomic::Ordering::Relaxed);
+                panels.iter().position(holds)
+            }
         }
     }
 
