@@ -83,7 +83,13 @@ fn check_reports_what_build_reports_about_a_damaged_library() {
     std::fs::write(dir.join("lib/walk.bvh"), stdlib_clip("_walk_normal_")).unwrap();
     damage(&dir);
     let check = ekonte(&dir, &["check", "scene.ekonte"]);
-    assert_eq!(check.code, Some(0), "{}", check.stderr);
+    assert_eq!(
+        check.code,
+        Some(0),
+        "after {:?}: {}",
+        check.took,
+        check.stderr
+    );
     let found = library_headers(&check);
     for code in ["W0530", "W0531", "W0532"] {
         assert!(

@@ -69,8 +69,20 @@ pub fn load(
     diags: &mut Diagnostics,
 ) -> Loaded {
     let mut items = Vec::new();
-    for (name, text) in stdlib::FILES {
+    // A fresh map gives the stdlib's files the ids they were parsed with.
+    let fresh = map.files().next().is_none();
+    for (i, (name, text)) in stdlib::FILES.iter().enumerate() {
         let id = map.add(stdlib::display_path(name), text.to_string());
+        if fresh {
+            let (parsed, errs) = &parsed_stdlib()[i];
+            diags.extend(errs.iter().cloned());
+            items.extend(parsed.iter().map(|item| SourcedItem {
+                file: id,
+                item: item.clone(),
+                stdlib: true,
+            }));
+            continue;
+        }
         let (file, errs) = parse(id, text);
         diags.extend(errs);
         items.extend(file.items.entries.into_iter().map(|e| SourcedItem {
@@ -93,6 +105,26 @@ pub fn load(
         main,
         inputs: loader.inputs,
     }
+}
+
+/// The stdlib prelude's files parsed once per process, each as the `i`th
+/// file of a map (`FileId(i)`): every check reads them first into a fresh
+/// map, where they get those ids, so their items and spans are the same.
+/// Parsing them took most of the time of checking a small storyboard (the
+/// fuzzing driver's and the language server's case).
+fn parsed_stdlib() -> &'static [(Vec<Item>, Diagnostics)] {
+    static PARSED: std::sync::OnceLock<Vec<(Vec<Item>, Diagnostics)>> = std::sync::OnceLock::new();
+    PARSED.get_or_init(|| {
+        stdlib::FILES
+            .iter()
+            .enumerate()
+            .map(|(i, (_, text))| {
+                let (file, errs) = parse(FileId(i as u32), text);
+                let items = file.items.entries.into_iter().map(|e| e.value).collect();
+                (items, errs)
+            })
+            .collect()
+    })
 }
 
 struct Loader<'a> {

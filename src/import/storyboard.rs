@@ -319,7 +319,7 @@ fn comment_text(text: &str) -> String {
 /// Seconds as the language writes them: `2.4s`.
 fn seconds(s: f64) -> String {
     let tenths = (s * 10.0).round() as u64;
-    if tenths % 10 == 0 {
+    if tenths.is_multiple_of(10) {
         format!("{}s", tenths / 10)
     } else {
         format!("{}.{}s", tenths / 10, tenths % 10)

@@ -364,7 +364,7 @@ fn read_labels(
             .with_help("labels.txt must be a regular text file; the clips are labelled by their file names"),
         ),
     }
-    for (name, span) in unknown_labels(&labelled, &files) {
+    for (name, span) in unknown_labels(&labelled, files) {
         warnings.push(
             Diagnostic::warning(
                 "W0532",
