@@ -21,6 +21,14 @@
 //! `EKONTE_FUZZ_SECS` seconds, whichever comes first, and prints the
 //! executions, time and crashes. `EKONTE_FUZZ_SEED` changes the sequence.
 //! There is no coverage feedback: this is black-box mutation.
+//!
+//! Every target runs in process and the storyboard target runs the front
+//! end only (syntax and check, no lifting or synthesis); the stdlib prelude
+//! is parsed once per process, not per execution. Measured on the shared
+//! 2-core machine (load average 8.8-9.9), `EKONTE_FUZZ_SECS=20` (8 for the
+//! others) with the test profile: storyboard 2,501 executions/s (552/s
+//! before the prelude was parsed once), SVG 22,926/s, BVH 23,245/s, cache
+//! entries 224/s; no crashes.
 
 use ekonte::check::{check_bytes, Disk};
 use ekonte::diag::Diagnostic;
