@@ -366,6 +366,12 @@ fn library_dot_works_beside_a_storyboard_named_by_its_bare_name() {
          panel \"A\" 1s {\n  camera full front\n  mika at (0m, 0m) facing right\n}\n",
     )
     .unwrap();
+    // A clip in the folder: check looks into it as build does (E0534 for none).
+    let (_, walk) = ekonte::stdlib::MOTIONS
+        .iter()
+        .find(|(name, _)| name.contains("_walk_normal_"))
+        .unwrap();
+    std::fs::write(dir.join("walk.bvh"), walk).unwrap();
     let out = run_in(&dir, &["check", "scene.ekonte"]);
     let err = stderr(&out);
     assert!(!err.contains("E0106"), "{err}");
