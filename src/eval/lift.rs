@@ -295,6 +295,7 @@ pub fn run(config: &LiftEvalConfig) -> Result<LiftReport, Diagnostics> {
                                 skeleton: &skeleton,
                                 camera: &cam,
                                 points: &drawn,
+                                marked: &[],
                                 prior: Some(prior),
                                 neighbours: &[],
                                 facing: None,

@@ -110,7 +110,7 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
     (
         "figure.neighbour_facing",
         "weight per squared unit-direction distance, in squared hundredths of the summed bone length",
-        "4: chosen on the DEV-TRAIN validation split (held-out sad/old/active), fixed exact+sketch N15+N30, summed panel + in-between MPJPE 691.1/692.2/686.1/692.1 mm for 0/1/4/16 (sketch N30 facing 14.0/13.4/12.1/12.5°)",
+        "4: DEV-TRAIN validation split (held-out sad/old/active), fixed exact+sketch N15+N30, summed panel + in-between MPJPE 693.9 mm with 0, 688.4 with 4 (sketch N30 facing 14.0 → 12.7°); 1/4/16 were compared (692.2/686.1/692.1) when it applied to every figure, which pulled exact drawings toward a wrong stated facing",
     ),
     ("figure.signs.rules", "weight per squared rule violation", LIFTER),
     ("figure.signs.prior", "weight per squared Mahalanobis distance", LIFTER),

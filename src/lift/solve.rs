@@ -2,7 +2,7 @@
 //! (brief, "Lifting"; paper section 2.2, the geometric-constraint method).
 
 use super::camera::LiftCamera;
-use super::knn::{nearest, FacingPrior};
+use super::knn::{nearest, FacingPrior, Neighbour};
 use super::lm::{minimise, LmOptions, LmReport, Problem};
 use super::pose::PoseState;
 use super::prior::{heading, yaw, PosePrior};
@@ -22,6 +22,10 @@ pub struct LiftInput<'a> {
     /// The drawn image point of every joint, `None` where not drawn; joint 0
     /// (the pelvis) must be drawn for the root to be placed.
     pub points: &'a [Option<Vector2<f64>>],
+    /// Which drawn joints have a point of their own (a stroke's end, one
+    /// point per joint) rather than one placed along a chain stroke; empty
+    /// when every drawn joint does.
+    pub marked: &'a [bool],
     /// The library's pose prior, if any.
     pub prior: Option<&'a PosePrior>,
     /// Neighbouring key poses (world positions of every joint), for
@@ -38,7 +42,8 @@ pub struct LiftInput<'a> {
 pub struct LiftOptions {
     /// Library poses the sign search starts from.
     pub candidates: usize,
-    /// Weight of the stated facing in the search for those poses (see
+    /// Weight of the stated facing in the search for the library pose that
+    /// places the undrawn bones of a figure whose hips are not marked (see
     /// [`FacingPrior::weight`]); 0 leaves the search to the drawing alone.
     pub neighbour_facing: f64,
     /// Weights of the sign score.
@@ -101,9 +106,10 @@ impl Default for LiftOptions {
 
 /// Weight of the stated facing in the search for the library poses that
 /// seed the signs and place undrawn bones (a figure drawn with its hips or
-/// shoulders on one point shows no facing of its own). Chosen on the
-/// DEV-TRAIN validation split: summed panel + in-between MPJPE of fixed exact
-/// and sketch N15+N30 691.1 mm with 0, 692.2 with 1, 686.1 with 4, 692.1 with 16.
+/// shoulders on one point shows no facing of its own). Only for figures
+/// whose hips are not marked. Chosen on the DEV-TRAIN validation split:
+/// summed panel + in-between MPJPE of fixed exact and sketch N15+N30 693.9 mm
+/// with 0, 688.4 with 4 (see the settings' provenance).
 pub const NEIGHBOUR_FACING: f64 = 4.0;
 
 /// Weight of the stated facing in the sign score, per squared distance of
@@ -314,42 +320,53 @@ fn starts(
                 weight: options.neighbour_facing,
             }
         });
-    let neighbours = input.prior.map_or_else(Vec::new, |prior| {
-        nearest(
-            prior,
-            size,
-            camera,
-            input.points,
-            options.candidates,
-            facing,
-        )
-    });
-    let candidate_dirs: Vec<Vec<Vector3<f64>>> = neighbours
-        .iter()
-        .map(|nb| {
-            let pose = &input.prior.expect("neighbours come from a prior").library[nb.index];
-            let r = to_camera * yaw(nb.yaw).into_inner();
-            (0..n)
-                .map(|j| match skeleton.parents[j] {
-                    None => Vector3::zeros(),
-                    Some(p) => (r * (pose[j] - pose[p]))
-                        .try_normalize(1e-12)
-                        .unwrap_or_else(Vector3::zeros),
-                })
-                .collect()
+    // The drawing's own neighbours seed the signs. Where the hips have no
+    // points of their own (legs drawn from the pelvis, or placed along a
+    // chain stroke), the drawing hardly shows a facing: the nearest pose
+    // turned toward the stated one places the undrawn bones. A drawing
+    // with its hips marked keeps its own reading.
+    let search = |facing, k| {
+        input.prior.map_or_else(Vec::new, |prior| {
+            nearest(prior, size, camera, input.points, k, facing)
         })
-        .collect();
-    let fallback: Vec<Vector3<f64>> = candidate_dirs.first().cloned().unwrap_or_else(|| {
-        skeleton
-            .offsets
-            .iter()
-            .map(|o| {
-                (to_camera * o)
+    };
+    let directions = |nb: &Neighbour| -> Vec<Vector3<f64>> {
+        let pose = &input.prior.expect("neighbours come from a prior").library[nb.index];
+        let r = to_camera * yaw(nb.yaw).into_inner();
+        (0..n)
+            .map(|j| match skeleton.parents[j] {
+                None => Vector3::zeros(),
+                Some(p) => (r * (pose[j] - pose[p]))
                     .try_normalize(1e-12)
-                    .unwrap_or_else(Vector3::zeros)
+                    .unwrap_or_else(Vector3::zeros),
             })
             .collect()
-    });
+    };
+    let candidate_dirs: Vec<Vec<Vector3<f64>>> = search(None, options.candidates)
+        .iter()
+        .map(directions)
+        .collect();
+    let own_point =
+        |j: usize| input.points[j].is_some() && input.marked.get(j).copied().unwrap_or(true);
+    let shows_facing = skeleton
+        .hips()
+        .is_some_and(|(l, r)| own_point(l) && own_point(r));
+    let faced = facing
+        .filter(|_| !shows_facing)
+        .and_then(|_| search(facing, 1).first().map(directions));
+    let fallback: Vec<Vector3<f64>> = faced
+        .or_else(|| candidate_dirs.first().cloned())
+        .unwrap_or_else(|| {
+            skeleton
+                .offsets
+                .iter()
+                .map(|o| {
+                    (to_camera * o)
+                        .try_normalize(1e-12)
+                        .unwrap_or_else(Vector3::zeros)
+                })
+                .collect()
+        });
     let mut starts: Vec<Vec<i8>> = candidate_dirs
         .iter()
         .map(|dirs| {

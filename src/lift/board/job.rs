@@ -336,6 +336,7 @@ impl FigureJob<'_> {
             skeleton: self.skeleton,
             camera,
             points: &points,
+            marked: &figure.marked,
             prior: self.prior,
             neighbours: self.neighbours,
             facing: self.stated_facing().map(|f| camera.rotation * f),
