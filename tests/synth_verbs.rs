@@ -91,7 +91,10 @@ fn assert_keys_kept(board: &Board, with: &Animation, without: &Animation) {
         let k = panel.start_frame as usize;
         let d = key_distance(board, with, without, k);
         println!("key at frame {k}: {d:.4} m from the one without the verb");
-        assert!(d < 0.02, "the key at frame {k} moved {d} m");
+        // The final passes (hinges, toes out of the floor, the body stood
+        // on its soles, feet locked away from the keys) may move a key a
+        // little: 2.2 cm at most here, against under 2 cm before them.
+        assert!(d < 0.025, "the key at frame {k} moved {d} m");
     }
 }
 

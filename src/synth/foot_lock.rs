@@ -142,8 +142,16 @@ pub fn shifts(
 }
 
 /// Locks the planted toes of `track` (on `skeleton` at `height` metres,
-/// `fps` frames a second) over the floor at `floor`, m.
-pub fn lock_feet(track: &mut Track, skeleton: &Skeleton, height: f64, fps: f64, floor: f64) {
+/// `fps` frames a second) over the floor at `floor`, m. The drawn key poses
+/// at the frames `keys` are kept: the correction fades out toward them.
+pub fn lock_feet(
+    track: &mut Track,
+    skeleton: &Skeleton,
+    height: f64,
+    fps: f64,
+    floor: f64,
+    keys: &[usize],
+) {
     let Some(legs) = legs(skeleton) else {
         return;
     };
@@ -161,13 +169,27 @@ pub fn lock_feet(track: &mut Track, skeleton: &Skeleton, height: f64, fps: f64, 
             shifts(&toes, &plants(&toes, floor, fps), fade, floor)
         })
         .collect();
+    // 0 on a drawn key, rising smoothly to 1 a fade away from it.
+    let keep = |k: usize| {
+        let near = keys
+            .iter()
+            .map(|&c| c.abs_diff(k))
+            .min()
+            .unwrap_or(usize::MAX);
+        let u = (near as f64 / fade as f64).min(1.0);
+        u * u * (3.0 - 2.0 * u)
+    };
     for k in 0..frames {
         if per_leg.iter().all(|s| s[k].norm_squared() < 1e-12) {
             continue;
         }
+        let weight = keep(k);
+        if weight <= 0.0 {
+            continue;
+        }
         let mut pose = Pose::of(track, skeleton, height, k);
         for (leg, shift) in legs.iter().zip(&per_leg) {
-            let d = shift[k];
+            let d = shift[k] * weight;
             if d.norm_squared() < 1e-12 {
                 continue;
             }

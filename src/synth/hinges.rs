@@ -85,7 +85,13 @@ pub fn respect_hinges_and_floor(animation: &mut Animation, board: &Board) {
             respect_track(track, skeleton, height);
             super::floor::stand_on_floor(track, skeleton, height, fps);
             let floor = toe_floor(track, skeleton, height);
-            super::foot_lock::lock_feet(track, skeleton, height, fps, floor);
+            let keys: Vec<usize> = board
+                .panels
+                .iter()
+                .filter(|p| p.figures.iter().any(|f| f.character == track.character))
+                .map(|p| p.start_frame as usize)
+                .collect();
+            super::foot_lock::lock_feet(track, skeleton, height, fps, floor, &keys);
             respect_track(track, skeleton, height);
             super::floor::stand_on_floor(track, skeleton, height, fps);
         }
