@@ -255,6 +255,13 @@ fn completion_offers_the_words_that_fit_where_the_cursor_is() {
         "{angles:?}"
     );
     assert!(!angles.contains(&"wide".to_string()));
+    for staged in ["two-shot", "over-the-shoulder", "reverse"] {
+        assert!(
+            angles.contains(&staged.to_string()),
+            "{staged} in {angles:?}"
+        );
+    }
+    assert!(shots.contains(&"two-shot".to_string()), "{shots:?}");
     let units = at(&mut c, "    ren walks to (1\n");
     assert_eq!(
         units,

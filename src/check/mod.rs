@@ -7,6 +7,7 @@
 
 mod camera;
 mod camera_line;
+pub use camera_line::STAGED_ANGLES;
 mod camera_move;
 mod canvas;
 mod cast;

@@ -147,6 +147,11 @@ fn candidates(analysis: &Analysis, cx: &Context) -> Vec<CompletionItem> {
                 CompletionItemKind::CONSTANT,
                 "camera",
             ));
+            out.extend(words(
+                vec!["two-shot"],
+                CompletionItemKind::ENUM_MEMBER,
+                "two characters, from one side of the line between them",
+            ));
             out
         }
         (Block::Panel, ["camera", _shot]) => {
@@ -155,6 +160,11 @@ fn candidates(analysis: &Analysis, cx: &Context) -> Vec<CompletionItem> {
                 CompletionItemKind::ENUM_MEMBER,
                 "angle",
             );
+            out.extend(words(
+                crate::check::STAGED_ANGLES.to_vec(),
+                CompletionItemKind::ENUM_MEMBER,
+                "staged angle, on one side of the line of action",
+            ));
             out.extend(words(
                 vec!["on"],
                 CompletionItemKind::KEYWORD,
