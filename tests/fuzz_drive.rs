@@ -177,47 +177,81 @@ fn spans_inside(sources: &SourceMap, diags: &[Diagnostic]) -> Result<(), String>
     Ok(())
 }
 
-/// Runs `target` on mutations of its corpus until the budget is spent;
-/// fails when any execution crashed.
-fn drive(target: &str, dict: &[&[u8]], run: impl Fn(&[u8]) -> Result<(), String>) {
+/// What one fuzzing thread did: its executions and the crashes it saved.
+struct Tally {
+    done: u64,
+    crashes: Vec<String>,
+}
+
+/// Runs `target` on mutations of its corpus until the budget is spent, on
+/// `EKONTE_FUZZ_THREADS` threads (default 1), each with its own sequence;
+/// `run` gets the thread's index so that a target with scratch files can
+/// keep them apart. Fails when any execution crashed.
+fn drive(target: &str, dict: &[&[u8]], run: impl Fn(usize, &[u8]) -> Result<(), String> + Sync) {
     let corpus = corpus(target);
     let execs = env_number("EKONTE_FUZZ_EXECS", 20_000);
     let budget = Duration::from_secs(env_number("EKONTE_FUZZ_SECS", 3600));
-    let mut rng = Rng(env_number("EKONTE_FUZZ_SEED", 0x5eed) ^ target.len() as u64);
+    let threads = env_number("EKONTE_FUZZ_THREADS", 1).clamp(1, 64) as usize;
+    let seed = env_number("EKONTE_FUZZ_SEED", 0x5eed) ^ target.len() as u64;
     let crash_dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("../fuzz-crashes");
     let start = Instant::now();
-    let mut done = 0u64;
-    let mut crashes = Vec::new();
     // Panics are caught and counted; their messages are kept for the report.
     std::panic::set_hook(Box::new(|_| {}));
-    while done < execs && start.elapsed() < budget {
-        let seed = &corpus[rng.below(corpus.len())];
-        let input = mutate(&mut rng, seed, dict, &corpus);
-        let outcome = catch_unwind(AssertUnwindSafe(|| run(&input)));
-        let problem = match outcome {
-            Ok(Ok(())) => None,
-            Ok(Err(why)) => Some(why),
-            Err(panic) => Some(format!(
-                "panic: {}",
-                panic
-                    .downcast_ref::<String>()
-                    .cloned()
-                    .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-                    .unwrap_or_default()
-            )),
+    let fuzz_thread = |index: usize| {
+        let mut rng = Rng(seed.wrapping_add(index as u64 * 0x1000_0000_0000));
+        // The budget is shared: thread i takes every threads-th execution.
+        let quota = execs / threads as u64 + u64::from((index as u64) < execs % threads as u64);
+        let mut tally = Tally {
+            done: 0,
+            crashes: Vec::new(),
         };
-        if let Some(why) = problem {
-            std::fs::create_dir_all(&crash_dir).unwrap();
-            let path = crash_dir.join(format!("{target}-{}", crashes.len()));
-            std::fs::write(&path, &input).unwrap();
-            crashes.push(format!("{}: {why}", path.display()));
+        while tally.done < quota && start.elapsed() < budget {
+            let seed = &corpus[rng.below(corpus.len())];
+            let input = mutate(&mut rng, seed, dict, &corpus);
+            let outcome = catch_unwind(AssertUnwindSafe(|| run(index, &input)));
+            let problem = match outcome {
+                Ok(Ok(())) => None,
+                Ok(Err(why)) => Some(why),
+                Err(panic) => Some(format!(
+                    "panic: {}",
+                    panic
+                        .downcast_ref::<String>()
+                        .cloned()
+                        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                        .unwrap_or_default()
+                )),
+            };
+            if let Some(why) = problem {
+                std::fs::create_dir_all(&crash_dir).unwrap();
+                let path = crash_dir.join(format!("{target}-{index}-{}", tally.crashes.len()));
+                std::fs::write(&path, &input).unwrap();
+                tally.crashes.push(format!("{}: {why}", path.display()));
+            }
+            tally.done += 1;
+            if tally.done % 500_000 == 0 {
+                // Progress for long runs: a killed run still says how far it got.
+                eprintln!(
+                    "fuzz {target}: thread {index} at {} executions after {:.0} s, {} crashes",
+                    tally.done,
+                    start.elapsed().as_secs_f64(),
+                    tally.crashes.len()
+                );
+            }
         }
-        done += 1;
-    }
+        tally
+    };
+    let tallies: Vec<Tally> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|i| scope.spawn(move || fuzz_thread(i)))
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
     let _ = std::panic::take_hook();
     let secs = start.elapsed().as_secs_f64();
+    let done: u64 = tallies.iter().map(|t| t.done).sum();
+    let crashes: Vec<String> = tallies.into_iter().flat_map(|t| t.crashes).collect();
     println!(
-        "fuzz {target}: {done} executions in {secs:.1} s ({:.0}/s), {} crashes",
+        "fuzz {target}: {done} executions in {secs:.1} s ({:.0}/s) on {threads} thread(s), {} crashes",
         done as f64 / secs,
         crashes.len()
     );
@@ -261,7 +295,7 @@ fn fuzz_storyboard_front_end() {
         env!("CARGO_MANIFEST_DIR"),
         "/tests/fuzz-inputs/input.ekonte"
     ));
-    drive("storyboard", dict, |bytes| {
+    drive("storyboard", dict, |_, bytes| {
         let checked = check_bytes(&Disk, path, bytes);
         spans_inside(&checked.sources, checked.diagnostics())
     });
@@ -287,7 +321,7 @@ fn fuzz_svg_sketches() {
         b"<line x1=\"0\" y1=\"0\" x2=\"1e308\" y2=\"0\"/>",
     ];
     let skeleton = ekonte::stdlib::humanoid();
-    drive("svg", dict, |bytes| {
+    drive("svg", dict, |_, bytes| {
         let text = String::from_utf8_lossy(bytes).into_owned();
         let mut sources = SourceMap::new();
         let file = sources.add("fuzz.svg", text);
@@ -328,7 +362,7 @@ fn fuzz_bvh_clips() {
         b"-1e9 ",
         b"180 ",
     ];
-    drive("bvh", dict, |bytes| {
+    drive("bvh", dict, |_, bytes| {
         let text = String::from_utf8_lossy(bytes).into_owned();
         let mut sources = SourceMap::new();
         let file = sources.add("fuzz.bvh", text);
@@ -397,13 +431,35 @@ fn fuzz_cache_entries() {
     let data = cache_data();
     let settings = IcaSettings::default();
     let key = CacheKey::new(data.view(), &settings);
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fuzz-cache");
-    std::fs::create_dir_all(&dir).unwrap();
-    let cache = Cache::new(&dir);
-    let entry = dir.join(format!("{}.json", key.0));
-    drive("cache", dict, |bytes| {
+    // Rewriting one file on ext4 flushes it to disk at every close (its
+    // `auto_da_alloc` rule for truncated files), which held this target to
+    // ~220 executions/s; a memory file system keeps the product path (the
+    // entry is still read from a file) at memory speed.
+    let scratch = std::env::var_os("EKONTE_FUZZ_TMP")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            let shm = Path::new("/dev/shm");
+            if shm.is_dir() {
+                shm.to_path_buf()
+            } else {
+                PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+            }
+        });
+    let dir = scratch.join(format!("ekonte-fuzz-cache-{}", std::process::id()));
+    let threads = env_number("EKONTE_FUZZ_THREADS", 1).clamp(1, 64) as usize;
+    // One cache folder per thread, so that threads never read each other's entry.
+    let caches: Vec<(Cache, PathBuf)> = (0..threads)
+        .map(|i| {
+            let sub = dir.join(i.to_string());
+            std::fs::create_dir_all(&sub).unwrap();
+            let entry = sub.join(format!("{}.json", key.0));
+            (Cache::new(sub), entry)
+        })
+        .collect();
+    drive("cache", dict, |thread, bytes| {
+        let (cache, entry) = &caches[thread];
         // The key in the seed is the real one, so mutations reach the space.
-        std::fs::write(&entry, bytes).map_err(|e| e.to_string())?;
+        std::fs::write(entry, bytes).map_err(|e| e.to_string())?;
         if let Ok(Some(space)) = cache.load(&key) {
             if space.fits(data.view()) {
                 let y = space.project_all(data.view());
@@ -414,4 +470,5 @@ fn fuzz_cache_entries() {
         }
         Ok(())
     });
+    let _ = std::fs::remove_dir_all(&dir);
 }
