@@ -176,6 +176,9 @@ pub fn build(args: BuildArgs) -> ExitCode {
         gltf: None,
         bvh: args.bvh.clone(),
         vtt: args.vtt.clone(),
+        gltf_options: emit::gltf::GltfOptions {
+            animation_pointer: args.animation_pointer,
+        },
     };
     let mut files = Vec::new();
     let mut to_stdout: Option<Vec<u8>> = None;
@@ -217,7 +220,8 @@ pub fn build(args: BuildArgs) -> ExitCode {
             return reporter.finish(&sources, ExitCode::from(1));
         };
         if kind == Emit::Gltf && to_stdout.is_none() && request.gltf.is_none() {
-            to_stdout = Some(emit::gltf::document(&board, &anim).to_glb());
+            to_stdout =
+                Some(emit::gltf::document_with(&board, &anim, request.gltf_options).to_glb());
         }
         match emit::outputs(&board, &anim, &request) {
             Ok(more) => files.extend(more),

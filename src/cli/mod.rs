@@ -169,6 +169,13 @@ pub struct BuildArgs {
     /// `~/.cache/ekonte`).
     #[arg(long)]
     pub no_cache: bool,
+    /// Animate a zoom inside a cut (the camera's field of view) in the glTF
+    /// with the `KHR_animation_pointer` extension, which Blender 4.x reads.
+    /// Off by default: readers without the extension (the `gltf` crate, for
+    /// one) refuse such a file; without it the zoom is in the camera node's
+    /// `extras` (`yfov`) only.
+    #[arg(long)]
+    pub animation_pointer: bool,
 }
 
 impl BuildArgs {

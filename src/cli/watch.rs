@@ -67,6 +67,8 @@ pub fn run(args: WatchArgs) -> ExitCode {
                 gltf: Some(output),
                 bvh: args.bvh.clone(),
                 vtt: args.vtt.clone(),
+                // The preview's three.js reads core glTF only.
+                gltf_options: Default::default(),
             },
             color,
             width,

@@ -15,9 +15,12 @@
 //! cannot animate a camera's projection, so where the projection changes
 //! between cuts there is one camera node per cut, each saying in its
 //! `extras` when it is the one to look through (`active`, seconds); a zoom
-//! inside a cut is listed there too (`yfov`). Every cut's eye, target and
+//! inside a cut is listed there too (`yfov`), and with
+//! [`GltfOptions::animation_pointer`] also animated by the
+//! `KHR_animation_pointer` extension. Every cut's eye, target and
 //! projection at its start are in the node's `extras` (`cuts`).
 
+use super::animation_pointer::{self, PointerChannel};
 use super::body::body;
 use super::buffer::{Bin, Usage};
 use super::camera;
@@ -40,6 +43,18 @@ pub struct Document {
     pub root: Root,
     /// The buffer's bytes (length a multiple of 4).
     pub bin: Vec<u8>,
+    /// Channels of `KHR_animation_pointer`, added to the JSON when it is
+    /// written (empty unless [`GltfOptions::animation_pointer`]).
+    pub pointers: Vec<PointerChannel>,
+}
+
+/// Choices in how the glTF is written.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct GltfOptions {
+    /// Animate a zoom inside a cut (the camera's `yfov`) with the
+    /// `KHR_animation_pointer` extension. Off by default: readers without
+    /// the extension (the `gltf` crate, for one) refuse such a file.
+    pub animation_pointer: bool,
 }
 
 /// Colours of the characters' bodies, in cast order (repeating).
@@ -50,8 +65,13 @@ const PALETTE: [[f32; 4]; 4] = [
     [0.85, 0.70, 0.30, 1.0],
 ];
 
-/// The glTF document of `board` animated by `anim`.
+/// The glTF document of `board` animated by `anim`, core glTF only.
 pub fn document(board: &Board, anim: &Animation) -> Document {
+    document_with(board, anim, GltfOptions::default())
+}
+
+/// The glTF document of `board` animated by `anim`, written as `options` say.
+pub fn document_with(board: &Board, anim: &Animation, options: GltfOptions) -> Document {
     let mut root = Root {
         asset: gltf_json::Asset {
             copyright: None,
@@ -81,10 +101,13 @@ pub fn document(board: &Board, anim: &Animation) -> Document {
         scene_nodes.push(armature);
         scene_nodes.push(body);
     }
+    let mut pointers = Vec::new();
+    let zoom_pointers = options.animation_pointer.then_some(&mut pointers);
     scene_nodes.extend(add_cameras(
         &mut root,
         &mut bin,
         &mut animation,
+        zoom_pointers,
         board,
         anim,
     ));
@@ -117,13 +140,14 @@ pub fn document(board: &Board, anim: &Animation) -> Document {
     Document {
         root,
         bin: bin.bytes,
+        pointers,
     }
 }
 
 impl Document {
     /// The document as one `.glb` file.
     pub fn to_glb(&self) -> Vec<u8> {
-        let json = self.root.to_vec().unwrap_or_default();
+        let json = self.json(&self.root, false);
         super::container::glb(&json, &self.bin)
     }
 
@@ -134,9 +158,29 @@ impl Document {
         if let Some(buffer) = root.buffers.first_mut() {
             buffer.uri = Some(uri_escape(bin_name));
         }
-        let mut json = root.to_vec_pretty().unwrap_or_default();
+        let mut json = self.json(&root, true);
         json.push(b'\n');
         (json, self.bin.clone())
+    }
+
+    /// The JSON text of `root` with the pointer channels added.
+    fn json(&self, root: &Root, pretty: bool) -> Vec<u8> {
+        if self.pointers.is_empty() {
+            return if pretty {
+                root.to_vec_pretty()
+            } else {
+                root.to_vec()
+            }
+            .unwrap_or_default();
+        }
+        let tree = serde_json::to_value(root).unwrap_or_default();
+        let tree = animation_pointer::add_channels(tree, &self.pointers);
+        if pretty {
+            serde_json::to_vec_pretty(&tree)
+        } else {
+            serde_json::to_vec(&tree)
+        }
+        .unwrap_or_default()
     }
 }
 
@@ -366,11 +410,13 @@ fn unit_f32(q: [f64; 4], previous: [f32; 4]) -> [f32; 4] {
 }
 
 /// Adds the camera nodes of the framed camera track (see
-/// [`camera::keyed`]), or without one the panels' fixed cameras.
+/// [`camera::keyed`]), or without one the panels' fixed cameras; with
+/// `zoom_pointers`, a zoom inside a cut also becomes a pointer channel there.
 fn add_cameras(
     root: &mut Root,
     bin: &mut Bin,
     animation: &mut AnimationParts,
+    mut zoom_pointers: Option<&mut Vec<PointerChannel>>,
     board: &Board,
     anim: &Animation,
 ) -> Vec<Index<Node>> {
@@ -414,9 +460,17 @@ fn add_cameras(
             ..Node::default()
         });
         if keys.times.len() > 1 {
+            let input = bin.f32s(root, &keys.times, Type::Scalar, Usage::Other, true);
+            if let (true, Some(pointers)) = (zooms, zoom_pointers.as_deref_mut()) {
+                let fov = bin.f32s(root, &keys.fov, Type::Scalar, Usage::Other, false);
+                pointers.push(PointerChannel {
+                    pointer: format!("/cameras/{}/perspective/yfov", cam.value()),
+                    input,
+                    output: fov,
+                });
+            }
             let flat_t: Vec<f32> = keys.translations.iter().flatten().copied().collect();
             let flat_r: Vec<f32> = keys.rotations.iter().flatten().copied().collect();
-            let input = bin.f32s(root, &keys.times, Type::Scalar, Usage::Other, true);
             let t = bin.f32s(root, &flat_t, Type::Vec3, Usage::Other, false);
             let r = bin.f32s(root, &flat_r, Type::Vec4, Usage::Other, false);
             animation.add(node, Property::Translation, input, t, Interpolation::Linear);

@@ -4,6 +4,7 @@
 //! [`outputs`] computes every requested file in memory; the caller writes
 //! them only when all succeeded, so a failed build writes nothing.
 
+pub mod animation_pointer;
 pub mod body;
 pub mod body_shapes;
 pub mod buffer;
@@ -28,6 +29,8 @@ pub struct Request {
     pub bvh: Option<PathBuf>,
     /// The WebVTT output.
     pub vtt: Option<PathBuf>,
+    /// How the glTF is written.
+    pub gltf_options: gltf::GltfOptions,
 }
 
 /// One file to write.
@@ -105,7 +108,7 @@ pub fn outputs(
 ) -> Result<Vec<OutputFile>, String> {
     let mut files = Vec::new();
     if let Some(path) = &request.gltf {
-        let doc = gltf::document(board, anim);
+        let doc = gltf::document_with(board, anim, request.gltf_options);
         match gltf_form(path) {
             Some(GltfForm::Binary) => files.push(OutputFile {
                 path: path.clone(),

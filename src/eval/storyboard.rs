@@ -200,6 +200,7 @@ pub fn compile_to_bvh(
         gltf: None,
         bvh: Some(path.with_extension("bvh")),
         vtt: None,
+        gltf_options: Default::default(),
     };
     let files = emit::outputs(&compiled.board, &compiled.animation, &request)?;
     let first = files
