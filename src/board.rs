@@ -275,6 +275,30 @@ impl Camera {
         let right = forward.cross(&up).normalize();
         [right, right.cross(&forward), forward]
     }
+
+    /// Where the stage point `p` is in this camera's picture of `aspect`
+    /// (width over height), in unit coordinates: 0..1 across, 0..1 down;
+    /// `None` when it is behind the camera.
+    pub fn picture(&self, aspect: f64, p: [f64; 3]) -> Option<[f64; 2]> {
+        use nalgebra::Vector3;
+        let [right, up, forward] = self.axes();
+        let d = Vector3::from(p) - Vector3::from(self.eye);
+        let (x, y, z) = (d.dot(&right), d.dot(&up), d.dot(&forward));
+        let (nx, ny) = match self.projection {
+            Projection::Perspective { fov_y } => {
+                if z < 1e-3 {
+                    return None;
+                }
+                let t = (fov_y / 2.0).tan().max(1e-6);
+                (x / (z * t * aspect), y / (z * t))
+            }
+            Projection::Orthographic { height } => {
+                let half = (height / 2.0).max(1e-6);
+                (x / (half * aspect), y / half)
+            }
+        };
+        Some([(nx + 1.0) / 2.0, (1.0 - ny) / 2.0])
+    }
 }
 
 /// How a camera projects the stage.

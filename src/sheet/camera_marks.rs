@@ -97,23 +97,7 @@ pub fn shot_words(panel: &Panel) -> String {
 /// Where `p` is in `camera`'s picture (unit coordinates: 0..1 across,
 /// 0..1 down), `None` behind it.
 fn picture(camera: &Camera, aspect: f64, p: Vector3<f64>) -> Option<[f64; 2]> {
-    let [right, up, forward] = camera.axes();
-    let d = p - Vector3::from(camera.eye);
-    let (x, y, z) = (d.dot(&right), d.dot(&up), d.dot(&forward));
-    let (nx, ny) = match camera.projection {
-        Projection::Perspective { fov_y } => {
-            if z < 1e-3 {
-                return None;
-            }
-            let t = (fov_y / 2.0).tan().max(1e-6);
-            (x / (z * t * aspect), y / (z * t))
-        }
-        Projection::Orthographic { height } => {
-            let half = (height / 2.0).max(1e-6);
-            (x / (half * aspect), y / half)
-        }
-    };
-    Some([(nx + 1.0) / 2.0, (1.0 - ny) / 2.0])
+    camera.picture(aspect, p.into())
 }
 
 /// The corners (top left, top right, bottom right, bottom left) and the

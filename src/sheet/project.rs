@@ -2,8 +2,7 @@
 //! camera (perspective or orthographic) and from the side.
 
 use crate::animation::Animation;
-use crate::board::{Board, Camera, Projection};
-use nalgebra::Vector3;
+use crate::board::{Board, Camera};
 
 /// One character's joint world positions at a frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -66,26 +65,7 @@ pub fn bones(skeleton: &crate::skeleton::Skeleton) -> Vec<(usize, usize)> {
 
 /// `poses` as the panel camera sees them, in a view of this width/height.
 pub fn through_camera(camera: &Camera, poses: &[Pose], aspect: f64) -> View {
-    let eye = Vector3::from(camera.eye);
-    let [right, up, forward] = camera.axes();
-    let project = |p: &[f64; 3]| -> Option<[f64; 2]> {
-        let d = Vector3::from(*p) - eye;
-        let (x, y, z) = (d.dot(&right), d.dot(&up), d.dot(&forward));
-        let (nx, ny) = match camera.projection {
-            Projection::Perspective { fov_y } => {
-                if z < 1e-3 {
-                    return None;
-                }
-                let t = (fov_y / 2.0).tan().max(1e-6);
-                (x / (z * t * aspect), y / (z * t))
-            }
-            Projection::Orthographic { height } => {
-                let half = (height / 2.0).max(1e-6);
-                (x / (half * aspect), y / half)
-            }
-        };
-        Some([(nx + 1.0) / 2.0, (1.0 - ny) / 2.0])
-    };
+    let project = |p: &[f64; 3]| camera.picture(aspect, *p);
     View {
         figures: poses
             .iter()
@@ -141,6 +121,7 @@ pub fn from_side(poses: &[Pose]) -> View {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::board::Projection;
 
     fn camera(projection: Projection) -> Camera {
         Camera {

@@ -63,6 +63,14 @@ pub(crate) fn parse_whole(file: FileId, text: &str) -> (File, Diagnostics) {
     (File { items }, builder.diags)
 }
 
+/// How many parts a large file is parsed in: the cores, at most 4. Asked
+/// once per process: `available_parallelism` reads the cgroup's CPU quota
+/// from files, which cost an eighth of checking a small storyboard.
+fn parse_threads() -> usize {
+    static THREADS: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *THREADS.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get().min(4)))
+}
+
 /// The items of a large file parsed in parts on all cores: the text is cut
 /// just after a `}` that closes a top-level item and ends its line
 /// ([`super::split::cut_points`]), each part is parsed as a file of its own
@@ -73,10 +81,7 @@ pub(crate) fn parse_whole(file: FileId, text: &str) -> (File, Diagnostics) {
 /// messages and their count are the whole file's to give), or when a part
 /// does not end in an item that closes at the cut.
 fn parse_in_parts(file: FileId, text: &str) -> Option<Block<Item>> {
-    let cuts = super::split::cut_points(
-        text,
-        std::thread::available_parallelism().map_or(1, |n| n.get().min(4)),
-    )?;
+    let cuts = super::split::cut_points(text, parse_threads())?;
     let parts: Vec<(usize, usize)> = std::iter::once(0)
         .chain(cuts.iter().copied())
         .zip(cuts.iter().copied().chain(std::iter::once(text.len())))
