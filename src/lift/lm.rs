@@ -55,15 +55,15 @@ pub fn minimise<P: Problem>(
     options: &LmOptions,
 ) -> (P::State, LmReport) {
     let mut state = start;
-    let (mut r, mut j) = problem.linearise(&state);
+    let (r, j) = problem.linearise(&state);
+    // JᵀJ and Jᵀr change only when a step is accepted.
+    let mut jtj = j.tr_mul(&j);
+    let mut g = j.tr_mul(&r);
     let mut cost = 0.5 * r.norm_squared();
     let mut lambda = options.initial_damping;
     let mut iterations = 0;
     while iterations < options.max_iterations {
         iterations += 1;
-        let jt = j.transpose();
-        let jtj = &jt * &j;
-        let g = &jt * &r;
         let mut a = jtj.clone();
         for i in 0..a.nrows() {
             a[(i, i)] += lambda * jtj[(i, i)].max(1e-9);
@@ -84,7 +84,9 @@ pub fn minimise<P: Problem>(
             if gain < options.tolerance {
                 break;
             }
-            (r, j) = problem.linearise(&state);
+            let (r, j) = problem.linearise(&state);
+            jtj = j.tr_mul(&j);
+            g = j.tr_mul(&r);
         } else {
             lambda *= 4.0;
             if lambda > 1e8 {

@@ -108,6 +108,11 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
         "6: same accuracy, half the time on `eval lift` DEV-TEST (24e5162); to be retuned on DEV-TRAIN validation",
     ),
     (
+        "figure.library_poses",
+        "library poses",
+        "6: not yet tuned (used only with figure.signs.library > 0)",
+    ),
+    (
         "figure.neighbour_facing",
         "weight per squared unit-direction distance, in squared hundredths of the summed bone length",
         "4: DEV-TRAIN validation split (held-out sad/old/active), fixed exact+sketch N15+N30, summed panel + in-between MPJPE 693.9 mm with 0, 688.4 with 4 (sketch N30 facing 14.0 → 12.7°); 1/4/16 were compared (692.2/686.1/692.1) when it applied to every figure, which pulled exact drawings toward a wrong stated facing",
@@ -119,6 +124,11 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
         "figure.signs.facing",
         "weight per squared unit-direction distance (4 = turned about)",
         "hand-set: turning about costs two broken rules (1191968, FACING_WEIGHT); kept on the DEV-TRAIN validation split, fixed exact+sketch N15+N30, summed panel + in-between MPJPE 686.6/686.1/687.0 mm for 3/10/30 (no effect beyond noise)",
+    ),
+    (
+        "figure.signs.library",
+        "weight per squared unit-direction distance, summed over bones",
+        "0: not yet tuned",
     ),
     (
         "figure.refine.reprojection_sigma",

@@ -14,6 +14,7 @@ use super::rules::violations;
 use super::skeleton::{LiftSkeleton, Role};
 use super::taylor::{place, Placement};
 use nalgebra::{Rotation3, Vector2, Vector3};
+use std::collections::HashMap;
 
 /// Bones whose depth solutions are closer than this (metres) are not searched.
 const PRUNE: f64 = 0.005;
@@ -34,6 +35,10 @@ pub struct SignWeights {
     /// Weight of the squared distance of the figure's forward direction to
     /// the stated facing.
     pub facing: f64,
+    /// Weight of the squared distance of unit bone directions to the
+    /// nearest of the library poses the search starts from (turned to the
+    /// drawing): a prior with as many modes as the library has poses.
+    pub library: f64,
 }
 
 /// What the search scores a sign vector with.
@@ -53,6 +58,9 @@ pub struct SignProblem<'a> {
     pub temporal: &'a [Vector3<f64>],
     /// The stated facing (camera frame, unit), if any.
     pub facing: Option<Vector3<f64>>,
+    /// Unit bone directions (camera frame) of the library poses nearest to
+    /// the drawing, per pose and joint (zero where a bone has none).
+    pub library: &'a [Vec<Vector3<f64>>],
     /// Score weights.
     pub weights: SignWeights,
 }
@@ -100,7 +108,43 @@ impl SignProblem<'_> {
                 score += self.weights.facing * (forward - stated).norm_squared();
             }
         }
+        if self.weights.library > 0.0 && !self.library.is_empty() {
+            score += self.weights.library * self.library_distance(pos);
+        }
         (score, placement)
+    }
+
+    /// The smallest summed squared distance of the unit bone directions of
+    /// `pos` to one of the library poses'.
+    fn library_distance(&self, pos: &[Vector3<f64>]) -> f64 {
+        let directions: Vec<Option<Vector3<f64>>> = (0..self.skeleton.len())
+            .map(|j| {
+                let p = self.skeleton.parents[j]?;
+                (pos[j] - pos[p]).try_normalize(1e-9)
+            })
+            .collect();
+        self.library
+            .iter()
+            .map(|pose| {
+                directions
+                    .iter()
+                    .zip(pose)
+                    .filter(|(_, l)| l.norm_squared() > 0.5)
+                    .filter_map(|(d, l)| d.map(|d| (d - l).norm_squared()))
+                    .sum::<f64>()
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The score of `signs`, remembered in `memo` (different starts descend
+    /// through the same sign vectors).
+    fn score_memo(&self, signs: &[i8], memo: &mut HashMap<Vec<i8>, f64>) -> f64 {
+        if let Some(&s) = memo.get(signs) {
+            return s;
+        }
+        let s = self.score(signs).0;
+        memo.insert(signs.to_vec(), s);
+        s
     }
 
     /// Descends from each of `starts` and returns the best sign vector found.
@@ -116,7 +160,8 @@ impl SignProblem<'_> {
             .filter(|&j| self.points[j].is_some() && base.spread[j] > PRUNE)
             .collect();
         let groups = self.groups(&free);
-        let mut best: Option<SignChoice> = None;
+        let mut memo: HashMap<Vec<i8>, f64> = HashMap::new();
+        let mut best: Option<(Vec<i8>, f64)> = None;
         let mut seen: Vec<Vec<i8>> = Vec::new();
         for start in starts {
             let mut signs = start.clone();
@@ -131,17 +176,16 @@ impl SignProblem<'_> {
                 continue;
             }
             seen.push(signs.clone());
-            let (mut score, mut placement) = self.score(&signs);
+            let mut score = self.score_memo(&signs, &mut memo);
             for _ in 0..MAX_SWEEPS {
                 let mut improved = false;
                 for group in &groups {
                     for &j in group {
                         signs[j] = -signs[j];
                     }
-                    let (s, p) = self.score(&signs);
+                    let s = self.score_memo(&signs, &mut memo);
                     if s < score - 1e-12 {
                         score = s;
-                        placement = p;
                         improved = true;
                     } else {
                         for &j in group {
@@ -153,23 +197,17 @@ impl SignProblem<'_> {
                     break;
                 }
             }
-            if best.as_ref().is_none_or(|b| score < b.score) {
-                best = Some(SignChoice {
-                    signs: signs.clone(),
-                    placement,
-                    score,
-                });
+            if best.as_ref().is_none_or(|b| score < b.1) {
+                best = Some((signs.clone(), score));
             }
         }
-        best.unwrap_or_else(|| {
-            let signs = vec![1; self.skeleton.len()];
-            let (score, placement) = self.score(&signs);
-            SignChoice {
-                signs,
-                placement,
-                score,
-            }
-        })
+        let signs = best.map_or_else(|| vec![1; self.skeleton.len()], |b| b.0);
+        let (score, placement) = self.score(&signs);
+        SignChoice {
+            signs,
+            placement,
+            score,
+        }
     }
 
     /// The moves of the descent: every free bone alone, every limb (the free

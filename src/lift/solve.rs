@@ -42,6 +42,9 @@ pub struct LiftInput<'a> {
 pub struct LiftOptions {
     /// Library poses the sign search starts from.
     pub candidates: usize,
+    /// Library poses nearest to the drawing whose bone directions the sign
+    /// score's library term measures against (see [`SignWeights::library`]).
+    pub library_poses: usize,
     /// Weight of the stated facing in the search for the library pose that
     /// places the undrawn bones of a figure whose hips are not marked (see
     /// [`FacingPrior::weight`]); 0 leaves the search to the drawing alone.
@@ -76,12 +79,14 @@ impl Default for LiftOptions {
     fn default() -> LiftOptions {
         LiftOptions {
             candidates: 6,
+            library_poses: 6,
             neighbour_facing: NEIGHBOUR_FACING,
             signs: SignWeights {
                 rules: 20.0,
                 prior: 1.0,
                 temporal: 5.0,
                 facing: FACING_WEIGHT,
+                library: 0.0,
             },
             refine: RefineWeights {
                 reprojection_sigma: 0.002,
@@ -195,7 +200,7 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
         weights,
     );
     let unscaled = vec![0.0; skeleton.len()];
-    let (mut starts, fallback) = starts(input, skeleton, options);
+    let (mut starts, fallback, library) = starts(input, skeleton, options);
     let mut search = SignProblem {
         skeleton,
         camera,
@@ -204,6 +209,7 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
         prior: input.prior,
         temporal: &temporal,
         facing: input.facing,
+        library: &library,
         weights: options.signs,
     };
     let (mut state, mut report) = pass(&search, &starts, &problem, &unscaled, None, &options.lm);
@@ -298,14 +304,15 @@ fn pass(
 }
 
 /// The sign vectors the search starts from (those of the `candidates`
-/// nearest library poses, all far and all near) and the directions of
+/// nearest library poses, all far and all near), the directions of
 /// undrawn bones (the nearest pose's, else the rest pose's), for a tree
-/// with the bone lengths of `skeleton`.
+/// with the bone lengths of `skeleton`, and the unit bone directions of
+/// those nearest poses (camera frame).
 fn starts(
     input: &LiftInput,
     skeleton: &LiftSkeleton,
     options: &LiftOptions,
-) -> (Vec<Vec<i8>>, Vec<Vector3<f64>>) {
+) -> (Vec<Vec<i8>>, Vec<Vector3<f64>>, Vec<Vec<Vector3<f64>>>) {
     let camera = input.camera;
     let n = skeleton.len();
     let size: f64 = skeleton.lengths().iter().sum();
@@ -342,10 +349,17 @@ fn starts(
             })
             .collect()
     };
-    let candidate_dirs: Vec<Vec<Vector3<f64>>> = search(None, options.candidates)
+    let pool = if options.signs.library > 0.0 {
+        options.library_poses
+    } else {
+        0
+    };
+    let mut candidate_dirs: Vec<Vec<Vector3<f64>>> = search(None, options.candidates.max(pool))
         .iter()
         .map(directions)
         .collect();
+    let library: Vec<Vec<Vector3<f64>>> = candidate_dirs.iter().take(pool).cloned().collect();
+    candidate_dirs.truncate(options.candidates);
     let own_point =
         |j: usize| input.points[j].is_some() && input.marked.get(j).copied().unwrap_or(true);
     let shows_facing = skeleton
@@ -385,7 +399,7 @@ fn starts(
         .collect();
     starts.push(vec![1; n]);
     starts.push(vec![-1; n]);
-    (starts, fallback)
+    (starts, fallback, library)
 }
 
 /// The drawn bones whose child's image ray misses the sphere of the bone's
