@@ -9,7 +9,7 @@
 
 use super::camera::LiftCamera;
 use super::prior::PosePrior;
-use nalgebra::{Vector2, Vector3};
+use nalgebra::Vector2;
 
 /// One library pose matched to a drawing.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -69,27 +69,63 @@ pub fn nearest(
         (f.weight * (0.01 * size).powi(2), f.heading.sin_cos())
     });
     let mut best: Vec<Neighbour> = Vec::with_capacity(k + 1);
+    // Centred observations; the library side is centred through its sums
+    // below, so each pose is read once.
+    let observed: Vec<(usize, Vector2<f64>)> =
+        drawn.iter().map(|&(j, o)| (j, o - centre)).collect();
+    let observed_sq: f64 = observed.iter().map(|(_, o)| o.norm_squared()).sum();
+    let size2 = size * size;
     for (index, pose) in prior.library.iter().enumerate() {
-        let lib_centre = drawn.iter().map(|&(j, _)| pose[j]).sum::<Vector3<f64>>() / count * size;
-        let mut s = [0.0; 6];
-        for &(j, o) in &drawn {
-            let p = pose[j] * size - lib_centre;
-            let o = o - centre;
-            for (r, obs) in [(&r1, o.x), (&r2, o.y)] {
+        // Per image row: Σa, Σb, Σk, Σa², Σb², Σab, Σak, Σbk, Σk², Σa·o,
+        // Σb·o, Σk·o of the uncentred, unscaled pose.
+        let mut t = [[0.0; 12]; 2];
+        for &(j, o) in &observed {
+            let p = pose[j];
+            let [t1, t2] = &mut t;
+            for (t, r, obs) in [(t1, &r1, o.x), (t2, &r2, o.y)] {
                 let a = r[0] * p.x + r[2] * p.z;
                 let b = r[0] * p.z - r[2] * p.x;
-                let kk = r[1] * p.y - obs;
-                s[0] += a * a;
-                s[1] += b * b;
-                s[2] += a * b;
-                s[3] += a * kk;
-                s[4] += b * kk;
-                s[5] += kk * kk;
+                let k = r[1] * p.y;
+                t[0] += a;
+                t[1] += b;
+                t[2] += k;
+                t[3] += a * a;
+                t[4] += b * b;
+                t[5] += a * b;
+                t[6] += a * k;
+                t[7] += b * k;
+                t[8] += k * k;
+                t[9] += a * obs;
+                t[10] += b * obs;
+                t[11] += k * obs;
             }
         }
+        // The sums of the centred, scaled pose minus the observation
+        // (Σ o = 0): a = size·(A − Ā), kk = size·(K − K̄) − o.
+        let mut s = [0.0; 6];
+        for t in &t {
+            s[0] += size2 * (t[3] - t[0] * t[0] / count);
+            s[1] += size2 * (t[4] - t[1] * t[1] / count);
+            s[2] += size2 * (t[5] - t[0] * t[1] / count);
+            s[3] += size2 * (t[6] - t[0] * t[2] / count) - size * t[9];
+            s[4] += size2 * (t[7] - t[1] * t[2] / count) - size * t[10];
+            s[5] += size2 * (t[8] - t[2] * t[2] / count) - 2.0 * size * t[11];
+        }
+        s[5] += observed_sq;
         s[3] -= lambda * count * toward.1;
         s[4] -= lambda * count * toward.0;
         s[5] += 2.0 * lambda * count;
+        if best.len() == k {
+            // On the unit circle v = (cos α, sin α), f = vᵀQv + 2bᵀv is at
+            // least Q's smaller eigenvalue less 2|b|: a pose this bound
+            // already rules out needs no scan.
+            let half_gap = 0.5 * (s[0] - s[1]);
+            let smallest = 0.5 * (s[0] + s[1]) - (half_gap * half_gap + s[2] * s[2]).sqrt();
+            let bound = smallest - 2.0 * s[3].hypot(s[4]);
+            if ((bound + s[5]) / count).max(0.0) >= best[k - 1].cost {
+                continue;
+            }
+        }
         let f = |c: f64, sn: f64| {
             c * c * s[0] + sn * sn * s[1] + 2.0 * (c * sn * s[2] + c * s[3] + sn * s[4])
         };
@@ -135,4 +171,87 @@ fn refine(f: &impl Fn(f64, f64) -> f64, i: usize) -> f64 {
         0.0
     };
     (i as f64 + shift.clamp(-0.5, 0.5)) * step
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lift::camera::Projection;
+    use crate::lift::prior::{yaw, PriorOptions};
+    use crate::lift::LiftSkeleton;
+    use nalgebra::Vector3;
+
+    /// Library poses: the humanoid's rest pose with every joint moved by a
+    /// different small offset, turned to different headings.
+    fn poses(skeleton: &LiftSkeleton) -> Vec<Vec<Vector3<f64>>> {
+        let mut rest: Vec<Vector3<f64>> = Vec::new();
+        for j in 0..skeleton.len() {
+            let at = skeleton.parents[j].map_or_else(Vector3::zeros, |p| rest[p]);
+            rest.push(at + skeleton.offsets[j]);
+        }
+        (0..12)
+            .map(|i| {
+                let turn = yaw(0.5 * i as f64);
+                rest.iter()
+                    .enumerate()
+                    .map(|(j, p)| {
+                        let k = (i * 31 + j * 17) as f64;
+                        let wobble = Vector3::new(k.sin(), (1.3 * k).cos(), (0.7 * k).sin());
+                        turn * (p + wobble * 0.05)
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn each_neighbours_cost_is_its_turned_poses_mean_squared_image_error() {
+        let skeleton = LiftSkeleton::from_skeleton(crate::stdlib::humanoid(), 1.75);
+        let library = poses(&skeleton);
+        let options = PriorOptions {
+            library_stride: 1,
+            ..PriorOptions::default()
+        };
+        let prior = PosePrior::fit(&skeleton, &library, &options);
+        let camera = LiftCamera::orbit(0.6, 0.3, Projection::Orthographic { scale: 2.0 });
+        let drawn = &library[5];
+        let points: Vec<Option<Vector2<f64>>> = drawn
+            .iter()
+            .enumerate()
+            .map(|(j, p)| (j % 4 != 3).then(|| camera.project(&(camera.rotation * p))))
+            .collect();
+        // The drawn pose's own size, so that it matches itself exactly.
+        let size: f64 = (1..skeleton.len())
+            .map(|j| (drawn[j] - drawn[skeleton.parents[j].unwrap()]).norm())
+            .sum();
+        let found = nearest(&prior, size, &camera, &points, 4, None);
+        assert_eq!(found.len(), 4);
+        assert_eq!(found[0].index, 5, "{found:?}");
+        let metric = camera.metres_per_unit();
+        let observed: Vec<(usize, Vector2<f64>)> = points
+            .iter()
+            .enumerate()
+            .filter_map(|(j, p)| p.map(|p| (j, p * metric)))
+            .collect();
+        let count = observed.len() as f64;
+        let centre = observed.iter().map(|(_, o)| o).sum::<Vector2<f64>>() / count;
+        for n in &found {
+            let turned: Vec<Vector3<f64>> = observed
+                .iter()
+                .map(|&(j, _)| yaw(n.yaw) * prior.library[n.index][j] * size)
+                .collect();
+            let mean = turned.iter().sum::<Vector3<f64>>() / count;
+            let cost: f64 = observed
+                .iter()
+                .zip(&turned)
+                .map(|((_, o), q)| {
+                    let image = (camera.rotation * (q - mean)).xy();
+                    (image - (o - centre)).norm_squared()
+                })
+                .sum::<f64>()
+                / count;
+            assert!((cost - n.cost).abs() < 1e-9, "{} vs {}", cost, n.cost);
+        }
+        assert!(found[0].cost < 1e-6, "{found:?}");
+    }
 }

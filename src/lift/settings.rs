@@ -110,7 +110,7 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
     (
         "figure.library_poses",
         "library poses",
-        "6: not yet tuned (used only with figure.signs.library > 0)",
+        "6 (as many as the sign search starts from, so no extra search): `eval lift` DEV-TRAIN validation split with signs.library 10, depth order (ortho, clean, exact) 0.9544 / 0.9562 / 0.9568 with 6 / 24 / 64 poses, stdlib 2 % ortho 79.7 / 79.9 / 80.2 mm; storyboard validation split summed panel + in-between 687.9 mm with 64 (685.1 without the term), so the larger pools were not kept",
     ),
     (
         "figure.neighbour_facing",
@@ -128,7 +128,7 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
     (
         "figure.signs.library",
         "weight per squared unit-direction distance, summed over bones",
-        "0: not yet tuned",
+        "10: `eval lift` DEV-TRAIN validation split (library without sad/old/active, test those 33 clips, --every 4), stdlib proportions 2 % noise ortho/pinhole MPJPE 80.7/76.6 mm with 0, 80.1/76.5 with 2, 79.7/74.6 with 10, 78.8/74.9 with 30 (exact clean 9.3 → 10.5 mm, depth order 0.954 → 0.951 with 30); storyboard validation split (fixed exact+sketch N15+N30, summed panel + in-between MPJPE) 685.1 mm with 0, 686.0 with 10: no effect beyond noise there",
     ),
     (
         "figure.refine.reprojection_sigma",

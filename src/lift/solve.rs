@@ -86,7 +86,7 @@ impl Default for LiftOptions {
                 prior: 1.0,
                 temporal: 5.0,
                 facing: FACING_WEIGHT,
-                library: 0.0,
+                library: LIBRARY_WEIGHT,
             },
             refine: RefineWeights {
                 reprojection_sigma: 0.002,
@@ -122,6 +122,15 @@ pub const NEIGHBOUR_FACING: f64 = 4.0;
 /// (not tuned) so that turning a figure about costs as much as two broken
 /// anatomical rules, while the ±20° a walk's pelvis swings costs little.
 pub const FACING_WEIGHT: f64 = 10.0;
+
+/// Weight of the summed squared distance of the unit bone directions to
+/// the nearest of the library poses the sign search starts from. Chosen on
+/// the DEV-TRAIN validation split of `eval lift` (library without the
+/// sad/old/active styles, test those 33 clips, `--every 4`): stdlib
+/// proportions at 2 % noise 80.7 / 76.6 mm (ortho / pinhole) with 0, 80.1 /
+/// 76.5 with 2, 79.7 / 74.6 with 10, 78.8 / 74.9 with 30 (which worsens
+/// exact clean drawings 9.3 → 10.5 mm); see the settings' provenance.
+pub const LIBRARY_WEIGHT: f64 = 10.0;
 
 /// How far (1σ of the log-ratio) the true bone lengths may lie from given
 /// lengths that are only proportions, such as the stdlib humanoid's scaled to
