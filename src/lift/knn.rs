@@ -252,6 +252,8 @@ mod tests {
                 / count;
             assert!((cost - n.cost).abs() < 1e-9, "{} vs {}", cost, n.cost);
         }
-        assert!(found[0].cost < 1e-6, "{found:?}");
+        // The drawn pose itself, up to the yaw scan's refinement.
+        assert!(found[0].cost < 1e-4, "{found:?}");
+        assert!(found[1].cost > 10.0 * found[0].cost, "{found:?}");
     }
 }

@@ -6,7 +6,9 @@
 //! and keep the flip when the score drops. Bones whose two depth solutions
 //! lie within a few millimetres of each other are pruned from the search:
 //! their sign does not change the pose. The score is the prior's Mahalanobis
-//! distance, the anatomical rules and the distance to neighbouring key poses.
+//! distance, the anatomical rules, the distance to neighbouring key poses,
+//! to the stated facing and to the nearest of the library poses the search
+//! starts from. Scores are remembered across starts.
 
 use super::camera::LiftCamera;
 use super::prior::{facing, PosePrior};
@@ -246,5 +248,75 @@ impl SignProblem<'_> {
                 None => return false,
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lift::camera::Projection;
+    use crate::lift::prior::yaw;
+
+    #[test]
+    fn the_library_term_alone_picks_the_library_poses_signs() {
+        let skeleton = LiftSkeleton::from_skeleton(crate::stdlib::humanoid(), 1.75);
+        let camera = LiftCamera::orbit(0.4, 0.2, Projection::Orthographic { scale: 1.0 });
+        // The rest pose, each bone tilted toward or away from the camera.
+        let mut world: Vec<Vector3<f64>> = Vec::new();
+        for j in 0..skeleton.len() {
+            let at = skeleton.parents[j].map_or_else(Vector3::zeros, |p| world[p]);
+            let tilt = yaw(if j % 2 == 0 { 0.7 } else { -0.5 });
+            let lean = if j % 3 == 0 { -0.4 } else { 0.4 };
+            let length = skeleton.offsets[j].norm();
+            let bone = (skeleton.offsets[j] + Vector3::z() * lean * length)
+                .try_normalize(1e-12)
+                .unwrap_or_else(Vector3::zeros);
+            world.push(at + tilt * bone * length);
+        }
+        let truth: Vec<Vector3<f64>> = world.iter().map(|p| camera.rotation * p).collect();
+        let points: Vec<Option<Vector2<f64>>> =
+            truth.iter().map(|p| Some(camera.project(p))).collect();
+        let directions: Vec<Vector3<f64>> = (0..skeleton.len())
+            .map(|j| match skeleton.parents[j] {
+                None => Vector3::zeros(),
+                Some(p) => (truth[j] - truth[p])
+                    .try_normalize(1e-12)
+                    .unwrap_or_else(Vector3::zeros),
+            })
+            .collect();
+        let fallback = vec![Vector3::zeros(); skeleton.len()];
+        let library = [directions];
+        let problem = |weight| SignProblem {
+            skeleton: &skeleton,
+            camera: &camera,
+            points: &points,
+            fallback: &fallback,
+            prior: None,
+            temporal: &[],
+            facing: None,
+            library: &library,
+            weights: SignWeights {
+                rules: 0.0,
+                prior: 0.0,
+                temporal: 0.0,
+                facing: 0.0,
+                library: weight,
+            },
+        };
+        let wrong = |choice: &SignChoice| {
+            (1..skeleton.len())
+                .filter(|&j| {
+                    let p = skeleton.parents[j].unwrap();
+                    let (t, q) = (
+                        truth[j] - truth[p],
+                        choice.placement.positions[j] - choice.placement.positions[p],
+                    );
+                    t.z.abs() > 0.01 && t.z.signum() != q.z.signum()
+                })
+                .count()
+        };
+        let start = vec![vec![1; skeleton.len()]];
+        assert!(wrong(&problem(0.0).search(&start)) > 0);
+        assert_eq!(wrong(&problem(1.0).search(&start)), 0);
     }
 }

@@ -312,16 +312,16 @@ fn pass(
     }
 }
 
+/// What [`starts`] gives: sign vectors, undrawn bones' directions and the
+/// nearest library poses' bone directions.
+type Starts = (Vec<Vec<i8>>, Vec<Vector3<f64>>, Vec<Vec<Vector3<f64>>>);
+
 /// The sign vectors the search starts from (those of the `candidates`
 /// nearest library poses, all far and all near), the directions of
 /// undrawn bones (the nearest pose's, else the rest pose's), for a tree
 /// with the bone lengths of `skeleton`, and the unit bone directions of
 /// those nearest poses (camera frame).
-fn starts(
-    input: &LiftInput,
-    skeleton: &LiftSkeleton,
-    options: &LiftOptions,
-) -> (Vec<Vec<i8>>, Vec<Vector3<f64>>, Vec<Vec<Vector3<f64>>>) {
+fn starts(input: &LiftInput, skeleton: &LiftSkeleton, options: &LiftOptions) -> Starts {
     let camera = input.camera;
     let n = skeleton.len();
     let size: f64 = skeleton.lengths().iter().sum();
