@@ -55,15 +55,14 @@ pub fn minimise<P: Problem>(
     options: &LmOptions,
 ) -> (P::State, LmReport) {
     let mut state = start;
-    let (mut r, mut j) = problem.linearise(&state);
+    let (r, j) = problem.linearise(&state);
+    // JᵀJ and Jᵀr change only when a step is accepted.
+    let (mut jtj, mut g) = normal_equations(&r, &j);
     let mut cost = 0.5 * r.norm_squared();
     let mut lambda = options.initial_damping;
     let mut iterations = 0;
     while iterations < options.max_iterations {
         iterations += 1;
-        let jt = j.transpose();
-        let jtj = &jt * &j;
-        let g = &jt * &r;
         let mut a = jtj.clone();
         for i in 0..a.nrows() {
             a[(i, i)] += lambda * jtj[(i, i)].max(1e-9);
@@ -84,7 +83,8 @@ pub fn minimise<P: Problem>(
             if gain < options.tolerance {
                 break;
             }
-            (r, j) = problem.linearise(&state);
+            let (r, j) = problem.linearise(&state);
+            (jtj, g) = normal_equations(&r, &j);
         } else {
             lambda *= 4.0;
             if lambda > 1e8 {
@@ -93,6 +93,14 @@ pub fn minimise<P: Problem>(
         }
     }
     (state, LmReport { iterations, cost })
+}
+
+/// JᵀJ and Jᵀr. The explicit transpose lets the product run as a blocked
+/// matrix product (`tr_mul` takes one dot product per entry, four times
+/// slower at the lifter's sizes).
+fn normal_equations(r: &DVector<f64>, j: &DMatrix<f64>) -> (DMatrix<f64>, DVector<f64>) {
+    let jt = j.transpose();
+    (&jt * j, &jt * r)
 }
 
 #[cfg(test)]

@@ -108,6 +108,11 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
         "6: same accuracy, half the time on `eval lift` DEV-TEST (24e5162); to be retuned on DEV-TRAIN validation",
     ),
     (
+        "figure.library_poses",
+        "library poses",
+        "6 (as many as the sign search starts from, so no extra search): `eval lift` DEV-TRAIN validation split with signs.library 10, depth order (ortho, clean, exact) 0.9544 / 0.9562 / 0.9568 with 6 / 24 / 64 poses, stdlib 2 % ortho 79.7 / 79.9 / 80.2 mm; storyboard validation split summed panel + in-between 687.9 mm with 64 (685.1 without the term), so the larger pools were not kept",
+    ),
+    (
         "figure.neighbour_facing",
         "weight per squared unit-direction distance, in squared hundredths of the summed bone length",
         "4: DEV-TRAIN validation split (held-out sad/old/active), fixed exact+sketch N15+N30, summed panel + in-between MPJPE 693.9 mm with 0, 688.4 with 4 (sketch N30 facing 14.0 → 12.7°); 1/4/16 were compared (692.2/686.1/692.1) when it applied to every figure, which pulled exact drawings toward a wrong stated facing",
@@ -119,6 +124,11 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
         "figure.signs.facing",
         "weight per squared unit-direction distance (4 = turned about)",
         "hand-set: turning about costs two broken rules (1191968, FACING_WEIGHT); kept on the DEV-TRAIN validation split, fixed exact+sketch N15+N30, summed panel + in-between MPJPE 686.6/686.1/687.0 mm for 3/10/30 (no effect beyond noise)",
+    ),
+    (
+        "figure.signs.library",
+        "weight per squared unit-direction distance, summed over bones",
+        "10: `eval lift` DEV-TRAIN validation split (library without sad/old/active, test those 33 clips, --every 4), stdlib proportions 2 % noise ortho/pinhole MPJPE 80.7/76.6 mm with 0, 80.1/76.5 with 2, 79.7/74.6 with 10, 78.8/74.9 with 30 (exact clean 9.3 → 10.5 mm, depth order 0.954 → 0.951 with 30); storyboard validation split (fixed exact+sketch N15+N30, summed panel + in-between MPJPE) 685.1 mm with 0, 686.0 with 10: no effect beyond noise there",
     ),
     (
         "figure.refine.reprojection_sigma",

@@ -42,6 +42,9 @@ pub struct LiftInput<'a> {
 pub struct LiftOptions {
     /// Library poses the sign search starts from.
     pub candidates: usize,
+    /// Library poses nearest to the drawing whose bone directions the sign
+    /// score's library term measures against (see [`SignWeights::library`]).
+    pub library_poses: usize,
     /// Weight of the stated facing in the search for the library pose that
     /// places the undrawn bones of a figure whose hips are not marked (see
     /// [`FacingPrior::weight`]); 0 leaves the search to the drawing alone.
@@ -76,12 +79,14 @@ impl Default for LiftOptions {
     fn default() -> LiftOptions {
         LiftOptions {
             candidates: 6,
+            library_poses: 6,
             neighbour_facing: NEIGHBOUR_FACING,
             signs: SignWeights {
                 rules: 20.0,
                 prior: 1.0,
                 temporal: 5.0,
                 facing: FACING_WEIGHT,
+                library: LIBRARY_WEIGHT,
             },
             refine: RefineWeights {
                 reprojection_sigma: 0.002,
@@ -117,6 +122,15 @@ pub const NEIGHBOUR_FACING: f64 = 4.0;
 /// (not tuned) so that turning a figure about costs as much as two broken
 /// anatomical rules, while the ±20° a walk's pelvis swings costs little.
 pub const FACING_WEIGHT: f64 = 10.0;
+
+/// Weight of the summed squared distance of the unit bone directions to
+/// the nearest of the library poses the sign search starts from. Chosen on
+/// the DEV-TRAIN validation split of `eval lift` (library without the
+/// sad/old/active styles, test those 33 clips, `--every 4`): stdlib
+/// proportions at 2 % noise 80.7 / 76.6 mm (ortho / pinhole) with 0, 80.1 /
+/// 76.5 with 2, 79.7 / 74.6 with 10, 78.8 / 74.9 with 30 (which worsens
+/// exact clean drawings 9.3 → 10.5 mm); see the settings' provenance.
+pub const LIBRARY_WEIGHT: f64 = 10.0;
 
 /// How far (1σ of the log-ratio) the true bone lengths may lie from given
 /// lengths that are only proportions, such as the stdlib humanoid's scaled to
@@ -195,7 +209,7 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
         weights,
     );
     let unscaled = vec![0.0; skeleton.len()];
-    let (mut starts, fallback) = starts(input, skeleton, options);
+    let (mut starts, fallback, library) = starts(input, skeleton, options);
     let mut search = SignProblem {
         skeleton,
         camera,
@@ -204,6 +218,7 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
         prior: input.prior,
         temporal: &temporal,
         facing: input.facing,
+        library: &library,
         weights: options.signs,
     };
     let (mut state, mut report) = pass(&search, &starts, &problem, &unscaled, None, &options.lm);
@@ -297,15 +312,16 @@ fn pass(
     }
 }
 
+/// What [`starts`] gives: sign vectors, undrawn bones' directions and the
+/// nearest library poses' bone directions.
+type Starts = (Vec<Vec<i8>>, Vec<Vector3<f64>>, Vec<Vec<Vector3<f64>>>);
+
 /// The sign vectors the search starts from (those of the `candidates`
-/// nearest library poses, all far and all near) and the directions of
+/// nearest library poses, all far and all near), the directions of
 /// undrawn bones (the nearest pose's, else the rest pose's), for a tree
-/// with the bone lengths of `skeleton`.
-fn starts(
-    input: &LiftInput,
-    skeleton: &LiftSkeleton,
-    options: &LiftOptions,
-) -> (Vec<Vec<i8>>, Vec<Vector3<f64>>) {
+/// with the bone lengths of `skeleton`, and the unit bone directions of
+/// those nearest poses (camera frame).
+fn starts(input: &LiftInput, skeleton: &LiftSkeleton, options: &LiftOptions) -> Starts {
     let camera = input.camera;
     let n = skeleton.len();
     let size: f64 = skeleton.lengths().iter().sum();
@@ -342,10 +358,17 @@ fn starts(
             })
             .collect()
     };
-    let candidate_dirs: Vec<Vec<Vector3<f64>>> = search(None, options.candidates)
+    let pool = if options.signs.library > 0.0 {
+        options.library_poses
+    } else {
+        0
+    };
+    let mut candidate_dirs: Vec<Vec<Vector3<f64>>> = search(None, options.candidates.max(pool))
         .iter()
         .map(directions)
         .collect();
+    let library: Vec<Vec<Vector3<f64>>> = candidate_dirs.iter().take(pool).cloned().collect();
+    candidate_dirs.truncate(options.candidates);
     let own_point =
         |j: usize| input.points[j].is_some() && input.marked.get(j).copied().unwrap_or(true);
     let shows_facing = skeleton
@@ -385,7 +408,7 @@ fn starts(
         .collect();
     starts.push(vec![1; n]);
     starts.push(vec![-1; n]);
-    (starts, fallback)
+    (starts, fallback, library)
 }
 
 /// The drawn bones whose child's image ray misses the sphere of the bone's
