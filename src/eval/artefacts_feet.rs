@@ -7,14 +7,7 @@ use nalgebra::Vector3;
 use serde::Serialize;
 use std::ops::Range;
 
-/// Highest a toe may be above its floor and still be planted, m (as the
-/// synthesis's [`crate::synth::contact::CONTACT_HEIGHT`]).
-pub const PLANT_HEIGHT: f64 = crate::synth::contact::CONTACT_HEIGHT;
-/// Fastest horizontal speed of a planted toe, m/s: a low toe slower than a
-/// brisk step is on the floor, sliding or not; a swinging toe is faster.
-pub const PLANT_SPEED: f64 = 1.0;
-/// Fewest frames of a plant.
-pub const PLANT_FRAMES: usize = 3;
+pub use crate::synth::plants::{PLANT_FRAMES, PLANT_HEIGHT, PLANT_SPEED};
 
 /// One plant: a run of frames where a toe is low and slow.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -41,41 +34,23 @@ pub fn toe_floor(motion: &WorldMotion, toes: [usize; 2]) -> f64 {
     quantile(&heights, 0.02)
 }
 
-/// Every plant of the toes `toes` in `motion` over its floor `floor`.
+/// Every plant of the toes `toes` in `motion` over its floor `floor`, by
+/// the synthesis's own rule ([`crate::synth::plants::plants`]), in order of
+/// their first frames.
 pub fn plants(motion: &WorldMotion, toes: [usize; 2], floor: f64) -> Vec<Plant> {
-    let n = motion.frames();
-    let dt = 1.0 / motion.fps;
     let mut out = Vec::new();
     for (side, &toe) in toes.iter().enumerate() {
-        let at = |k: usize| motion.positions[k][toe];
-        let speed = |k: usize| {
-            let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
-            if a == b {
-                0.0
-            } else {
-                horizontal(at(b), at(a)) / ((b - a) as f64 * dt)
-            }
-        };
-        let low = |k: usize| at(k).y <= floor + PLANT_HEIGHT && speed(k) <= PLANT_SPEED;
-        let mut k = 0;
-        while k < n {
-            if !low(k) {
-                k += 1;
-                continue;
-            }
-            let start = k;
-            while k < n && low(k) {
-                k += 1;
-            }
-            if k - start >= PLANT_FRAMES {
-                let slide: f64 = (start + 1..k).map(|f| horizontal(at(f), at(f - 1))).sum();
-                out.push(Plant {
-                    side,
-                    frames: (start, k),
-                    start: motion.time(start),
-                    slide_cm: slide * 100.0,
-                });
-            }
+        let at: Vec<Vector3<f64>> = motion.positions.iter().map(|p| p[toe]).collect();
+        for (start, last) in crate::synth::plants::plants(&at, floor, motion.fps) {
+            let slide: f64 = (start + 1..=last)
+                .map(|f| horizontal(at[f], at[f - 1]))
+                .sum();
+            out.push(Plant {
+                side,
+                frames: (start, last + 1),
+                start: motion.time(start),
+                slide_cm: slide * 100.0,
+            });
         }
     }
     out.sort_by_key(|p| p.frames.0);

@@ -1,26 +1,21 @@
 //! Planted feet stay where they are (issue 13: feet slide): a final pass
 //! over a built track that finds each toe's plants — runs of frames where
-//! it is low and slow — holds the toe at one place through the run with a
+//! it is low and slow, by the rule of [`super::plants`] — holds the toe at one place through the run with a
 //! two-bone leg IK ([`Pose::reach`], the knee bending in its own plane),
 //! and fades the correction in and out over the swing frames around the
 //! run, so that the foot joins its swing without a jump.
 
-use super::contact::CONTACT_HEIGHT;
+use super::plants::plants;
 use super::track_pose::Pose;
 use crate::animation::Track;
 use crate::skeleton::Skeleton;
 use nalgebra::Vector3;
 
-/// Fastest horizontal speed (m/s) of a toe held as planted: a low toe
-/// slower than a brisk step is on the floor, sliding or not.
-pub const LOCK_SPEED: f64 = 1.0;
-/// Fewest frames of a plant.
-pub const LOCK_FRAMES: usize = 3;
 /// Longest fade (s) of the correction before and after a plant.
 pub const FADE: f64 = 0.2;
 /// Least height (m) over the floor at mid-swing of a toe that goes from
 /// one plant to another elsewhere: `LIFT · sin(πu)` over the swing, so that
-/// the foot steps (its swing is above [`CONTACT_HEIGHT`] for two thirds of
+/// the foot steps (its swing is above [`super::contact::CONTACT_HEIGHT`] for two thirds of
 /// it) instead of shuffling along the floor. A toe already higher is left
 /// alone.
 pub const LIFT: f64 = 0.05;
@@ -46,39 +41,6 @@ fn legs(skeleton: &Skeleton) -> Option<[Leg; 2]> {
         })
     };
     Some([leg("l")?, leg("r")?])
-}
-
-/// The plants of one toe: (first, last) frames of each run of frames at
-/// most [`CONTACT_HEIGHT`] above `floor` and slower than [`LOCK_SPEED`],
-/// at least [`LOCK_FRAMES`] long.
-pub fn plants(toes: &[Vector3<f64>], floor: f64, fps: f64) -> Vec<(usize, usize)> {
-    let n = toes.len();
-    let flat = |d: Vector3<f64>| d.x.hypot(d.z);
-    let low = |k: usize| {
-        let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
-        let speed = if a == b {
-            0.0
-        } else {
-            flat(toes[b] - toes[a]) * fps / (b - a) as f64
-        };
-        toes[k].y <= floor + CONTACT_HEIGHT && speed <= LOCK_SPEED
-    };
-    let mut out = Vec::new();
-    let mut k = 0;
-    while k < n {
-        if !low(k) {
-            k += 1;
-            continue;
-        }
-        let start = k;
-        while k < n && low(k) {
-            k += 1;
-        }
-        if k - start >= LOCK_FRAMES {
-            out.push((start, k - 1));
-        }
-    }
-    out
 }
 
 /// The shift of one toe per frame that holds it at the mean of each plant,
@@ -219,15 +181,5 @@ mod tests {
         assert!(held.iter().all(|x| (x - 0.045).abs() < 1e-9), "{held:?}");
         assert!(shift[10].x.abs() > 0.0 && shift[13].norm() == 0.0);
         assert!(shift[10].x.abs() < shift[9].x.abs());
-    }
-
-    #[test]
-    fn a_fast_or_high_toe_is_not_planted() {
-        let fast: Vec<Vector3<f64>> = (0..10)
-            .map(|k| Vector3::new(0.05 * k as f64, 0.0, 0.0))
-            .collect();
-        assert!(plants(&fast, 0.0, 30.0).is_empty());
-        let high = vec![Vector3::new(0.0, 0.1, 0.0); 10];
-        assert!(plants(&high, 0.0, 30.0).is_empty());
     }
 }

@@ -23,6 +23,7 @@ pub mod library_cache;
 pub mod library_cache_manifest;
 pub mod library_codec;
 pub mod matching;
+pub mod plants;
 pub mod root;
 pub mod root_blend;
 pub mod settings;
