@@ -9,7 +9,7 @@ use super::artefacts_feet::{penetration, plants, toe_floor, Plant};
 use super::artefacts_limits::{hyperextension, limit_violations, Worst};
 use super::artefacts_motion::{quantile, WorldMotion};
 use super::artefacts_pops::{pop_thresholds, pops, Pop};
-use super::artefacts_verbs::{check_bow_pose, check_verb, drift, Mover, VerbCheck};
+use super::artefacts_verbs::{check_bow_pose, check_speaking, check_verb, drift, Mover, VerbCheck};
 use crate::animation::Animation;
 use crate::board::{Board, FigureSource};
 use crate::synth::library::MotionLibrary;
@@ -168,6 +168,16 @@ pub fn measure(
                     )
                     .map(|_| check_bow_pose(&mover, frames.clone())),
             );
+            // A walk is talked through; anything else waits for the line.
+            let moves = acts
+                .iter()
+                .any(|a| matches!(a.verb, crate::board::Verb::Walks | crate::board::Verb::Runs));
+            if let Some(lines) = speaking(panel, c, fps).filter(|_| !moves) {
+                let end = (frames.start + lines).min(frames.end);
+                if end > frames.start + 1 {
+                    verbs.push(check_speaking(&mover, frames.start..end));
+                }
+            }
             let waiting = acts.is_empty() && drawn.is_empty();
             let sunk = penetration(motion, &body, &rest, frames.clone());
             out.push(PanelArtefacts {
@@ -199,4 +209,28 @@ pub fn measure(
         }
     }
     out
+}
+
+/// How many frames the lines of character `c` in `panel` take when spoken
+/// at the synthesis's rate ([`StoryboardOptions::line_words_per_second`]),
+/// leaving the synthesis's [`StoryboardOptions::after_line`] to act in;
+/// `None` when it does not speak there.
+///
+/// [`StoryboardOptions::line_words_per_second`]: crate::synth::settings::StoryboardOptions::line_words_per_second
+/// [`StoryboardOptions::after_line`]: crate::synth::settings::StoryboardOptions::after_line
+fn speaking(panel: &crate::board::Panel, c: usize, fps: f64) -> Option<usize> {
+    let options = crate::synth::settings::StoryboardOptions::default();
+    let words: usize = panel
+        .dialogue
+        .iter()
+        .filter(|l| l.speaker == c)
+        .map(|l| l.text.split_whitespace().count())
+        .sum();
+    if words == 0 {
+        return None;
+    }
+    let line = (words as f64 / options.line_words_per_second * fps).round() as usize;
+    let room = (panel.end_frame - panel.start_frame) as usize;
+    let left = room.saturating_sub((options.after_line * fps).round() as usize);
+    Some(line.min(left))
 }

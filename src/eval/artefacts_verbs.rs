@@ -36,6 +36,11 @@ pub const GESTURE_SPEED: f64 = 0.3;
 /// Farthest an idling pelvis moves from where it starts, m.
 pub const IDLE_DRIFT: f64 = 0.05;
 
+/// Farthest a speaker's joints may move against its pelvis (cm, as m)
+/// from where they are at the panel's start while its lines last: a
+/// character acts after its line (issue 13), not while it speaks.
+pub const SPEAKING_STILL: f64 = 0.1;
+
 /// A verb's rule, what was measured and whether it holds.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct VerbCheck {
@@ -301,6 +306,29 @@ fn steps(m: &Mover<'_>, frames: Range<usize>) -> Vec<usize> {
         }
     }
     out.into_iter().map(|(side, _)| side).collect()
+}
+
+/// The rule of a character speaking over `frames` (the panel's start to
+/// the end of its lines there): its joints stay within [`SPEAKING_STILL`]
+/// of where they are at the first frame, measured from the pelvis in the
+/// pelvis's axes at that first frame (so a turn while speaking counts).
+pub fn check_speaking(m: &Mover<'_>, frames: Range<usize>) -> VerbCheck {
+    let start = frames.start;
+    let turn = m.motion.rotations[start][0].inverse();
+    let local = |k: usize, j: usize| turn * (m.motion.positions[k][j] - m.motion.positions[k][0]);
+    let moved = frames
+        .flat_map(|k| (0..m.skeleton.joints.len()).map(move |j| (k, j)))
+        .map(|(k, j)| (local(k, j) - local(start, j)).norm())
+        .fold(0.0, f64::max);
+    VerbCheck {
+        verb: "says".to_string(),
+        rule: format!(
+            "joints within {:.0} cm of the panel start (against the pelvis) while the line lasts, acting after it (cm)",
+            SPEAKING_STILL * 100.0
+        ),
+        measured: moved * 100.0,
+        visible: moved <= SPEAKING_STILL,
+    }
 }
 
 /// The bow rule applied to a named pose `bow` held in a panel.

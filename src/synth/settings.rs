@@ -44,6 +44,13 @@ pub struct StoryboardOptions {
     /// Half-width (frames) of the smoothing that keeps the toes above the
     /// floor.
     pub floor_window: usize,
+    /// How fast a character speaks its lines, words a second: a character
+    /// who speaks in a panel holds its pose for the time its lines take
+    /// there and acts after them (issue 13).
+    pub line_words_per_second: f64,
+    /// Least time (s) a speaker keeps after its lines for what it does
+    /// next in the panel; a line that would leave less is cut short there.
+    pub after_line: f64,
 }
 
 impl Default for StoryboardOptions {
@@ -55,6 +62,8 @@ impl Default for StoryboardOptions {
             max_plant_travel: 0.2,
             contact_speed: 0.4,
             floor_window: 4,
+            line_words_per_second: 2.5,
+            after_line: 0.6,
         }
     }
 }
@@ -218,5 +227,15 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
         "storyboard.floor_window",
         "frames",
         "hand-set with the feet kept above the floor (fa1dfe4), not tuned",
+    ),
+    (
+        "storyboard.line_words_per_second",
+        "words a second",
+        "assumed 150 words a minute, an often-quoted conversational rate (not checked against a source); not tuned: no validation case has dialogue",
+    ),
+    (
+        "storyboard.after_line",
+        "seconds",
+        "hand-set so that a 1 s bow or wave still fits after a line (issue 13, suite `dialogue`); not tuned: no validation case has dialogue",
     ),
 ];

@@ -300,6 +300,14 @@ impl<'a> CharacterMotion<'a> {
             let Some(next) = boundaries.get(i + 1) else {
                 break;
             };
+            if let Some(hold) = panel.and_then(|p| self.after_lines(p, b, next, verb)) {
+                let held = keys.last().expect("pushed above").clone();
+                keys.push(Key {
+                    frame: hold,
+                    label: format!("{} after the line", held.label),
+                    ..held
+                });
+            }
             let Some((verb, span)) = verb else { continue };
             let clips = self.clips_of(verb);
             if verb == Verb::Idles && clips.is_empty() {
@@ -311,9 +319,20 @@ impl<'a> CharacterMotion<'a> {
             }
             let from = keys.last().expect("pushed above").clone();
             let label = panel.map_or_else(|| b.label.clone(), |p| panel_label(self.board, p));
-            let follow = self.follow_clip(&clips, cyclic(verb), &from, next, &label);
-            if follow.is_empty() && (b.pose.is_some() || next.pose.is_some()) {
+            let (follow, followed) = self.follow_clip(&clips, cyclic(verb), &from, next, &label);
+            if follow.is_empty() {
                 verb_gaps.push((from.frame, next.frame, clips, cyclic(verb)));
+            } else if !cyclic(verb) {
+                // A one-shot verb's keys taken from its clip are joined by
+                // pieces of that clip (a searched piece between a jump's
+                // crouch and its landing need not fly, and a blend of
+                // several bows leans less than each); after its last key
+                // the clip has ended, and the search finds the rest.
+                let mut at = from.frame;
+                for k in &follow {
+                    verb_gaps.push((at, k.frame, vec![followed], true));
+                    at = k.frame;
+                }
             }
             keys.extend(follow);
         }
@@ -348,6 +367,40 @@ impl<'a> CharacterMotion<'a> {
             };
         }
         (keys, guides)
+    }
+
+    /// The frame a character who speaks in panel `p` (from boundary `b` to
+    /// `next`) holds its pose to before it acts: the time its lines there
+    /// take at [`StoryboardOptions::line_words_per_second`], leaving at
+    /// least [`StoryboardOptions::after_line`] before `next`. `None` when it
+    /// does not speak there, when it moves across the stage (a walk is
+    /// talked through), or when no time is left.
+    fn after_lines(
+        &self,
+        p: usize,
+        b: &Boundary,
+        next: &Boundary,
+        verb: Option<(Verb, crate::source::Span)>,
+    ) -> Option<usize> {
+        let panel = &self.board.panels[p];
+        let words: usize = panel
+            .dialogue
+            .iter()
+            .filter(|l| l.speaker == self.character)
+            .map(|l| l.text.split_whitespace().count())
+            .sum();
+        let moves = matches!(verb, Some((Verb::Walks | Verb::Runs, _)));
+        if words == 0 || moves || b.frame != panel.start_frame as usize {
+            return None;
+        }
+        let fps = self.board.fps as f64;
+        let options = &self.settings.storyboard;
+        let line = (words as f64 / options.line_words_per_second * fps).round() as usize;
+        let latest = next
+            .frame
+            .checked_sub((options.after_line * fps).round() as usize)?;
+        let hold = (b.frame + line).min(latest);
+        (hold >= b.frame + 2).then_some(hold)
     }
 
     /// Indices (in the database) of the clips of `verb`.
@@ -402,8 +455,8 @@ impl<'a> CharacterMotion<'a> {
     }
 
     /// Keys following the best of `clips` from key `from` to boundary `to`
-    /// (exclusive of both): the clip is played at the pace that covers the
-    /// stage distance, looping where it ends.
+    /// (exclusive of both), and that clip: it is played at the pace that
+    /// covers the stage distance, looping where it ends.
     fn follow_clip(
         &self,
         clips: &[usize],
@@ -411,10 +464,10 @@ impl<'a> CharacterMotion<'a> {
         from: &Key,
         to: &Boundary,
         label: &str,
-    ) -> Vec<Key> {
+    ) -> (Vec<Key>, usize) {
         let gap = to.frame.saturating_sub(from.frame);
         if gap < 2 {
-            return Vec::new();
+            return (Vec::new(), clips[0]);
         }
         let y = self.db.project(from.theta.view());
         // A one-shot motion (a bow, a wave) is played from its beginning.
@@ -466,7 +519,7 @@ impl<'a> CharacterMotion<'a> {
                 label: format!("{label} at {:.2} s", f as f64 / self.board.fps as f64),
             });
         }
-        keys
+        (keys, clip)
     }
 
     /// θ of a pose (one rotation per humanoid joint, the root's in stage axes)
