@@ -21,6 +21,38 @@ pub const FADE: f64 = 0.2;
 pub const LIFT: f64 = 0.05;
 /// A toe that lands less than this (m) from where it took off did not step.
 pub const STEP: f64 = 0.02;
+/// Longest break (frames) between two plants of one toe, the toe low all
+/// through it, that is held as one plant: a toe that jumps away and back
+/// in one frame (at a key where two pieces meet) breaks its plant for the
+/// three frames around the jump; it was fast there
+/// but never left the floor, and holding the two halves apart would keep
+/// that jump.
+pub const BREAK_FRAMES: usize = 3;
+
+/// `plants` of the toe at `toes` with the breaks of at most
+/// [`BREAK_FRAMES`] frames closed where the toe stays within
+/// [`super::plants::PLANT_HEIGHT`] of `floor` through the break.
+pub fn close_breaks(
+    toes: &[Vector3<f64>],
+    plants: Vec<(usize, usize)>,
+    floor: f64,
+) -> Vec<(usize, usize)> {
+    let mut out: Vec<(usize, usize)> = Vec::with_capacity(plants.len());
+    for (a, b) in plants {
+        match out.last_mut() {
+            Some(last)
+                if a - last.1 - 1 <= BREAK_FRAMES
+                    && toes[last.1 + 1..a]
+                        .iter()
+                        .all(|t| t.y <= floor + super::plants::PLANT_HEIGHT) =>
+            {
+                last.1 = b
+            }
+            _ => out.push((a, b)),
+        }
+    }
+    out
+}
 
 /// One leg of the humanoid: thigh, shin, foot and toe joints.
 #[derive(Debug, Clone, Copy)]
@@ -128,7 +160,8 @@ pub fn lock_feet(
             let toes: Vec<Vector3<f64>> = (0..frames)
                 .map(|k| Pose::of(track, skeleton, height, k).positions[leg.toe])
                 .collect();
-            shifts(&toes, &plants(&toes, floor, fps), fade, floor)
+            let held = close_breaks(&toes, plants(&toes, floor, fps), floor);
+            shifts(&toes, &held, fade, floor)
         })
         .collect();
     // 0 on a drawn key, rising smoothly to 1 a fade away from it.
@@ -181,5 +214,18 @@ mod tests {
         assert!(held.iter().all(|x| (x - 0.045).abs() < 1e-9), "{held:?}");
         assert!(shift[10].x.abs() > 0.0 && shift[13].norm() == 0.0);
         assert!(shift[10].x.abs() < shift[9].x.abs());
+    }
+
+    #[test]
+    fn a_toe_that_jumps_away_and_back_on_the_floor_is_one_plant() {
+        let mut toes = vec![Vector3::zeros(); 20];
+        toes[10].x = 0.1;
+        let found = plants(&toes, 0.0, 30.0);
+        assert_eq!(found.len(), 2, "{found:?}");
+        assert_eq!(close_breaks(&toes, found.clone(), 0.0), [(0, 19)]);
+        // Lifted off the floor in the break, it stepped.
+        toes[10].y = 0.1;
+        let found = plants(&toes, 0.0, 30.0);
+        assert_eq!(close_breaks(&toes, found, 0.0).len(), 2);
     }
 }

@@ -417,6 +417,25 @@ pub enum Guide {
     /// This section of a clip, faded in and out as [`super::action`]
     /// describes, and no search.
     Action(Action),
+    /// The first key's pose and place held still to the second's frame,
+    /// feet planted, and no search: a character that waits for its line
+    /// to end.
+    Hold,
+}
+
+/// The segment of a [`Guide::Hold`] gap of `gap` frames: key `a` held.
+fn hold_segment(a: &Key, gap: usize) -> Segment {
+    let still = |row: &[f64]| Base {
+        rows: Array2::from_shape_fn((gap + 1, row.len()), |(_, c)| row[c]),
+        start_slope: vec![0.0; row.len()],
+        end_slope: vec![0.0; row.len()],
+    };
+    Segment {
+        theta: still(&a.theta.to_vec()),
+        root: still(&a.root.channels()),
+        contacts: vec![[true; 2]; gap + 1],
+        piece: None,
+    }
 }
 
 /// The segment of a gap given by an [`Action`]: its piece time-warped and
@@ -486,6 +505,10 @@ pub fn synthesize_guided(
         let among = match guides.get(k) {
             Some(Guide::Action(action)) => {
                 segments.push(action_segment(db, action, (a, b), gap, options));
+                continue;
+            }
+            Some(Guide::Hold) => {
+                segments.push(hold_segment(a, gap));
                 continue;
             }
             Some(Guide::Among(clips)) => Some(clips.as_slice()),

@@ -281,6 +281,8 @@ impl<'a> CharacterMotion<'a> {
         // (first frame, last frame, the verb's clips, whether it repeats) of
         // the gaps the verb's clips fill.
         let mut verb_gaps: Vec<(usize, usize, Vec<usize>, bool)> = Vec::new();
+        // (first frame, last frame) of the gaps a speaker holds still.
+        let mut holds: Vec<(usize, usize)> = Vec::new();
         for (i, b) in boundaries.iter().enumerate() {
             let panel = self.panel_at(b.frame);
             let verb = panel.and_then(|p| main_action(&self.board.panels[p], c));
@@ -302,6 +304,7 @@ impl<'a> CharacterMotion<'a> {
             };
             if let Some(hold) = panel.and_then(|p| self.after_lines(p, b, next, verb)) {
                 let held = keys.last().expect("pushed above").clone();
+                holds.push((held.frame, hold));
                 keys.push(Key {
                     frame: hold,
                     label: format!("{} after the line", held.label),
@@ -346,6 +349,14 @@ impl<'a> CharacterMotion<'a> {
             }
         });
         let mut guides = vec![Guide::Search; keys.len().saturating_sub(1)];
+        for (from, to) in holds {
+            if let Some(k) = keys
+                .windows(2)
+                .position(|w| w[0].frame == from && w[1].frame == to)
+            {
+                guides[k] = Guide::Hold;
+            }
+        }
         for (from, to, clips, repeats) in verb_gaps {
             let Some(k) = keys
                 .windows(2)
@@ -439,12 +450,25 @@ impl<'a> CharacterMotion<'a> {
         }
     }
 
-    /// θ of the first frame of the first clip of the verb, or of the relaxed
+    /// θ of the first frame of the first clip of the verb, else of an idle
+    /// clip, else of a clip of the character's first verb in the
+    /// storyboard (a library without idles still stands as it was
+    /// captured, not with the straight legs of the relaxed pose, which its
+    /// clips' stance is out of a leg's reach from), or the relaxed
     /// standing pose.
     fn opening_theta(&self, verb: Option<Verb>) -> Array1<f64> {
+        let first = || {
+            let c = self.character;
+            self.board
+                .panels
+                .iter()
+                .filter_map(|p| main_action(p, c))
+                .find_map(|(v, _)| self.clips_of(v).first().copied())
+        };
         let clip = verb
             .and_then(|v| self.clips_of(v).first().copied())
-            .or_else(|| self.clips_of(Verb::Idles).first().copied());
+            .or_else(|| self.clips_of(Verb::Idles).first().copied())
+            .or_else(first);
         match clip {
             Some(i) => self.db.clips[i].theta.row(0).to_owned(),
             None => {
