@@ -1,31 +1,58 @@
 //! Planted feet stay where they are (issue 13: feet slide): a final pass
 //! over a built track that finds each toe's plants — runs of frames where
-//! it is low and slow — holds the toe at one place through the run with a
+//! it is low and slow, by the rule of [`super::plants`] — holds the toe at one place through the run with a
 //! two-bone leg IK ([`Pose::reach`], the knee bending in its own plane),
 //! and fades the correction in and out over the swing frames around the
 //! run, so that the foot joins its swing without a jump.
 
-use super::contact::CONTACT_HEIGHT;
+use super::plants::plants;
 use super::track_pose::Pose;
 use crate::animation::Track;
 use crate::skeleton::Skeleton;
 use nalgebra::Vector3;
 
-/// Fastest horizontal speed (m/s) of a toe held as planted: a low toe
-/// slower than a brisk step is on the floor, sliding or not.
-pub const LOCK_SPEED: f64 = 1.0;
-/// Fewest frames of a plant.
-pub const LOCK_FRAMES: usize = 3;
 /// Longest fade (s) of the correction before and after a plant.
 pub const FADE: f64 = 0.2;
 /// Least height (m) over the floor at mid-swing of a toe that goes from
 /// one plant to another elsewhere: `LIFT · sin(πu)` over the swing, so that
-/// the foot steps (its swing is above [`CONTACT_HEIGHT`] for two thirds of
+/// the foot steps (its swing is above [`super::contact::CONTACT_HEIGHT`] for two thirds of
 /// it) instead of shuffling along the floor. A toe already higher is left
 /// alone.
 pub const LIFT: f64 = 0.05;
 /// A toe that lands less than this (m) from where it took off did not step.
 pub const STEP: f64 = 0.02;
+/// Longest break (frames) between two plants of one toe, the toe low all
+/// through it, that is held as one plant: a toe that jumps away and back
+/// in one frame (at a key where two pieces meet) breaks its plant for the
+/// three frames around the jump; it was fast there
+/// but never left the floor, and holding the two halves apart would keep
+/// that jump.
+pub const BREAK_FRAMES: usize = 3;
+
+/// `plants` of the toe at `toes` with the breaks of at most
+/// [`BREAK_FRAMES`] frames closed where the toe stays within
+/// [`super::plants::PLANT_HEIGHT`] of `floor` through the break.
+pub fn close_breaks(
+    toes: &[Vector3<f64>],
+    plants: Vec<(usize, usize)>,
+    floor: f64,
+) -> Vec<(usize, usize)> {
+    let mut out: Vec<(usize, usize)> = Vec::with_capacity(plants.len());
+    for (a, b) in plants {
+        match out.last_mut() {
+            Some(last)
+                if a - last.1 - 1 <= BREAK_FRAMES
+                    && toes[last.1 + 1..a]
+                        .iter()
+                        .all(|t| t.y <= floor + super::plants::PLANT_HEIGHT) =>
+            {
+                last.1 = b
+            }
+            _ => out.push((a, b)),
+        }
+    }
+    out
+}
 
 /// One leg of the humanoid: thigh, shin, foot and toe joints.
 #[derive(Debug, Clone, Copy)]
@@ -46,39 +73,6 @@ fn legs(skeleton: &Skeleton) -> Option<[Leg; 2]> {
         })
     };
     Some([leg("l")?, leg("r")?])
-}
-
-/// The plants of one toe: (first, last) frames of each run of frames at
-/// most [`CONTACT_HEIGHT`] above `floor` and slower than [`LOCK_SPEED`],
-/// at least [`LOCK_FRAMES`] long.
-pub fn plants(toes: &[Vector3<f64>], floor: f64, fps: f64) -> Vec<(usize, usize)> {
-    let n = toes.len();
-    let flat = |d: Vector3<f64>| d.x.hypot(d.z);
-    let low = |k: usize| {
-        let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
-        let speed = if a == b {
-            0.0
-        } else {
-            flat(toes[b] - toes[a]) * fps / (b - a) as f64
-        };
-        toes[k].y <= floor + CONTACT_HEIGHT && speed <= LOCK_SPEED
-    };
-    let mut out = Vec::new();
-    let mut k = 0;
-    while k < n {
-        if !low(k) {
-            k += 1;
-            continue;
-        }
-        let start = k;
-        while k < n && low(k) {
-            k += 1;
-        }
-        if k - start >= LOCK_FRAMES {
-            out.push((start, k - 1));
-        }
-    }
-    out
 }
 
 /// The shift of one toe per frame that holds it at the mean of each plant,
@@ -166,7 +160,8 @@ pub fn lock_feet(
             let toes: Vec<Vector3<f64>> = (0..frames)
                 .map(|k| Pose::of(track, skeleton, height, k).positions[leg.toe])
                 .collect();
-            shifts(&toes, &plants(&toes, floor, fps), fade, floor)
+            let held = close_breaks(&toes, plants(&toes, floor, fps), floor);
+            shifts(&toes, &held, fade, floor)
         })
         .collect();
     // 0 on a drawn key, rising smoothly to 1 a fade away from it.
@@ -222,12 +217,15 @@ mod tests {
     }
 
     #[test]
-    fn a_fast_or_high_toe_is_not_planted() {
-        let fast: Vec<Vector3<f64>> = (0..10)
-            .map(|k| Vector3::new(0.05 * k as f64, 0.0, 0.0))
-            .collect();
-        assert!(plants(&fast, 0.0, 30.0).is_empty());
-        let high = vec![Vector3::new(0.0, 0.1, 0.0); 10];
-        assert!(plants(&high, 0.0, 30.0).is_empty());
+    fn a_toe_that_jumps_away_and_back_on_the_floor_is_one_plant() {
+        let mut toes = vec![Vector3::zeros(); 20];
+        toes[10].x = 0.1;
+        let found = plants(&toes, 0.0, 30.0);
+        assert_eq!(found.len(), 2, "{found:?}");
+        assert_eq!(close_breaks(&toes, found.clone(), 0.0), [(0, 19)]);
+        // Lifted off the floor in the break, it stepped.
+        toes[10].y = 0.1;
+        let found = plants(&toes, 0.0, 30.0);
+        assert_eq!(close_breaks(&toes, found, 0.0).len(), 2);
     }
 }
