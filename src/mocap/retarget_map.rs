@@ -31,6 +31,7 @@ pub struct RetargetMap {
 /// The maps shipped with ekonte, as `(name, text)`.
 pub const STDLIB_MAPS: &[(&str, &str)] = &[
     ("bandai", include_str!("../../stdlib/retarget/bandai.map")),
+    ("cc", include_str!("../../stdlib/retarget/cc.map")),
     ("cmu", include_str!("../../stdlib/retarget/cmu.map")),
     ("mixamo", include_str!("../../stdlib/retarget/mixamo.map")),
     ("ekonte", include_str!("../../stdlib/retarget/ekonte.map")),
@@ -147,7 +148,7 @@ pub fn parse_map(name: &str, text: &str, file: FileId) -> Result<RetargetMap, Di
     }
 }
 
-/// The stdlib map called `name` (`bandai`, `cmu`, `mixamo`).
+/// The stdlib map called `name` (`bandai`, `cc`, `cmu`, `mixamo`, `ekonte`).
 pub fn stdlib_map(name: &str) -> Option<RetargetMap> {
     let (_, text) = STDLIB_MAPS.iter().find(|(n, _)| *n == name)?;
     // The stdlib maps are tested to parse; a failure here is a build defect.
@@ -194,8 +195,13 @@ mod tests {
         for (name, text) in STDLIB_MAPS {
             let map = parse_map(name, text, FileId(0)).unwrap_or_else(|d| panic!("{name}: {d:?}"));
             assert!(map.entries.len() >= 20, "{name}");
-            // ekonte's own map names the pelvis `pelvis`; the others `Hips`.
-            let pelvis = if *name == "ekonte" { "pelvis" } else { "Hips" };
+            // ekonte's own map names the pelvis `pelvis`, Character
+            // Creator's `CC_Base_Hip`; the others `Hips`.
+            let pelvis = match *name {
+                "ekonte" => "pelvis",
+                "cc" => "CC_Base_Hip",
+                _ => "Hips",
+            };
             assert_eq!(map.target_of(pelvis), Some("pelvis"), "{name}");
         }
         assert_eq!(
