@@ -11,6 +11,12 @@ use nalgebra::Vector3;
 const BANDAI_WALK: &str = "bandai-1/dataset-1_walk_normal_001.bvh";
 const CMU_WALK: &str = "cmu/131_01.bvh";
 const CMU_SLOW_WALK: &str = "cmu/131_02.bvh";
+/// CMU walks on Reallusion's Character Creator rig, retargeted through
+/// `stdlib/retarget/cc.map`: one under a zero-offset `RL_BoneRoot` (02_01),
+/// two rooted at `CC_Base_Hip` (06_01, 07_12: position channels relative
+/// to the offset, and 07_12 starts with the converter's T-pose).
+const CC_WALK: &str = "cmu-cc/002_01.bvh";
+const CC_HIP_ROOTED_WALK: &str = "cmu-cc/006_01.bvh";
 
 fn retargeted(source: &Clip, humanoid: &Skeleton) -> Clip {
     let names = source.skeleton.names();
@@ -140,6 +146,49 @@ fn cmu_walk_keeps_bones_and_end_effectors() {
     check_clip(CMU_WALK);
 }
 
+#[test]
+fn character_creator_walks_keep_bones_and_end_effectors() {
+    for path in [CC_WALK, CC_HIP_ROOTED_WALK] {
+        let Some((source, out)) = check_clip(path) else {
+            return;
+        };
+        let names = source.skeleton.names();
+        assert_eq!(
+            ekonte::mocap::choose_stdlib_map(names.iter().copied())
+                .unwrap()
+                .name,
+            "cc"
+        );
+        // Standing on the floor: the lower toe touches it, the pelvis at a
+        // walking height for a 1.75 m humanoid.
+        let toe = |f: usize, n: &str| out.global_pose(f).positions[out.skeleton.joint(n).unwrap()];
+        let lowest = (0..out.frames())
+            .map(|f| toe(f, "toe.l").y.min(toe(f, "toe.r").y))
+            .fold(f64::INFINITY, f64::min);
+        let pelvis =
+            (0..out.frames()).map(|f| toe(f, "pelvis").y).sum::<f64>() / out.frames() as f64;
+        eprintln!("{path}: lowest toe {lowest:.3} m, mean pelvis {pelvis:.3} m");
+        assert!(
+            (-0.02..0.06).contains(&lowest),
+            "{path}: lowest toe {lowest}"
+        );
+        assert!((0.85..1.05).contains(&pelvis), "{path}: pelvis {pelvis}");
+        // Joint angles stay human: knees bend forward only, within 5° of
+        // the humanoid's range.
+        for f in 0..out.frames() {
+            for knee in ["shin.l", "shin.r"] {
+                let j = out.skeleton.joint(knee).unwrap();
+                let (x, _, _) = out.rotation(f, j).euler_angles();
+                let x = x.to_degrees();
+                assert!(
+                    (-5.0..155.0).contains(&x),
+                    "{path}: {knee} {x:.1}° in frame {f}"
+                );
+            }
+        }
+    }
+}
+
 /// Gait of a clip before and after retargeting.
 fn gaits(dir: &std::path::Path, path: &str, humanoid: &Skeleton) -> (Gait, Gait) {
     let source = load(&dir.join(path), 30.0);
@@ -165,7 +214,13 @@ fn within(x: f64, y: f64, tolerance: f64) -> bool {
 fn retargeting_keeps_each_walks_gait() {
     let Some(dir) = data_dir() else { return };
     let humanoid = humanoid();
-    for path in [BANDAI_WALK, CMU_WALK, CMU_SLOW_WALK] {
+    for path in [
+        BANDAI_WALK,
+        CMU_WALK,
+        CMU_SLOW_WALK,
+        CC_WALK,
+        CC_HIP_ROOTED_WALK,
+    ] {
         let (source, out) = gaits(&dir, path, humanoid);
         assert!(out.strides >= 2, "{path}: {out:?}");
         assert!(

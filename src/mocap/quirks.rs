@@ -4,15 +4,29 @@
 //! It usually stays at the origin, but in a few clips it carries the forward
 //! motion of the whole body. [`fold_root`] moves its motion into the child so
 //! that the pelvis alone carries the root motion.
+//!
+//! Character Creator exports whose root is the hips (`CC_Base_Hip`, with
+//! position channels) write the root's position relative to its OFFSET (the
+//! hips' height), where BVH readers take position channels as the position
+//! itself: [`cc_root_offset`] adds the offset back. (Exports under a
+//! zero-offset `RL_BoneRoot` need nothing.)
 
 use super::clip::{Clip, ClipSkeleton};
 
 /// Names of placeholder roots folded away by [`apply_quirks`].
 pub const PLACEHOLDER_ROOTS: &[&str] = &["joint_Root"];
 
+/// Root joints of Character Creator skeletons whose position channels are
+/// relative to their offset, fixed by [`cc_root_offset`].
+pub const OFFSET_RELATIVE_ROOTS: &[&str] = &["CC_Base_Hip"];
+
 /// Applies every known quirk fix to `clip`; returns whether anything changed.
 pub fn apply_quirks(clip: &mut Clip) -> bool {
     let root_name = clip.skeleton.joints.first().map(|j| j.name.as_str());
+    if root_name.is_some_and(|n| OFFSET_RELATIVE_ROOTS.contains(&super::retarget_map::bare_name(n)))
+    {
+        return cc_root_offset(clip);
+    }
     if root_name.is_some_and(|n| PLACEHOLDER_ROOTS.contains(&n))
         && clip.skeleton.children(0).count() == 1
     {
@@ -20,6 +34,28 @@ pub fn apply_quirks(clip: &mut Clip) -> bool {
         return true;
     }
     false
+}
+
+/// Adds the root's OFFSET to its position in every frame when the root has
+/// position channels (see the module doc); returns whether it did.
+pub fn cc_root_offset(clip: &mut Clip) -> bool {
+    let Some(root) = clip.skeleton.joints.first() else {
+        return false;
+    };
+    let offset = root.offset;
+    if !root.has_position() || offset.norm() == 0.0 {
+        return false;
+    }
+    for t in &mut clip.root_translation {
+        *t += offset;
+    }
+    if let Some(tr) = clip.translations.as_mut() {
+        let n = clip.skeleton.joints.len();
+        for f in 0..clip.root_translation.len() {
+            tr[f * n] = clip.root_translation[f];
+        }
+    }
+    true
 }
 
 /// The clip without its root joint, whose only child becomes the root and
@@ -127,5 +163,41 @@ mod tests {
             assert!((before.positions[k + 1] - after.positions[k]).norm() < 1e-12);
             assert!(before.rotations[k + 1].angle_to(&after.rotations[k]) < 1e-12);
         }
+    }
+
+    #[test]
+    fn a_character_creator_hip_root_stands_on_its_offset() {
+        let hip = ClipJoint {
+            name: "CC_Base_Hip".into(),
+            parent: None,
+            offset: Vector3::new(0.0, 105.0, 0.0),
+            channels: vec![Channel::Xposition, Channel::Yposition, Channel::Zposition],
+            end_sites: vec![],
+        };
+        let mut clip = Clip::rest(
+            ClipSkeleton {
+                joints: vec![hip.clone()],
+            },
+            0.1,
+            2,
+        );
+        clip.root_translation = vec![Vector3::new(1.0, 0.5, 2.0), Vector3::new(3.0, -0.5, 4.0)];
+        assert!(apply_quirks(&mut clip));
+        assert_eq!(clip.root_translation[0], Vector3::new(1.0, 105.5, 2.0));
+        assert_eq!(clip.root_translation[1], Vector3::new(3.0, 104.5, 4.0));
+        // Anything else keeps its positions.
+        let mut other = Clip::rest(
+            ClipSkeleton {
+                joints: vec![ClipJoint {
+                    name: "Hips".into(),
+                    ..hip
+                }],
+            },
+            0.1,
+            1,
+        );
+        other.root_translation = vec![Vector3::new(1.0, 0.5, 2.0)];
+        assert!(!apply_quirks(&mut other));
+        assert_eq!(other.root_translation[0], Vector3::new(1.0, 0.5, 2.0));
     }
 }
