@@ -7,6 +7,9 @@
 use crate::source::{FileId, SourceMap, Span};
 use serde::Serialize;
 use std::fmt;
+use window::WindowedSource;
+
+mod window;
 
 /// How bad a diagnostic is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -180,7 +183,7 @@ pub fn limit(diags: &mut Diagnostics, max: usize) {
 struct Report<'a> {
     diag: &'a Diagnostic,
     file: Option<FileId>,
-    source: Option<miette::NamedSource<String>>,
+    source: Option<WindowedSource<'a>>,
     related: Vec<Report<'a>>,
     /// A related report showing only the labels in another file.
     is_note: bool,
@@ -293,9 +296,22 @@ fn locations_in_message(map: &SourceMap, d: &Diagnostic) -> Diagnostic {
     }
 }
 
-fn named_source(map: &SourceMap, file: FileId) -> miette::NamedSource<String> {
+/// The text of `file` named by its path, read through its line ends
+/// (`ends`, as [`window::line_ends`] found them for every file).
+fn named_source<'a>(
+    map: &'a SourceMap,
+    ends: &'a [(FileId, Option<Vec<usize>>)],
+    file: FileId,
+) -> WindowedSource<'a> {
     let f = map.get(file);
-    miette::NamedSource::new(f.path.display().to_string(), f.text.clone())
+    WindowedSource {
+        name: f.path.display().to_string(),
+        text: &f.text,
+        line_ends: ends
+            .iter()
+            .find(|(id, _)| *id == file)
+            .and_then(|(_, e)| e.as_deref()),
+    }
 }
 
 /// Renders diagnostics as miette's graphical report, one after another.
@@ -314,6 +330,13 @@ pub fn render(map: &SourceMap, diags: &[Diagnostic], color: bool, width: usize) 
     let handler = miette::GraphicalReportHandler::new_themed(theme)
         .with_width(width)
         .with_links(false);
+    // Each file's line ends, found once for all its diagnostics.
+    let mut ends: Vec<(FileId, Option<Vec<usize>>)> = Vec::new();
+    for l in diags.iter().flat_map(|d| &d.labels) {
+        if !ends.iter().any(|(id, _)| *id == l.span.file) {
+            ends.push((l.span.file, window::line_ends(&map.get(l.span.file).text)));
+        }
+    }
     let mut out = String::new();
     for d in diags {
         let placed;
@@ -337,7 +360,7 @@ pub fn render(map: &SourceMap, diags: &[Diagnostic], color: bool, width: usize) 
                 related.push(Report {
                     diag: d,
                     file: Some(other),
-                    source: Some(named_source(map, other)),
+                    source: Some(named_source(map, &ends, other)),
                     related: Vec::new(),
                     is_note: true,
                 });
@@ -346,7 +369,7 @@ pub fn render(map: &SourceMap, diags: &[Diagnostic], color: bool, width: usize) 
         let report = Report {
             diag: d,
             file,
-            source: file.map(|f| named_source(map, f)),
+            source: file.map(|f| named_source(map, &ends, f)),
             related,
             is_note: false,
         };

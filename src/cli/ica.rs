@@ -63,12 +63,11 @@ pub fn run(args: IcaArgs) -> ExitCode {
     };
     // Timed like a library fit: the space and the sources of its own frames.
     let start = Instant::now();
-    let fitted = match FeatureSpace::fit(data.view(), &settings) {
+    let (fitted, sources) = match FeatureSpace::fit_with_sources(data.view(), &settings) {
         Ok(fitted) => fitted,
         Err(diags) => return report(&diags, 1),
     };
     let space = fitted.value;
-    let sources = space.project_all(data.view());
     let seconds = start.elapsed().as_secs_f64();
     if !fitted.warnings.is_empty() {
         stderr!("{}", render(&fitted.warnings));

@@ -37,6 +37,12 @@ pub const STARTS: u64 = 4;
 /// Most iterations of a start (the best is finished on all frames anyway).
 const START_ITERATIONS: usize = 200;
 
+/// Iterations every start runs on the subsample before the starts are
+/// compared; only the best is iterated on. By then the negentropy sum ranks
+/// the starts as it does at convergence (on the benchmark matrix, seeds
+/// 0–7), for a third of the work of converging every start.
+const SCREEN_ITERATIONS: usize = 10;
+
 /// About how many frames the starts are compared on.
 const SUBSAMPLE_FRAMES: usize = 4096;
 
@@ -48,9 +54,10 @@ const GAUSSIAN_LOG_COSH: f64 = 0.374_567_207_491_438_9;
 ///
 /// FastICA finds a local optimum of the contrast; which one depends on the
 /// start. [`STARTS`] random starts (seeds `seed`, `seed + 1`, …) are each
-/// iterated to convergence on every k-th frame (about [`SUBSAMPLE_FRAMES`]
-/// of them), the one whose sources have the largest negentropy sum
-/// ([`objective`]) is kept, and the fit is finished on all frames from it.
+/// iterated [`SCREEN_ITERATIONS`] times on every k-th frame (about
+/// [`SUBSAMPLE_FRAMES`] of them), the one whose sources have the largest
+/// negentropy sum ([`objective`]) is iterated to convergence there, and the
+/// fit is finished on all frames from it.
 /// Frames are processed in blocks on all cores, each block's sums added in
 /// a fixed order, so a seed gives bit-identical results on any machine.
 pub fn fastica(x: ArrayView2<f64>, a1: f64, tol: f64, max_iter: usize, seed: u64) -> FastIca {
@@ -59,24 +66,36 @@ pub fn fastica(x: ArrayView2<f64>, a1: f64, tol: f64, max_iter: usize, seed: u64
     let step = frames / SUBSAMPLE_FRAMES;
     let start = if step >= 2 {
         let sub = x.slice(s![.., ..;step]).as_standard_layout().into_owned();
-        // The starts run side by side, each on one thread.
+        let limit = max_iter.min(START_ITERATIONS);
+        let screen = limit.min(SCREEN_ITERATIONS);
+        // The starts run side by side, each on one thread, for a few
+        // iterations: their negentropy by then tells the best apart.
         let seeds: Vec<u64> = (0..STARTS).map(|k| seed.wrapping_add(k)).collect();
         let runs = blocks::map(
             &seeds,
             || (),
             |&s, _| {
-                let limit = max_iter.min(START_ITERATIONS);
-                let run = iterate(sub.view(), initial(m, s), a1, tol, limit, false);
-                (objective(sub.view(), run.unmixing.view()), run.unmixing)
+                let run = iterate(sub.view(), initial(m, s), a1, tol, screen, false);
+                (objective(sub.view(), run.unmixing.view()), run)
             },
         );
-        let mut best: Option<(f64, Array2<f64>)> = None;
-        for (j, w) in runs {
+        let mut best: Option<(f64, FastIca)> = None;
+        for (j, run) in runs {
             if best.as_ref().is_none_or(|(b, _)| j > *b) {
-                best = Some((j, w));
+                best = Some((j, run));
             }
         }
-        best.map(|(_, w)| w.reversed_axes().as_standard_layout().into_owned())
+        // Only the best goes on to convergence on the subsample, on all cores
+        // (the same blocks in the same order as on one thread, so the same bits).
+        best.map(|(_, run)| {
+            let b = row_major_transpose(&run.unmixing);
+            if run.converged {
+                b
+            } else {
+                let rest = iterate(sub.view(), b, a1, tol, limit - run.iterations, true);
+                row_major_transpose(&rest.unmixing)
+            }
+        })
     } else {
         None
     };

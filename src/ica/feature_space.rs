@@ -40,6 +40,17 @@ impl FeatureSpace {
         data: ArrayView2<f64>,
         settings: &IcaSettings,
     ) -> Result<Warned<FeatureSpace>, Diagnostics> {
+        Self::fit_with_sources(data, settings).map(|(space, _)| space)
+    }
+
+    /// [`Self::fit`], and the T×m sources of the fitted frames themselves
+    /// (one frame per row, as [`Self::project_all`] gives them up to
+    /// rounding), taken from the whitened frames the fit already made:
+    /// m² instead of m·n products per frame.
+    pub fn fit_with_sources(
+        data: ArrayView2<f64>,
+        settings: &IcaSettings,
+    ) -> Result<(Warned<FeatureSpace>, Array2<f64>), Diagnostics> {
         settings.validate().map_err(|d| vec![d])?;
         input::check(data).map_err(|d| vec![d])?;
         let pca = pca::fit(data).map_err(|d| vec![d])?;
@@ -70,6 +81,9 @@ impl FeatureSpace {
         let basis = pca.eigenvectors.slice(s![.., ..m]).to_owned();
         let eigenvalues = pca.eigenvalues;
         let (unmixing, mixing) = canonical_order(&basis, &eigenvalues, ica.unmixing);
+        // y(t) = Wᵀ x(t) for every whitened frame x(t), frames as rows.
+        let mut sources = Array2::<f64>::zeros((data.nrows(), m));
+        general_mat_mul(1.0, &x.t(), &unmixing, 0.0, &mut sources);
         // Wᵀ V maps a centred posture straight to its sources.
         let separating = unmixing.t().dot(&whitening);
         // Row-major like a deserialised space, so that a cached space
@@ -87,7 +101,7 @@ impl FeatureSpace {
             iterations: ica.iterations,
             converged: ica.converged,
         };
-        Ok(Warned { value, warnings })
+        Ok((Warned { value, warnings }, sources))
     }
 
     /// Whether this space, consistent in shape ([`Self::is_consistent`]), is

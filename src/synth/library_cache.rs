@@ -360,11 +360,14 @@ impl LibraryCache {
 }
 
 /// The bytes of the regular file at `path` (at most
-/// [`MAX_LIBRARY_CACHE_ENTRY_BYTES`]), read in two halves on two threads
-/// into a buffer the kernel backs with huge pages where it can: a library
-/// entry holds some 45 MB, whose copying and page faults are then shared
-/// by two cores.
-fn read_entry(path: &Path) -> Result<Vec<u8>, ReadError> {
+/// [`MAX_LIBRARY_CACHE_ENTRY_BYTES`]). On Unix the file is mapped read-only
+/// with its pages populated up front: a library entry holds some 45 MB,
+/// which are then neither copied out of the page cache nor backed by fresh
+/// zeroed memory (reading it into a buffer was a third of a warm build).
+/// Entries are only ever replaced by renaming a new file over them
+/// ([`write_with`]) or removed, which leaves a mapping of the old file
+/// intact.
+fn read_entry(path: &Path) -> Result<EntryBytes, ReadError> {
     let file = open_regular(path)?;
     let len = file.metadata().map_err(ReadError::Io)?.len();
     if len > MAX_LIBRARY_CACHE_ENTRY_BYTES {
@@ -373,29 +376,90 @@ fn read_entry(path: &Path) -> Result<Vec<u8>, ReadError> {
     let len = usize::try_from(len).map_err(|_| ReadError::TooLarge(len))?;
     #[cfg(unix)]
     {
-        use std::os::unix::fs::FileExt;
-        // Zeroed memory from the allocator is not touched until read into.
-        let mut bytes = vec![0u8; len];
-        super::bytes::advise_huge_pages(&mut bytes);
-        let (first, second) = bytes.split_at_mut(len / 2);
-        let offset = first.len() as u64;
-        std::thread::scope(|scope| {
-            let other = scope.spawn(|| file.read_exact_at(second, offset));
-            let here = file.read_exact_at(first, 0);
-            let there = other
-                .join()
-                .unwrap_or_else(|_| Err(std::io::Error::other("the reading thread stopped")));
-            here.and(there)
-        })
-        .map_err(ReadError::Io)?;
-        Ok(bytes)
+        EntryBytes::map(&file, len).map_err(ReadError::Io)
     }
     #[cfg(not(unix))]
     {
         let _ = file;
         let mut bytes = roomy(len + 1);
         read_regular_into(path, MAX_LIBRARY_CACHE_ENTRY_BYTES, &mut bytes)?;
-        Ok(bytes)
+        Ok(EntryBytes(bytes))
+    }
+}
+
+/// The bytes of a cache entry: a read-only mapping of the file on Unix.
+#[cfg(unix)]
+struct EntryBytes {
+    ptr: *mut libc::c_void,
+    len: usize,
+}
+
+/// The bytes of a cache entry, read into memory.
+#[cfg(not(unix))]
+struct EntryBytes(Vec<u8>);
+
+#[cfg(unix)]
+impl EntryBytes {
+    /// Maps the first `len` bytes of `file` (its length) read-only and
+    /// private, populated at once; an empty file maps to no bytes.
+    fn map(file: &std::fs::File, len: usize) -> std::io::Result<EntryBytes> {
+        use std::os::unix::io::AsRawFd;
+        if len == 0 {
+            return Ok(EntryBytes {
+                ptr: std::ptr::null_mut(),
+                len: 0,
+            });
+        }
+        #[cfg(any(target_os = "linux", target_os = "android"))]
+        let flags = libc::MAP_PRIVATE | libc::MAP_POPULATE;
+        #[cfg(not(any(target_os = "linux", target_os = "android")))]
+        let flags = libc::MAP_PRIVATE;
+        // SAFETY: a fresh read-only mapping of an open file descriptor at
+        // an address of the kernel's choosing; it aliases no Rust memory.
+        let ptr = unsafe {
+            libc::mmap(
+                std::ptr::null_mut(),
+                len,
+                libc::PROT_READ,
+                flags,
+                file.as_raw_fd(),
+                0,
+            )
+        };
+        if ptr == libc::MAP_FAILED {
+            return Err(std::io::Error::last_os_error());
+        }
+        Ok(EntryBytes { ptr, len })
+    }
+}
+
+impl std::ops::Deref for EntryBytes {
+    type Target = [u8];
+    #[cfg(unix)]
+    fn deref(&self) -> &[u8] {
+        if self.len == 0 {
+            return &[];
+        }
+        // SAFETY: `ptr` maps `len` readable bytes until `drop` unmaps them,
+        // and nothing writes through the private read-only mapping.
+        unsafe { std::slice::from_raw_parts(self.ptr as *const u8, self.len) }
+    }
+    #[cfg(not(unix))]
+    fn deref(&self) -> &[u8] {
+        &self.0
+    }
+}
+
+#[cfg(unix)]
+impl Drop for EntryBytes {
+    fn drop(&mut self) {
+        if self.len > 0 {
+            // SAFETY: unmaps exactly the mapping made in `map`, after every
+            // borrow of its bytes has ended (they borrow `self`).
+            unsafe {
+                libc::munmap(self.ptr, self.len);
+            }
+        }
     }
 }
 
