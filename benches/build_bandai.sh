@@ -39,6 +39,7 @@ python3 - "$work" <<'PY'
 import json, statistics, sys
 for name in ["cold", "warm"]:
     r = json.load(open(f"{sys.argv[1]}/{name}.json"))["results"][0]
-    print(f"{name}: median {1000 * statistics.median(r['times']):.0f} ms (user {1000 * r['user']:.0f} ms, system {1000 * r['system']:.0f} ms, mean)")
+    goal = {"cold": "3 s", "warm": "100 ms"}[name]
+    print(f"{name}: median {1000 * statistics.median(r['times']):.0f} ms (user {1000 * r['user']:.0f} ms, system {1000 * r['system']:.0f} ms, mean); goal under {goal}")
 PY
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -31,4 +31,5 @@ PY
 echo "$(wc -c < "$board") bytes, $panels panels; load: $(cut -d' ' -f1-3 /proc/loadavg)"
 $exe check "$board" > /dev/null
 hyperfine --warmup 3 --runs 10 --export-json target/bench-check.json "$exe check $board"
-python3 -c "import json,statistics; r=json.load(open('target/bench-check.json'))['results'][0]; print(f\"median {statistics.median(r['times'])*1000:.1f} ms\")"
+python3 -c "import json,statistics; r=json.load(open('target/bench-check.json'))['results'][0]; print(f\"check: median {statistics.median(r['times'])*1000:.1f} ms (user {1000 * r['user']:.0f} ms, system {1000 * r['system']:.0f} ms, mean); goal under 200 ms\")"
+echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"

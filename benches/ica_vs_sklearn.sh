@@ -7,7 +7,7 @@
 # size: the speed-up over sklearn's faster solver and the objective (the
 # negentropy sum J) against the median of sklearn's over seeds 0-4.
 #
-# Usage: benches/ica_vs_sklearn.sh [--scales 1 4 16] [--repeats 5] [--solvers svd eigh] [--blas-threads 1]
+# Usage: [NO_BUILD=1] [EKONTE_BIN=path] benches/ica_vs_sklearn.sh [--scales 1 4 16] [--repeats 5] [--solvers svd eigh] [--blas-threads 1]
 # Not part of `cargo test`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,6 +23,10 @@ if ! "$python" -c "import numpy, scipy, sklearn" 2>/dev/null; then
     "$python" -c "import numpy, scipy, sklearn" 2>/dev/null ||
         "$python" -m pip install --quiet scikit-learn numpy scipy
 fi
-cargo build --release --quiet
+[ -n "${NO_BUILD:-}" ] || cargo build --release --quiet
+# EKONTE_BIN=path times another build of ekonte (a peer, e.g. main's) the same way.
+exe="${EKONTE_BIN:-target/release/ekonte}"
 "$python" -c "import sklearn, numpy; print('scikit-learn', sklearn.__version__, 'numpy', numpy.__version__)"
-exec "$python" benches/ica_vs_sklearn.py --ekonte target/release/ekonte --npy "$npy" "$@"
+echo "$exe; load: $(cut -d' ' -f1-3 /proc/loadavg)"
+"$python" benches/ica_vs_sklearn.py --ekonte "$exe" --npy "$npy" "$@"
+echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"

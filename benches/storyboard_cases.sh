@@ -14,6 +14,8 @@ count="${1:-8}"
 bench=../shared/bench/storyboard-dev
 work=target/bench-storyboard
 [ -n "${NO_BUILD:-}" ] || cargo build --release --quiet
+# EKONTE_BIN=path times another build of ekonte (a peer, e.g. main's) the same way.
+exe="${EKONTE_BIN:-target/release/ekonte}"
 mkdir -p "$work/train"
 # DEV-TRAIN: the bandai-1 clips whose style is not happy, tired or proud (141), as links.
 for f in ../shared/mocap/bandai-1/*.bvh; do
@@ -21,7 +23,7 @@ for f in ../shared/mocap/bandai-1/*.bvh; do
 done
 export EKONTE_CACHE_DIR="$PWD/$work/cache"
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
-/usr/bin/time -f "eval storyboard: %e s wall, %U s user" target/release/ekonte eval storyboard \
+/usr/bin/time -f "eval storyboard: %e s wall, %U s user" "$exe" eval storyboard \
     --cases "$bench/cases" --library "$work/train" --dump "$work/dump" --json "$work/eval.json" ${EVAL_LIMIT:+--limit "$EVAL_LIMIT"} |
     grep -E "cases in|compile|^\|" | head -20
 python3 - "$work/eval.json" <<'PY'
@@ -37,14 +39,15 @@ runs=()
 for f in $(ls "$work"/dump/*.ekonte | grep -v '\.bench\.' | head -n "$count"); do
     # The dumped storyboards name no library (eval passes it): name DEV-TRAIN.
     { echo "library \"$lib\""; grep -v '^library ' "$f"; } > "${f%.ekonte}.bench.ekonte"
-    runs+=("target/release/ekonte build ${f%.ekonte}.bench.ekonte -o $work/out.glb")
+    runs+=("$exe build ${f%.ekonte}.bench.ekonte -o $work/out.glb")
 done
-target/release/ekonte build "${runs[0]##* build }" > /dev/null 2>&1 || true   # fill the cache
+"$exe" build "${runs[0]##* build }" > /dev/null 2>&1 || true   # fill the cache
 hyperfine --warmup 1 --runs 5 --export-json "$work/build.json" "${runs[@]}" > /dev/null
 python3 - "$work/build.json" <<'PY'
 import json, statistics, sys
 r = json.load(open(sys.argv[1]))["results"]
 medians = [statistics.median(x["times"]) for x in r]
-print(f"ekonte build (whole process, warm cache): {len(r)} cases, median of per-case medians {1000 * statistics.median(medians):.0f} ms, slowest {1000 * max(medians):.0f} ms")
+print(f"ekonte build (whole process, warm cache): {len(r)} cases, median of per-case medians {1000 * statistics.median(medians):.0f} ms, slowest {1000 * max(medians):.0f} ms; goal under 300 ms")
 PY
+echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
 EKONTE_BENCH_CASES="$work/dump" EKONTE_BENCH_LIBRARY="$work/train" cargo bench --quiet --bench storyboard 2>/dev/null | tail -1

@@ -83,6 +83,20 @@ pub fn check_text(path: &Path, text: &str) -> Checked {
     check_bytes(&Disk, path, text.as_bytes())
 }
 
+/// Drops the syntax tree of a large storyboard (the size at which it is
+/// parsed in parts) on a thread of its own: freeing 10,000 panels' tree is
+/// work the caller need not wait for. Inline for a small one, or when no
+/// thread can be started (`spawn` then drops it).
+fn drop_aside<T: Send + 'static>(value: T, bytes: usize) {
+    if bytes < crate::syntax::split::MIN_PARALLEL_BYTES {
+        drop(value);
+    } else {
+        let _ = std::thread::Builder::new()
+            .name("drop".into())
+            .spawn(move || drop(value));
+    }
+}
+
 /// Checks a storyboard whose bytes are given, reading other files from `files`.
 pub fn check_bytes(files: &dyn Files, path: &Path, bytes: &[u8]) -> Checked {
     let mut sources = SourceMap::new();
@@ -108,6 +122,7 @@ pub fn check_bytes(files: &dyn Files, path: &Path, bytes: &[u8]) -> Checked {
         diags.push(d);
     }
     crate::diag::limit(&mut diags, MAX_DIAGNOSTICS);
+    drop_aside(loaded.items, bytes.len());
     let result = match board {
         Some(board) if !has_errors(&diags) => Ok(Warned {
             value: board,

@@ -16,10 +16,14 @@ pub fn ranges(len: usize, size: usize) -> Vec<Range<usize>> {
 
 /// How many threads to use for `jobs` jobs: the cores, at most one per job.
 pub fn threads_for(jobs: usize) -> usize {
-    std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(jobs)
-        .max(1)
+    cores().min(jobs).max(1)
+}
+
+/// The cores available, asked once: the answer reads the cgroup's files,
+/// and a fit asks before every iteration.
+fn cores() -> usize {
+    static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
 }
 
 /// `f` of every item of `jobs`, in order, on up to [`threads_for`] threads;

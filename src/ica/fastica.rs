@@ -38,10 +38,11 @@ pub const STARTS: u64 = 4;
 const START_ITERATIONS: usize = 200;
 
 /// Iterations every start runs on the subsample before the starts are
-/// compared; only the best is iterated on. By then the negentropy sum ranks
-/// the starts as it does at convergence (on the benchmark matrix, seeds
-/// 0–7), for a third of the work of converging every start.
-const SCREEN_ITERATIONS: usize = 10;
+/// compared; only the best is iterated on. By then the negentropy sum picks
+/// the start it picks at convergence (on the benchmark matrix, seeds 0–3,
+/// also after 6 or 10 iterations), for a third of the work of converging
+/// every start.
+const SCREEN_ITERATIONS: usize = 8;
 
 /// About how many frames the starts are compared on.
 const SUBSAMPLE_FRAMES: usize = 4096;

@@ -42,11 +42,20 @@ pub fn centre(data: ArrayView2<f64>, mean: &Array1<f64>) -> Array2<f64> {
 /// Frames per block of the covariance and whitening products.
 const BLOCK: usize = 4096;
 
+/// Columns per tile of the covariance: only the tiles on and above the
+/// diagonal are multiplied (the rest is their mirror image), 5/8 of the
+/// products for 61 parameters.
+const TILE: usize = 16;
+
 /// The covariance (1/T) Σₜ θ′(t) θ′(t)ᵀ, summed over blocks of frames on
 /// all cores (each block centred in a scratch buffer, not the whole
-/// matrix), the blocks added in order.
+/// matrix), the blocks added in order. Within a block, each tile on or
+/// above the diagonal is one product and is mirrored below it; every entry
+/// is the same sum over the same frames in the same order as in the whole
+/// product, so the result is too, bit for bit.
 fn covariance(data: ArrayView2<f64>, mean: &Array1<f64>) -> Array2<f64> {
     let (frames, n) = data.dim();
+    let tiles = blocks::ranges(n, TILE);
     let parts = blocks::map(
         &blocks::ranges(frames, BLOCK),
         || Array2::<f64>::zeros((BLOCK.min(frames), n)),
@@ -55,7 +64,18 @@ fn covariance(data: ArrayView2<f64>, mean: &Array1<f64>) -> Array2<f64> {
             centred.assign(&data.slice(ndarray::s![rows.clone(), ..]));
             centred -= mean;
             let mut part = Array2::<f64>::zeros((n, n));
-            general_mat_mul(1.0, &centred.t(), &centred, 0.0, &mut part);
+            for (a, ra) in tiles.iter().enumerate() {
+                for rb in &tiles[a..] {
+                    general_mat_mul(
+                        1.0,
+                        &centred.slice(ndarray::s![.., ra.clone()]).t(),
+                        &centred.slice(ndarray::s![.., rb.clone()]),
+                        0.0,
+                        &mut part.slice_mut(ndarray::s![ra.clone(), rb.clone()]),
+                    );
+                }
+            }
+            mirror_upper(&mut part, &tiles);
             part
         },
     );
@@ -64,6 +84,19 @@ fn covariance(data: ArrayView2<f64>, mean: &Array1<f64>) -> Array2<f64> {
         cov += p;
     }
     cov / frames as f64
+}
+
+/// Copies the tiles above the diagonal onto their mirror images below it.
+fn mirror_upper(part: &mut Array2<f64>, tiles: &[std::ops::Range<usize>]) {
+    for (a, ra) in tiles.iter().enumerate() {
+        for rb in &tiles[a + 1..] {
+            for i in ra.clone() {
+                for j in rb.clone() {
+                    part[[j, i]] = part[[i, j]];
+                }
+            }
+        }
+    }
 }
 
 /// Fits PCA on a checked T×n matrix (T ≥ 2, all values finite).
@@ -222,6 +255,31 @@ mod tests {
         let z = Array2::from_shape_fn((frames, n), |_| r.next_gaussian());
         let mix = Array2::from_shape_fn((n, n), |_| r.next_gaussian());
         z.dot(&mix) + 3.0
+    }
+
+    #[test]
+    fn the_tiled_covariance_is_the_whole_product_bit_for_bit() {
+        for (frames, n) in [(5000, 61), (300, 7), (4097, 33), (10, 16)] {
+            let data = random_correlated(frames, n, 5);
+            let mean = mean(data.view());
+            let centred = centre(data.view(), &mean);
+            let mut whole = Array2::<f64>::zeros((n, n));
+            let mut expected = Array2::<f64>::zeros((n, n));
+            for rows in blocks::ranges(frames, BLOCK) {
+                let c = centred.slice(ndarray::s![rows, ..]);
+                general_mat_mul(1.0, &c.t(), &c, 0.0, &mut whole);
+                expected += &whole;
+            }
+            expected /= frames as f64;
+            let tiled = covariance(data.view(), &mean);
+            assert!(
+                tiled
+                    .iter()
+                    .zip(&expected)
+                    .all(|(a, b)| a.to_bits() == b.to_bits()),
+                "{frames}×{n}"
+            );
+        }
     }
 
     #[test]

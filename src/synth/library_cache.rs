@@ -32,7 +32,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// The first bytes of an entry: what it is and the version of its layout.
-const MAGIC: &[u8; 16] = b"ekonte-library-1";
+const MAGIC: &[u8; 16] = b"ekonte-library-2";
 /// The file name extension of entries.
 const EXTENSION: &str = "eklib";
 /// The file name extension of what is derived from an entry.

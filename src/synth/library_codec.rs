@@ -19,7 +19,7 @@ use crate::mocap::labels::Labels;
 use crate::mocap::posture::PostureSpace;
 use crate::mocap::{Clip, Library, LibraryClip};
 use nalgebra::Vector2;
-use ndarray::s;
+use ndarray::Array2;
 use std::path::PathBuf;
 
 /// The bytes of `lib`, or `None` when its parts do not have the shape
@@ -52,7 +52,19 @@ pub fn encode(lib: &MotionLibrary) -> Option<Vec<u8>> {
         }
     }
     posture(&mut w, &library.posture);
-    w.array2(&library.theta);
+    // Three sections, each after its length, so that decoding can share
+    // them out: θ, the clips, the database.
+    let mut theta = Writer::default();
+    theta.array2(&library.theta);
+    w.blob(&theta.bytes);
+    w.blob(&clips_section(library));
+    w.blob(&database_section(db)?);
+    Some(w.bytes)
+}
+
+/// The bone lengths and the clips of a library.
+fn clips_section(library: &Library) -> Vec<u8> {
+    let mut w = Writer::default();
     w.usize(library.proportions.bones.len());
     for bone in &library.proportions.bones {
         match bone {
@@ -74,6 +86,12 @@ pub fn encode(lib: &MotionLibrary) -> Option<Vec<u8>> {
         w.usize(c.frames.end);
         clip(&mut w, &c.clip);
     }
+    w.bytes
+}
+
+/// The motion database less its clips' θ (the library's own rows).
+fn database_section(db: &MotionDatabase) -> Option<Vec<u8>> {
+    let mut w = Writer::default();
     posture(&mut w, &db.posture);
     w.blob(&serde_json::to_vec(&db.features).ok()?);
     w.usize(db.legs.len());
@@ -110,6 +128,11 @@ pub fn encode(lib: &MotionLibrary) -> Option<Vec<u8>> {
 
 /// The library `encode` wrote, with `origin`; an error when the bytes are
 /// damaged or do not describe a consistent library.
+///
+/// The sections are decoded on two threads: θ and the clips on this one,
+/// the database (its clips' rows of θ read straight from θ's section) on
+/// the other. Most of the time is the fresh memory the decoded numbers
+/// fill, which two cores fault in at once.
 pub fn decode(
     bytes: &[u8],
     origin: LibraryOrigin,
@@ -133,7 +156,64 @@ pub fn decode(
         None
     };
     let lib_posture = read_posture(&mut r)?;
-    let theta = r.array2()?;
+    let theta_bytes = r.blob()?;
+    let clips_bytes = r.blob()?;
+    let db_bytes = r.blob()?;
+    if !r.at_end() {
+        return Err(Bad("the entry has bytes after its end"));
+    }
+    let (library, database) = std::thread::scope(|scope| {
+        let other = scope.spawn(|| read_database(db_bytes, theta_bytes));
+        let here = read_library(theta_bytes, clips_bytes, lib_posture);
+        let there = other
+            .join()
+            .unwrap_or(Err(Bad("the decoding thread stopped")));
+        (here, there)
+    });
+    let (library, (db_posture, features, db_clips, db_legs)) = (library?, database?);
+    if db_clips.len() != library.clips.len()
+        || db_clips
+            .iter()
+            .zip(&library.clips)
+            .any(|(d, c)| d.theta.nrows() != c.frames.len())
+    {
+        return Err(Bad("a clip of the database does not have its frames"));
+    }
+    if let Some(legs) = legs {
+        let joints = library.posture.joints.len();
+        if legs
+            .iter()
+            .flat_map(|l| [l.hip, l.knee, l.ankle, l.toe])
+            .any(|j| j >= joints)
+        {
+            return Err(Bad("a leg names a joint the skeleton lacks"));
+        }
+    }
+    spot_check(&features, &db_clips)?;
+    Ok(MotionLibrary {
+        origin,
+        library,
+        all: MotionDatabase::from_parts(db_posture, features, db_clips, db_legs),
+        legs,
+        height,
+        fps,
+        floor,
+        cache_key,
+    })
+}
+
+/// θ and the clips of a library, in `lib_posture`.
+fn read_library(
+    theta_bytes: &[u8],
+    clips_bytes: &[u8],
+    lib_posture: PostureSpace,
+) -> Result<Library, Bad> {
+    let mut t = Reader::new(theta_bytes);
+    let theta = t.array2()?;
+    if !t.at_end() {
+        return Err(Bad("θ has bytes after its end"));
+    }
+    let mut r = Reader::new(clips_bytes);
     let bone_count = r.count(1)?;
     let mut bones = Vec::with_capacity(bone_count);
     for _ in 0..bone_count {
@@ -179,16 +259,26 @@ pub fn decode(
     if next_row != theta.nrows() || clips.is_empty() {
         return Err(Bad("the clips do not cover θ"));
     }
-    if let Some(legs) = legs {
-        let joints = lib_posture.joints.len();
-        if legs
-            .iter()
-            .flat_map(|l| [l.hip, l.knee, l.ankle, l.toe])
-            .any(|j| j >= joints)
-        {
-            return Err(Bad("a leg names a joint the skeleton lacks"));
-        }
+    if !r.at_end() {
+        return Err(Bad("the clips have bytes after their end"));
     }
+    Ok(Library {
+        clips,
+        posture: lib_posture,
+        theta,
+        proportions,
+        warnings: Vec::new(),
+    })
+}
+
+/// The parts of a motion database: its posture space, feature space, clips
+/// and leg parameters. Each clip's θ is the next rows of θ's section (as
+/// many as the clip's sources); [`decode`] checks they are its library
+/// clip's frames.
+type DatabaseParts = (PostureSpace, FeatureSpace, Vec<DbClip>, Vec<usize>);
+
+fn read_database(db_bytes: &[u8], theta_bytes: &[u8]) -> Result<DatabaseParts, Bad> {
+    let mut r = Reader::new(db_bytes);
     let db_posture = read_posture(&mut r)?;
     let features: FeatureSpace =
         serde_json::from_slice(r.blob()?).map_err(|_| Bad("the feature space cannot be read"))?;
@@ -203,16 +293,17 @@ pub fn decode(
     if db_legs.iter().any(|&i| i >= db_posture.dim()) {
         return Err(Bad("a leg parameter is out of range"));
     }
-    let mut db_clips = Vec::with_capacity(clips.len());
-    for c in &clips {
-        let t = c.frames.len();
+    let mut theta = ThetaRows::new(theta_bytes)?;
+    let mut db_clips = Vec::new();
+    while !r.at_end() {
         let name = r.str()?;
         let content = r.opt_str()?;
         let y = r.array2()?;
+        let t = y.nrows();
         let root_flat = r.f64s()?;
         let contacts = r.blob()?;
         let heading_flat = r.f64s()?;
-        if y.dim() != (t, features.components())
+        if y.ncols() != features.components()
             || root_flat.len() != 3 * t
             || contacts.len() != t
             || heading_flat.len() != 2 * t
@@ -223,7 +314,7 @@ pub fn decode(
         db_clips.push(DbClip {
             name,
             content,
-            theta: theta.slice(s![c.frames.clone(), ..]).to_owned(),
+            theta: theta.next(t)?,
             y,
             root: root_flat
                 .chunks_exact(3)
@@ -236,26 +327,39 @@ pub fn decode(
             heading_cos_sin: heading_flat.chunks_exact(2).map(|v| (v[0], v[1])).collect(),
         });
     }
-    if !r.at_end() {
-        return Err(Bad("the entry has bytes after its end"));
+    Ok((db_posture, features, db_clips, db_legs))
+}
+
+/// Consecutive rows of θ read from its section ([`Writer::array2`]'s layout).
+struct ThetaRows<'a> {
+    cols: usize,
+    rest: Reader<'a>,
+}
+
+impl<'a> ThetaRows<'a> {
+    fn new(theta_bytes: &'a [u8]) -> Result<ThetaRows<'a>, Bad> {
+        let mut rest = Reader::new(theta_bytes);
+        let _rows = rest.usize()?;
+        let cols = rest.usize()?;
+        Ok(ThetaRows { cols, rest })
     }
-    spot_check(&features, &db_clips)?;
-    Ok(MotionLibrary {
-        origin,
-        library: Library {
-            clips,
-            posture: lib_posture,
-            theta,
-            proportions,
-            warnings: Vec::new(),
-        },
-        all: MotionDatabase::from_parts(db_posture, features, db_clips, db_legs),
-        legs,
-        height,
-        fps,
-        floor,
-        cache_key,
-    })
+
+    /// The next `t` rows, every number finite.
+    fn next(&mut self, t: usize) -> Result<Array2<f64>, Bad> {
+        let len = t
+            .checked_mul(self.cols)
+            .and_then(|n| n.checked_mul(8))
+            .ok_or(Bad("a clip is larger than θ"))?;
+        let bytes = self.rest.take(len)?;
+        let values: Vec<f64> = bytes
+            .chunks_exact(8)
+            .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
+            .collect();
+        if !values.iter().all(|v| v.is_finite()) {
+            return Err(Bad("a number is not finite"));
+        }
+        Array2::from_shape_vec((t, self.cols), values).map_err(|_| Bad("a matrix has a bad shape"))
+    }
 }
 
 /// The stored sources of each clip's first and last frames are those of
