@@ -144,8 +144,13 @@ mod tests {
         }
         text.push_str("tail without newline");
         for t in [text.as_str(), "", "\n", "a", "ab\n\ncd", "a\r\nb\rc\nd"] {
-            for offset in 0..=t.len() + 2 {
-                for len in [0, 1, 2, 5, 13] {
+            // Spans inside the text, as diagnostics have (miette itself
+            // panics on some beyond its end).
+            for offset in 0..=t.len() {
+                for len in [0, 1, 2, 5, 13]
+                    .into_iter()
+                    .filter(|l| offset + l <= t.len())
+                {
                     for (b, a) in [(0, 0), (1, 1), (2, 3), (3, 0)] {
                         let span = SourceSpan::new(offset.into(), len);
                         assert_eq!(
