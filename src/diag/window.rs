@@ -89,13 +89,11 @@ impl SourceCode for WindowedSource<'_> {
 mod tests {
     use super::*;
 
+    /// The bytes, span offset and length, line, column and line count read.
+    type Read = (Vec<u8>, usize, usize, usize, usize, usize);
+
     /// What miette reads of the whole text through `NamedSource`.
-    fn whole(
-        text: &str,
-        span: SourceSpan,
-        b: usize,
-        a: usize,
-    ) -> Option<(Vec<u8>, usize, usize, usize, usize, usize)> {
+    fn whole(text: &str, span: SourceSpan, b: usize, a: usize) -> Option<Read> {
         let named = miette::NamedSource::new("f", text.to_string());
         let c = named.read_span(&span, b, a).ok()?;
         Some((
@@ -108,12 +106,7 @@ mod tests {
         ))
     }
 
-    fn windowed(
-        text: &str,
-        span: SourceSpan,
-        b: usize,
-        a: usize,
-    ) -> Option<(Vec<u8>, usize, usize, usize, usize, usize)> {
+    fn windowed(text: &str, span: SourceSpan, b: usize, a: usize) -> Option<Read> {
         let ends = line_ends(text);
         let source = WindowedSource {
             name: "f".into(),
