@@ -24,11 +24,16 @@
 //!
 //! Every target runs in process and the storyboard target runs the front
 //! end only (syntax and check, no lifting or synthesis); the stdlib prelude
-//! is parsed once per process, not per execution. Measured on the shared
-//! 2-core machine (load average 8.8-9.9), `EKONTE_FUZZ_SECS=20` (8 for the
-//! others) with the test profile: storyboard 2,501 executions/s (552/s
-//! before the prelude was parsed once), SVG 22,926/s, BVH 23,245/s, cache
-//! entries 224/s; no crashes.
+//! is parsed once per process, not per execution. The cache target writes
+//! its entry to a memory file system (`/dev/shm`, or `EKONTE_FUZZ_TMP`):
+//! on ext4 each rewritten entry was flushed at close. `EKONTE_FUZZ_THREADS`
+//! runs a target on several threads.
+//!
+//! 10⁷ executions per target, measured on the shared 2-core machine with
+//! `EKONTE_FUZZ_EXECS=10000000`, one thread, `nice -n 10` beside other
+//! sessions' builds (load average 8-16), 2026-12-17: storyboard 3,211 s
+//! (3,114/s, seed 2), SVG 1,404 s (7,122/s), BVH 496 s (20,176/s), cache
+//! entries 659 s (15,182/s); 0 crashes in each.
 
 use ekonte::check::{check_bytes, Disk};
 use ekonte::diag::Diagnostic;

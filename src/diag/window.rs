@@ -96,14 +96,19 @@ mod tests {
     fn whole(text: &str, span: SourceSpan, b: usize, a: usize) -> Option<Read> {
         let named = miette::NamedSource::new("f", text.to_string());
         let c = named.read_span(&span, b, a).ok()?;
-        Some((
+        Some(contents(c.as_ref()))
+    }
+
+    /// What a reader got: its bytes and where they stand.
+    fn contents(c: &dyn miette::SpanContents<'_>) -> Read {
+        (
             c.data().to_vec(),
             c.span().offset(),
             c.span().len(),
             c.line(),
             c.column(),
             c.line_count(),
-        ))
+        )
     }
 
     fn windowed(text: &str, span: SourceSpan, b: usize, a: usize) -> Option<Read> {
@@ -115,14 +120,7 @@ mod tests {
         };
         let c = source.read_span(&span, b, a).ok()?;
         assert_eq!(c.name(), Some("f"));
-        Some((
-            c.data().to_vec(),
-            c.span().offset(),
-            c.span().len(),
-            c.line(),
-            c.column(),
-            c.line_count(),
-        ))
+        Some(contents(c.as_ref()))
     }
 
     #[test]
