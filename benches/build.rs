@@ -138,6 +138,7 @@ fn full(path: &Path, pipeline: &mut Pipeline) -> usize {
         gltf: Some(PathBuf::from("out.glb")),
         bvh: Some(PathBuf::from("out.bvh")),
         vtt: Some(PathBuf::from("out.vtt")),
+        gltf_options: Default::default(),
     };
     ekonte::emit::outputs(&board, &anim, &request)
         .unwrap()

@@ -233,7 +233,7 @@ fn drive(target: &str, dict: &[&[u8]], run: impl Fn(usize, &[u8]) -> Result<(), 
                 tally.crashes.push(format!("{}: {why}", path.display()));
             }
             tally.done += 1;
-            if tally.done % 500_000 == 0 {
+            if tally.done.is_multiple_of(500_000) {
                 // Progress for long runs: a killed run still says how far it got.
                 eprintln!(
                     "fuzz {target}: thread {index} at {} executions after {:.0} s, {} crashes",
