@@ -77,20 +77,11 @@ pub fn penetration(
     frames: Range<usize>,
 ) -> Penetration {
     let mut worst = Penetration::default();
+    let offsets = crate::synth::floor::vertex_offsets(body, rest);
     for k in frames {
-        let (lowest, joint) = body
-            .positions
+        let (lowest, joint) = offsets
             .iter()
-            .zip(&body.joints)
-            .map(|(v, &j)| {
-                let j = j as usize;
-                let v = Vector3::new(v[0] as f64, v[1] as f64, v[2] as f64);
-                let r = Vector3::from(rest[j]);
-                (
-                    (motion.positions[k][j] + motion.rotations[k][j] * (v - r)).y,
-                    j,
-                )
-            })
+            .map(|&(j, d)| ((motion.positions[k][j] + motion.rotations[k][j] * d).y, j))
             .fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a });
         let depth = (-lowest * 100.0).max(0.0);
         if depth > worst.depth_cm {

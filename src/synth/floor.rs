@@ -20,17 +20,7 @@ pub const WINDOW: f64 = 0.15;
 /// from the rest pose, as in the glTF.
 pub fn depths(track: &Track, skeleton: &Skeleton, height: f64) -> Vec<f64> {
     let body = crate::emit::body::body(skeleton, height, [1.0; 3]);
-    let rest = skeleton.rest_positions(height);
-    let offsets: Vec<(usize, Vector3<f64>)> = body
-        .positions
-        .iter()
-        .zip(&body.joints)
-        .map(|(v, &j)| {
-            let j = j as usize;
-            let v = Vector3::new(v[0] as f64, v[1] as f64, v[2] as f64);
-            (j, v - Vector3::from(rest[j]))
-        })
-        .collect();
+    let offsets = vertex_offsets(&body, &skeleton.rest_positions(height));
     (0..track.root.len())
         .map(|k| {
             let pose = Pose::of(track, skeleton, height, k);
@@ -39,6 +29,23 @@ pub fn depths(track: &Track, skeleton: &Skeleton, height: f64) -> Vec<f64> {
                 .map(|(j, d)| (pose.positions[*j] + pose.world[*j] * d).y)
                 .fold(f64::INFINITY, f64::min);
             (-lowest).max(0.0)
+        })
+        .collect()
+}
+
+/// Each vertex of `body` as the joint it follows and its offset from that
+/// joint in the rest pose `rest` (stage axes), for placing it rigidly.
+pub fn vertex_offsets(
+    body: &crate::emit::body::Body,
+    rest: &[[f64; 3]],
+) -> Vec<(usize, Vector3<f64>)> {
+    body.positions
+        .iter()
+        .zip(&body.joints)
+        .map(|(v, &j)| {
+            let j = j as usize;
+            let v = Vector3::new(v[0] as f64, v[1] as f64, v[2] as f64);
+            (j, v - Vector3::from(rest[j]))
         })
         .collect()
 }
