@@ -378,6 +378,10 @@ pub struct Aligned {
     pub mpjpe_panel_pose_mm: Option<f64>,
     /// Mean pelvis distance over the panel frames, mm.
     pub root_panel_mm: Option<f64>,
+    /// Each truth joint's pelvis-relative error at the panel frames, mm
+    /// (`joint_names` order; `None` for an unmatched joint): where the key
+    /// poses miss.
+    pub panel_pose_per_joint_mm: Vec<Option<f64>>,
     /// Mean pelvis distance, mm.
     pub root_mm: f64,
     /// Mean pelvis distance on the floor plane, mm.
@@ -509,6 +513,19 @@ fn aligned(
             .sum();
         1000.0 * sum / (sets.panel.len() * joints.len()) as f64
     });
+    let per_joint = (0..21)
+        .map(|j| {
+            (joints.contains(&j) && !sets.panel.is_empty()).then(|| {
+                1000.0
+                    * sets
+                        .panel
+                        .iter()
+                        .map(|&f| ((p[f][j] - p[f][0]) - (t[f][j] - t[f][0])).norm())
+                        .sum::<f64>()
+                    / sets.panel.len() as f64
+            })
+        })
+        .collect();
     let root_panel = (!sets.panel.is_empty()).then(|| {
         1000.0
             * sets
@@ -578,6 +595,7 @@ fn aligned(
         mpjpe_all_mm: mpjpe(&sets.all),
         mpjpe_panel_pose_mm: pose_panel,
         root_panel_mm: root_panel,
+        panel_pose_per_joint_mm: per_joint,
         root_mm,
         root_xz_mm,
         facing_deg,
