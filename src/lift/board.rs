@@ -150,10 +150,12 @@ pub struct FittedBoard {
 /// the pooled lengths held.
 ///
 /// With the library performers' `proportions`, strokes place the joints
-/// they do not mark by those bone lengths (in both passes); the lifted
-/// bones keep the character's lengths. (Giving such bones the performers'
-/// lengths as well was tried and was worse on the DEV-TRAIN validation
-/// split: sketch N30 panel 132.0 mm against 108.2.)
+/// they do not mark by those bone lengths (in both passes). The lifted
+/// bones keep the character's lengths in the first pass; the fitted body
+/// has the performers' shape where the drawings mark enough bones (see
+/// [`body`]). (Giving sketched bones the performers' lengths in the first
+/// pass was tried and was worse on the DEV-TRAIN validation split: sketch
+/// N30 panel 132.0 mm against 108.2.)
 pub fn lift_board_fitted(
     board: &Board,
     prior: Option<&PosePrior>,
@@ -163,7 +165,7 @@ pub fn lift_board_fitted(
     let first = lift_board_in_context(board, prior, options, None, &placement(board, proportions));
     let Some(fitted) = options
         .fit_lengths
-        .then(|| fit_bodies(board, &first.value, &options.body))
+        .then(|| fit_bodies(board, &first.value, proportions, &options.body))
         .flatten()
     else {
         return Warned {

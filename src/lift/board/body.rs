@@ -10,9 +10,20 @@
 //! show both of its ends. The fitted skeleton is the character's from then
 //! on: the figures are lifted again with it, and the motion and the outputs
 //! use it.
+//!
+//! Where the library shows its performers' proportions and
+//! [`BodyFitOptions::scale_only`] is set, the body is instead the
+//! performers' shape at one size: a single scale fitted to every bone the
+//! drawings mark. A drawn bone is never longer than the bone, and a long
+//! bone lies across the view in some panel, so the scale is a high quantile
+//! of drawn over proportional length. One number is far better determined
+//! than twenty lengths: a bone lying across the view gains
+//! sqrt((1 + e)² − 1) of its length in false depth when it is fitted e too
+//! long (14 % at e = 1 %), so the lengths must be right to well under 1 %.
 
 use super::KeyPose;
 use crate::board::Board;
+use crate::mocap::proportions::Proportions;
 use crate::skeleton::Skeleton;
 use crate::stats::{median, quantile};
 
@@ -46,7 +57,25 @@ pub struct BodyFitOptions {
     /// How much longer than its bounding drawn length a bone may be fitted
     /// (ratio).
     pub drawn_slack: f64,
+    /// Where the library shows its performers' proportions, fit only the
+    /// body's size to the drawings, with those proportions.
+    pub scale_only: bool,
+    /// Which quantile of the marked bones' drawn over proportional lengths
+    /// is the size (0 to 1; 1 is the longest, right for exact drawings).
+    pub scale_quantile: f64,
 }
+
+/// Default of [`BodyFitOptions::scale_quantile`]. Chosen on the DEV-TRAIN
+/// validation split (held-out sad/old/active; fixed exact N15+N30, mean
+/// panel + in-between MPJPE): 0.5 101.8 mm, 0.6 95.5, 0.7 91.3, 0.75 92.7,
+/// 0.8 94.0, 0.85 92.8, 0.9 97.1, 0.95 104.0, 1.0 150.7 (per-bone fit
+/// 110.1). The longest drawn bone overshoots: where the performers' bones
+/// and the drawing's joints do not quite correspond, a bone can be drawn
+/// longer than its proportional length.
+pub const SCALE_QUANTILE: f64 = 0.7;
+/// Bones shorter than this share of the height do not set the scale: the
+/// pen's wobble is a larger part of their drawn length.
+const SHORTEST_SCALE_BONE: f64 = 0.1;
 
 impl Default for BodyFitOptions {
     fn default() -> BodyFitOptions {
@@ -55,21 +84,35 @@ impl Default for BodyFitOptions {
             min_drawings: MIN_DRAWINGS,
             drawn_quantile: DRAWN_QUANTILE,
             drawn_slack: DRAWN_SLACK,
+            scale_only: true,
+            scale_quantile: SCALE_QUANTILE,
         }
     }
 }
 
 /// The board with every character drawn on a canvas given the body fitted
 /// to its drawings (`keys`, lifted with free lengths); `None` when no
-/// character was.
-pub fn fit_bodies(board: &Board, keys: &[KeyPose], options: &BodyFitOptions) -> Option<Board> {
+/// character was. With the library performers' `proportions` (and
+/// [`BodyFitOptions::scale_only`]) the body is theirs at the fitted size.
+pub fn fit_bodies(
+    board: &Board,
+    keys: &[KeyPose],
+    proportions: Option<&Proportions>,
+    options: &BodyFitOptions,
+) -> Option<Board> {
     let mut fitted: Option<Board> = None;
     for (c, character) in board.cast.iter().enumerate() {
         let own: Vec<&KeyPose> = keys
             .iter()
             .filter(|k| k.character == c && board.panels[k.panel].canvas.is_some())
             .collect();
-        if let Some(skeleton) = fit_skeleton(&character.skeleton, character.height, &own, options) {
+        let scaled = proportions.filter(|_| options.scale_only).and_then(|p| {
+            let shape = p.apply(&character.skeleton, crate::stdlib::humanoid());
+            fit_scale(&shape, character.height, &own, options)
+        });
+        let skeleton =
+            scaled.or_else(|| fit_skeleton(&character.skeleton, character.height, &own, options));
+        if let Some(skeleton) = skeleton {
             fitted.get_or_insert_with(|| board.clone()).cast[c].skeleton = skeleton;
         }
     }
@@ -91,6 +134,47 @@ pub fn leg_ratio(declared: &Skeleton, fitted: &Skeleton) -> f64 {
     } else {
         1.0
     }
+}
+
+/// `shape` (`height` metres tall) scaled as a whole to the drawings in
+/// `keys`: by the chosen quantile of the marked long bones' drawn lengths
+/// over their lengths in `shape`; `None` with fewer than
+/// [`BodyFitOptions::min_drawings`] such bones.
+fn fit_scale(
+    shape: &Skeleton,
+    height: f64,
+    keys: &[&KeyPose],
+    options: &BodyFitOptions,
+) -> Option<Skeleton> {
+    let lengths = shape.bone_lengths(height);
+    let mut ratios: Vec<f64> = Vec::new();
+    for k in keys {
+        for (j, joint) in shape.joints.iter().enumerate() {
+            let Some(parent) = joint.parent else { continue };
+            let marked = k.marked.get(j) == Some(&true) && k.marked.get(parent) == Some(&true);
+            if !marked || lengths[j] < SHORTEST_SCALE_BONE * height {
+                continue;
+            }
+            if let Some(Some(drawn)) = k.drawn_lengths.get(j) {
+                let r = drawn / lengths[j];
+                if r.is_finite() && r > 0.0 {
+                    ratios.push(r);
+                }
+            }
+        }
+    }
+    if ratios.len() < options.min_drawings {
+        return None;
+    }
+    let scale = quantile(&mut ratios, options.scale_quantile.clamp(0.0, 1.0))
+        .clamp(options.ratio_bounds.0, options.ratio_bounds.1);
+    let mut out = shape.clone();
+    for joint in &mut out.joints[1..] {
+        for x in joint.offset.iter_mut() {
+            *x *= scale;
+        }
+    }
+    Some(out)
 }
 
 /// `skeleton` with each bone drawn in `keys` scaled by the median ratio of
@@ -238,5 +322,44 @@ mod tests {
         let fitted =
             fit_skeleton(&skeleton, height, &refs, &BodyFitOptions::default()).expect("fitted");
         assert!((fitted.bone_lengths(height)[shin] / declared[shin] - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_shape_is_scaled_by_how_long_its_bones_are_drawn() {
+        let shape = crate::stdlib::humanoid().clone();
+        let height = 1.5;
+        let n = shape.joints.len();
+        let lengths = shape.bone_lengths(height);
+        // Four drawings, every long bone drawn 0.9 of its proportional length
+        // or foreshortened to half of that: the chosen quantile of the
+        // ratios is the size.
+        let keys: Vec<KeyPose> = (0..4)
+            .map(|i| {
+                let mut k = key(lengths.clone(), vec![true; n]);
+                k.drawn_lengths = lengths
+                    .iter()
+                    .enumerate()
+                    .map(|(j, l)| Some(l * if (j + i) % 4 == 0 { 0.45 } else { 0.9 }))
+                    .collect();
+                k
+            })
+            .collect();
+        let refs: Vec<&KeyPose> = keys.iter().collect();
+        let options = BodyFitOptions::default();
+        let fitted = fit_scale(&shape, height, &refs, &options).expect("scaled");
+        let out = fitted.bone_lengths(height);
+        for j in 1..n {
+            assert!((out[j] - 0.9 * lengths[j]).abs() < 1e-9, "joint {j}");
+        }
+        // Without marked bones the size is not fitted.
+        let unmarked: Vec<KeyPose> = keys
+            .iter()
+            .map(|k| KeyPose {
+                marked: vec![false; n],
+                ..k.clone()
+            })
+            .collect();
+        let refs: Vec<&KeyPose> = unmarked.iter().collect();
+        assert!(fit_scale(&shape, height, &refs, &options).is_none());
     }
 }
