@@ -162,12 +162,11 @@ pub fn lift_board_fitted(
     proportions: Option<&Proportions>,
     options: &BoardLiftOptions,
 ) -> Warned<FittedBoard> {
-    let first = lift_board_in_context(board, prior, options, None, &placement(board, proportions));
-    let Some(fitted) = options
-        .fit_lengths
-        .then(|| fit_bodies(board, &first.value, proportions, &options.body))
-        .flatten()
-    else {
+    let free = vec![first_pass_sigma(options); board.cast.len()];
+    let placed = placement(board, proportions);
+    let first = lift_board_in_context(board, prior, options, None, &placed, &free);
+    let on_canvas = board.panels.iter().any(|p| p.canvas.is_some());
+    if !(options.fit_lengths && on_canvas) {
         return Warned {
             value: FittedBoard {
                 board: board.clone(),
@@ -175,15 +174,34 @@ pub fn lift_board_fitted(
             },
             warnings: first.warnings,
         };
+    }
+    let (fitted, which) = fit_bodies(board, &first.value, proportions, &options.body)
+        .unwrap_or_else(|| (board.clone(), vec![false; board.cast.len()]));
+    // A character with a fitted body is lifted again with it held; one
+    // whose drawings mark too few bones (sketches) keeps fitting each
+    // figure's lengths, closer to the declared ones
+    // ([`body::BodyFitOptions::unfitted_length_sigma`]).
+    // A character drawn fewer times than a body needs keeps its declared
+    // lengths, as a single drawing always has.
+    let drawings = |c: usize| {
+        first
+            .value
+            .iter()
+            .filter(|k| k.character == c && board.panels[k.panel].canvas.is_some())
+            .count()
     };
-    let held = BoardLiftOptions {
-        fit_lengths: false,
-        ..*options
-    };
+    let free: Vec<Option<f64>> = which
+        .iter()
+        .enumerate()
+        .map(|(c, &fitted)| {
+            (!fitted && drawings(c) >= options.body.min_drawings)
+                .then_some(options.body.unfitted_length_sigma)
+        })
+        .collect();
     // The second pass sees each figure's next key of the first pass beside
     // its previous one, so a sign is chosen between both neighbours.
     let placed = placement(&fitted, proportions);
-    let second = lift_board_in_context(&fitted, prior, &held, Some(&first.value), &placed);
+    let second = lift_board_in_context(&fitted, prior, options, Some(&first.value), &placed, &free);
     Warned {
         value: FittedBoard {
             board: fitted,
@@ -200,7 +218,17 @@ pub fn lift_board_with(
     prior: Option<&PosePrior>,
     options: &BoardLiftOptions,
 ) -> Warned<Vec<KeyPose>> {
-    lift_board_in_context(board, prior, options, None, &placement(board, None))
+    let free = vec![first_pass_sigma(options); board.cast.len()];
+    lift_board_in_context(board, prior, options, None, &placement(board, None), &free)
+}
+
+/// How loosely the first pass holds the bone lengths of figures on a
+/// canvas: the approximate lengths' spread, `None` (held) when lengths are
+/// not fitted.
+fn first_pass_sigma(options: &BoardLiftOptions) -> Option<f64> {
+    options
+        .fit_lengths
+        .then_some(options.lift.approximate.length_sigma)
 }
 
 /// Per character, the skeleton its strokes place unmarked joints by: its
@@ -219,13 +247,16 @@ fn placement(board: &Board, proportions: Option<&Proportions>) -> Vec<Skeleton> 
 /// [`lift_board_with`], each figure also given the first of `context`'s
 /// keys of its character in a later panel (within the coherence window) as
 /// a neighbour, its strokes' unmarked joints placed by the bone lengths of
-/// the character's `placement` skeleton.
+/// the character's `placement` skeleton, the bone lengths of each character
+/// with a spread in `free` (1σ log-ratio) fitted to each drawing on a
+/// canvas.
 fn lift_board_in_context(
     board: &Board,
     prior: Option<&PosePrior>,
     options: &BoardLiftOptions,
     context: Option<&[KeyPose]>,
     placement: &[Skeleton],
+    free: &[Option<f64>],
 ) -> Warned<Vec<KeyPose>> {
     let skeletons: Vec<LiftSkeleton> = board
         .cast
@@ -238,8 +269,9 @@ fn lift_board_in_context(
     let mut poses = Vec::new();
     let mut warnings = Vec::new();
     for (index, panel) in board.panels.iter().enumerate() {
-        let options = &panel_options(panel, options);
         for figure in &panel.figures {
+            let free = free.get(figure.character).copied().flatten();
+            let options = &panel_options(panel, options, free);
             let strokes = match &figure.source {
                 FigureSource::Strokes { strokes } | FigureSource::Sketch { strokes, .. } => strokes,
                 FigureSource::Pose { .. } => continue,
@@ -306,15 +338,18 @@ fn lift_board_in_context(
 /// The settings for the figures of `panel`: a panel with a canvas is read
 /// through its camera's picture, where the drawing's size says how tall the
 /// figure is, so the bone lengths are fitted to it (near the character's
-/// proportions and stature) instead of held.
-fn panel_options(panel: &Panel, options: &BoardLiftOptions) -> BoardLiftOptions {
+/// proportions and stature, 1σ log-ratio `free`) instead of held.
+fn panel_options(panel: &Panel, options: &BoardLiftOptions, free: Option<f64>) -> BoardLiftOptions {
     match panel.canvas {
         Some([width, height]) => BoardLiftOptions {
             frame: DrawingFrame::Panel { width, height },
-            lift: if options.fit_lengths {
-                options.lift.with_approximate_lengths()
-            } else {
-                options.lift
+            lift: match free {
+                Some(sigma) => {
+                    let mut lift = options.lift.with_approximate_lengths();
+                    lift.refine.length_sigma = sigma;
+                    lift
+                }
+                None => options.lift,
             },
             ..*options
         },

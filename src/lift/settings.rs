@@ -218,6 +218,11 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
         "on: DEV-TRAIN validation split (held-out sad/old/active), exact N15+N30, mean panel + in-between MPJPE fixed 110.1 -> 91.3 mm, tracking 112.0 -> 90.8 mm (sketches mark no bones: unchanged)",
     ),
     (
+        "body.unfitted_length_sigma",
+        "log-ratio",
+        "0.2: DEV-TRAIN validation split (held-out sad/old/active), fixed sketch N15+N30, mean panel + in-between MPJPE 233.0 (held) / 224.6 / 220.2 / 212.9 / 214.3 / 212.9 mm for 0 / 0.05 / 0.1 / 0.2 / 0.5 / 1.0",
+    ),
+    (
         "body.scale_quantile",
         "quantile (0 to 1)",
         "0.7: DEV-TRAIN validation split (held-out sad/old/active), fixed exact N15+N30, mean panel + in-between MPJPE 101.8/95.5/91.3/92.7/94.0/92.8/97.1/104.0/150.7 mm for 0.5/0.6/0.7/0.75/0.8/0.85/0.9/0.95/1.0",

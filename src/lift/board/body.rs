@@ -63,7 +63,18 @@ pub struct BodyFitOptions {
     /// Which quantile of the marked bones' drawn over proportional lengths
     /// is the size (0 to 1; 1 is the longest, right for exact drawings).
     pub scale_quantile: f64,
+    /// How loosely (1σ of the log-ratio to the declared length) each figure
+    /// of a character whose body could not be fitted (its drawings mark too
+    /// few bones, as a sketch's chain strokes do) fits its bone lengths
+    /// when lifted again.
+    pub unfitted_length_sigma: f64,
 }
+
+/// Default of [`BodyFitOptions::unfitted_length_sigma`]. Chosen on the
+/// DEV-TRAIN validation split (held-out sad/old/active; fixed sketch
+/// N15+N30, mean panel + in-between MPJPE): 0 (held, as before) 233.0 mm,
+/// 0.05 224.6, 0.1 220.2, 0.2 212.9, 0.5 214.3, 1.0 212.9.
+pub const UNFITTED_LENGTH_SIGMA: f64 = 0.2;
 
 /// Default of [`BodyFitOptions::scale_quantile`]. Chosen on the DEV-TRAIN
 /// validation split (held-out sad/old/active; fixed exact N15+N30, mean
@@ -86,21 +97,24 @@ impl Default for BodyFitOptions {
             drawn_slack: DRAWN_SLACK,
             scale_only: true,
             scale_quantile: SCALE_QUANTILE,
+            unfitted_length_sigma: UNFITTED_LENGTH_SIGMA,
         }
     }
 }
 
 /// The board with every character drawn on a canvas given the body fitted
-/// to its drawings (`keys`, lifted with free lengths); `None` when no
-/// character was. With the library performers' `proportions` (and
-/// [`BodyFitOptions::scale_only`]) the body is theirs at the fitted size.
+/// to its drawings (`keys`, lifted with free lengths), and per character
+/// whether it was; `None` when no character was. With the library
+/// performers' `proportions` (and [`BodyFitOptions::scale_only`]) the body
+/// is theirs at the fitted size.
 pub fn fit_bodies(
     board: &Board,
     keys: &[KeyPose],
     proportions: Option<&Proportions>,
     options: &BodyFitOptions,
-) -> Option<Board> {
+) -> Option<(Board, Vec<bool>)> {
     let mut fitted: Option<Board> = None;
+    let mut which = vec![false; board.cast.len()];
     for (c, character) in board.cast.iter().enumerate() {
         let own: Vec<&KeyPose> = keys
             .iter()
@@ -114,9 +128,10 @@ pub fn fit_bodies(
             scaled.or_else(|| fit_skeleton(&character.skeleton, character.height, &own, options));
         if let Some(skeleton) = skeleton {
             fitted.get_or_insert_with(|| board.clone()).cast[c].skeleton = skeleton;
+            which[c] = true;
         }
     }
-    fitted
+    fitted.map(|board| (board, which))
 }
 
 /// How much higher the pelvis stands on `fitted`'s legs than on
@@ -178,7 +193,8 @@ fn fit_scale(
 }
 
 /// `skeleton` with each bone drawn in `keys` scaled by the median ratio of
-/// its lifted length to its declared length (`height` metres tall).
+/// its lifted length to its declared length (`height` metres tall); `None`
+/// when no bone is marked in enough drawings to be fitted.
 fn fit_skeleton(
     skeleton: &Skeleton,
     height: f64,
@@ -189,6 +205,7 @@ fn fit_skeleton(
         return None;
     }
     let mut out = skeleton.clone();
+    let mut any = false;
     let lengths = skeleton.bone_lengths(height);
     for (j, joint) in skeleton.joints.iter().enumerate() {
         let Some(parent) = joint.parent else { continue };
@@ -226,8 +243,9 @@ fn fit_skeleton(
         for x in out.joints[j].offset.iter_mut() {
             *x *= ratio;
         }
+        any = true;
     }
-    Some(out)
+    any.then_some(out)
 }
 
 #[cfg(test)]
