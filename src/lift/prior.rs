@@ -44,6 +44,9 @@ pub struct PosePrior {
     /// relative to the pelvis in the heading frame, divided by the pose's
     /// summed bone length.
     pub library: Vec<Vec<Vector3<f64>>>,
+    /// `whitenᵀ · whiten`, the precision matrix of the directions: the
+    /// refinement's normal equations use it instead of the whitened rows.
+    precision: DMatrix<f64>,
 }
 
 /// The facing direction (unit, horizontal) of a pose given in a frame where
@@ -103,18 +106,52 @@ impl PosePrior {
         for (mut row, &l) in whiten.row_iter_mut().zip(eig.eigenvalues.iter()) {
             row /= l.max(options.variance_floor).sqrt();
         }
+        PosePrior::from_parts(bones, mean, whiten, library)
+    }
+
+    /// The prior with these parts (see the fields), for one read back from
+    /// a cache.
+    pub fn from_parts(
+        bones: Vec<usize>,
+        mean: DVector<f64>,
+        whiten: DMatrix<f64>,
+        library: Vec<Vec<Vector3<f64>>>,
+    ) -> PosePrior {
+        let precision = whiten.transpose() * &whiten;
         PosePrior {
             bones,
             mean,
             whiten,
             library,
+            precision,
         }
+    }
+
+    /// `whitenᵀ · whiten`: the squared Mahalanobis distance of `u` is
+    /// `(u − mean)ᵀ · precision · (u − mean)`.
+    pub fn precision(&self) -> &DMatrix<f64> {
+        &self.precision
     }
 
     /// The whitened residual `whiten · (u − mean)` of stacked
     /// heading-normalised directions `u`.
     pub fn residual(&self, u: &DVector<f64>) -> DVector<f64> {
-        &self.whiten * (u - &self.mean)
+        // Column by column over the column-major matrix: contiguous axpys,
+        // without nalgebra's per-column overhead at these sizes.
+        let rows = self.whiten.nrows();
+        let mut out = DVector::zeros(rows);
+        let w = self.whiten.as_slice();
+        for (k, (x, m)) in u.iter().zip(self.mean.iter()).enumerate() {
+            let d = x - m;
+            for (o, v) in out
+                .as_mut_slice()
+                .iter_mut()
+                .zip(&w[k * rows..(k + 1) * rows])
+            {
+                *o += v * d;
+            }
+        }
+        out
     }
 
     /// Squared Mahalanobis distance of a pose given by its positions in a

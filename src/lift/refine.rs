@@ -22,6 +22,8 @@ use super::skeleton::LiftSkeleton;
 use crate::mocap::euler::decompose;
 use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector2, Vector3};
 
+mod normal;
+
 /// Weights of the refinement's residuals.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -219,7 +221,18 @@ impl<'a> Refinement<'a> {
     /// Joint-limit excess rows of joint `j`.
     fn limit_rows(&self, state: &RefineState, j: usize) -> [f64; 3] {
         let p = self.skeleton.parents[j].expect("limited joints have parents");
-        let local = state.pose.global[p].inverse() * state.pose.global[j];
+        self.limit_rows_of(&state.pose.global[p], &state.pose.global[j], j)
+    }
+
+    /// Joint-limit excess rows of joint `j` with global rotation `child`
+    /// under a parent with global rotation `parent`.
+    fn limit_rows_of(
+        &self,
+        parent: &UnitQuaternion<f64>,
+        child: &UnitQuaternion<f64>,
+        j: usize,
+    ) -> [f64; 3] {
+        let local = parent.inverse() * child;
         let [z, y, x] = decompose(&local, [2, 1, 0]);
         let limits = self.skeleton.limits[j].expect("limited");
         let mut out = [0.0; 3];
@@ -228,7 +241,69 @@ impl<'a> Refinement<'a> {
         }
         out
     }
+
+    /// Whether the limit rows of joint `j` stay exactly 0 under the turns
+    /// of [`LIMIT_STEP`] the differences take: every angle further than
+    /// [`LIMIT_MARGIN`] inside its limits and from ±π, the middle angle
+    /// away from gimbal lock (where the outer angles turn fast).
+    fn limit_slack(&self, state: &RefineState, j: usize) -> bool {
+        let p = self.skeleton.parents[j].expect("limited joints have parents");
+        let local = state.pose.global[p].inverse() * state.pose.global[j];
+        let [z, y, x] = decompose(&local, [2, 1, 0]);
+        let limits = self.skeleton.limits[j].expect("limited");
+        y.cos() > 0.1
+            && [x, y, z].into_iter().zip(limits).all(|(a, (lo, hi))| {
+                a - lo > LIMIT_MARGIN
+                    && hi - a > LIMIT_MARGIN
+                    && a.abs() < std::f64::consts::PI - LIMIT_MARGIN
+            })
+    }
+
+    /// The Jacobian of joint `j`'s limit rows by central differences over
+    /// its own and its parent's rotation: (parameter column, derivative of
+    /// the three rows) per column; `None` where it is 0 ([`Self::limit_slack`]).
+    /// Cheap, as few joints have limits, and exact enough.
+    fn limit_jacobian(&self, state: &RefineState, j: usize) -> Option<[(usize, [f64; 3]); 6]> {
+        if self.limit_slack(state, j) {
+            return None;
+        }
+        let p = self.skeleton.parents[j].expect("limited");
+        let (gp, gj) = (&state.pose.global[p], &state.pose.global[j]);
+        let mut out = [(0, [0.0; 3]); 6];
+        let mut k = 0;
+        for owner in [j, p] {
+            let col = self.column[owner].expect("limited joints and their parents have children");
+            for axis in 0..3 {
+                let h = LIMIT_STEP;
+                let turn = |sign: f64| {
+                    let mut v = Vector3::zeros();
+                    v[axis] = sign * h;
+                    let turned = UnitQuaternion::from_scaled_axis(v) * state.pose.global[owner];
+                    if owner == j {
+                        self.limit_rows_of(gp, &turned, j)
+                    } else {
+                        self.limit_rows_of(&turned, gj, j)
+                    }
+                };
+                let (plus, minus) = (turn(1.0), turn(-1.0));
+                out[k] = (
+                    col + axis,
+                    [0, 1, 2].map(|c| (plus[c] - minus[c]) / (2.0 * h)),
+                );
+                k += 1;
+            }
+        }
+        Some(out)
+    }
 }
+
+/// The turn (radians) of the limit rows' central differences.
+const LIMIT_STEP: f64 = 1e-6;
+/// How far (radians) inside its limits every angle of a joint must be for
+/// its limit rows' differences to be 0 without computing them: 1000 steps
+/// (with the middle angle's cosine above 0.1, an angle turns by at most
+/// about 21 times the step).
+const LIMIT_MARGIN: f64 = 1e-3;
 
 impl Problem for Refinement<'_> {
     type State = RefineState;
@@ -349,28 +424,10 @@ impl Problem for Refinement<'_> {
             }
         }
         debug_assert_eq!(row, nr + np + nt);
-        // Limits by central differences over the joint's and its parent's
-        // rotation: cheap, as few joints have limits, and exact enough.
         for (i, &j) in self.limited.iter().enumerate() {
-            let p = self.skeleton.parents[j].expect("limited");
-            for owner in [j, p] {
-                let Some(col) = self.column[owner] else {
-                    continue;
-                };
-                for axis in 0..3 {
-                    let h = 1e-6;
-                    let turn = |sign: f64| {
-                        let mut s = state.clone();
-                        let mut v = Vector3::zeros();
-                        v[axis] = sign * h;
-                        s.pose.global[owner] =
-                            UnitQuaternion::from_scaled_axis(v) * s.pose.global[owner];
-                        self.limit_rows(&s, j)
-                    };
-                    let (plus, minus) = (turn(1.0), turn(-1.0));
-                    for c in 0..3 {
-                        jac[(row + 3 * i + c, col + axis)] += (plus[c] - minus[c]) / (2.0 * h);
-                    }
+            for (col, d) in self.limit_jacobian(state, j).into_iter().flatten() {
+                for (c, v) in d.into_iter().enumerate() {
+                    jac[(row + 3 * i + c, col)] += v;
                 }
             }
         }
@@ -386,6 +443,10 @@ impl Problem for Refinement<'_> {
                 / self.weights.stature_sigma;
         }
         (r, jac)
+    }
+
+    fn normal_equations(&self, state: &RefineState) -> (DVector<f64>, DMatrix<f64>, DVector<f64>) {
+        self.structured_normal_equations(state)
     }
 
     fn apply(&self, state: &RefineState, delta: &DVector<f64>) -> RefineState {

@@ -84,12 +84,7 @@ fn decode(bytes: &[u8]) -> Result<PosePrior, Bad> {
     {
         return Err(Bad("the prior's parts do not fit together"));
     }
-    Ok(PosePrior {
-        bones,
-        mean,
-        whiten,
-        library,
-    })
+    Ok(PosePrior::from_parts(bones, mean, whiten, library))
 }
 
 #[cfg(test)]
@@ -98,12 +93,12 @@ mod tests {
 
     #[test]
     fn a_prior_round_trips_and_damage_is_refused() {
-        let prior = PosePrior {
-            bones: vec![1, 2],
-            mean: DVector::from_vec(vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6]),
-            whiten: DMatrix::from_fn(6, 6, |i, j| (i * 6 + j) as f64 / 7.0),
-            library: vec![vec![Vector3::new(0.0, 1.0, 2.0); 3]; 4],
-        };
+        let prior = PosePrior::from_parts(
+            vec![1, 2],
+            DVector::from_vec(vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6]),
+            DMatrix::from_fn(6, 6, |i, j| (i * 6 + j) as f64 / 7.0),
+            vec![vec![Vector3::new(0.0, 1.0, 2.0); 3]; 4],
+        );
         let bytes = encode(&prior);
         assert_eq!(decode(&bytes).unwrap(), prior);
         assert!(decode(&bytes[..bytes.len() - 1]).is_err());
