@@ -47,6 +47,8 @@ pub struct PosePrior {
     /// `whitenᵀ · whiten`, the precision matrix of the directions: the
     /// refinement's normal equations use it instead of the whitened rows.
     precision: DMatrix<f64>,
+    /// `whiten`, row major: the sign search's energy row by row.
+    whiten_rows: Vec<f64>,
 }
 
 /// The facing direction (unit, horizontal) of a pose given in a frame where
@@ -118,12 +120,14 @@ impl PosePrior {
         library: Vec<Vec<Vector3<f64>>>,
     ) -> PosePrior {
         let precision = whiten.transpose() * &whiten;
+        let whiten_rows = whiten.transpose().as_slice().to_vec();
         PosePrior {
             bones,
             mean,
             whiten,
             library,
             precision,
+            whiten_rows,
         }
     }
 
@@ -166,6 +170,72 @@ impl PosePrior {
         let u = normalised_directions(skeleton, &self.bones, &world);
         self.residual(&u).norm_squared()
     }
+}
+
+impl PosePrior {
+    /// [`PosePrior::energy`] where it is below `bound`; else some partial
+    /// sum of it that is at least `bound` (the sign search needs no more to
+    /// reject a sign vector). Row by row, each row's dot product with four
+    /// partial sums, so the value may differ from `energy`'s in the last
+    /// bits.
+    pub fn energy_below(
+        &self,
+        skeleton: &LiftSkeleton,
+        positions: &[Vector3<f64>],
+        to_world: &Rotation3<f64>,
+        bound: f64,
+    ) -> f64 {
+        let world: Vec<Vector3<f64>> = positions.iter().map(|p| to_world * p).collect();
+        let u = normalised_directions(skeleton, &self.bones, &world);
+        let d: Vec<f64> = u.iter().zip(self.mean.iter()).map(|(a, m)| a - m).collect();
+        squares_below(&self.whiten_rows, &d, bound)
+    }
+}
+
+/// Σᵣ (rowᵣ · d)² over the rows of the row-major `rows` (as long as `d`
+/// each), stopping once the sum reaches `bound`; with 4-wide AVX2
+/// instructions where the CPU has them (no fused multiply-adds, so both
+/// paths give the same bits).
+fn squares_below(rows: &[f64], d: &[f64], bound: f64) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, checked just above.
+        return unsafe { squares_below_avx2(rows, d, bound) };
+    }
+    squares_below_portable(rows, d, bound)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn squares_below_avx2(rows: &[f64], d: &[f64], bound: f64) -> f64 {
+    squares_below_portable(rows, d, bound)
+}
+
+#[inline(always)]
+fn squares_below_portable(rows: &[f64], d: &[f64], bound: f64) -> f64 {
+    let mut sum = 0.0;
+    if d.is_empty() {
+        return sum;
+    }
+    for row in rows.chunks_exact(d.len()) {
+        let mut s = [0.0; 4];
+        let (cr, cd) = (row.chunks_exact(4), d.chunks_exact(4));
+        let mut tail = 0.0;
+        for (x, y) in cr.remainder().iter().zip(cd.remainder()) {
+            tail += x * y;
+        }
+        for (x, y) in cr.zip(cd) {
+            for k in 0..4 {
+                s[k] += x[k] * y[k];
+            }
+        }
+        let x = (s[0] + s[1]) + (s[2] + s[3]) + tail;
+        sum += x * x;
+        if sum >= bound {
+            break;
+        }
+    }
+    sum
 }
 
 /// Stacked unit directions of `bones`, heading removed, of a world pose.

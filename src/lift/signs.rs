@@ -81,6 +81,13 @@ pub struct SignChoice {
 impl SignProblem<'_> {
     /// The score of `signs` and their placement.
     pub fn score(&self, signs: &[i8]) -> (f64, Placement) {
+        self.score_below(signs, f64::INFINITY)
+    }
+
+    /// [`SignProblem::score`] where it is below `bound`; else some value at
+    /// least `bound` (the prior's energy, the dearest term, is summed last
+    /// and only as far as needed).
+    fn score_below(&self, signs: &[i8], bound: f64) -> (f64, Placement) {
         let placement = place(
             self.skeleton,
             self.camera,
@@ -91,10 +98,6 @@ impl SignProblem<'_> {
         let pos = &placement.positions;
         let up = self.camera.up();
         let mut score = self.weights.rules * violations(self.skeleton, pos, &up);
-        if let Some(prior) = self.prior {
-            let to_world = Rotation3::from_matrix_unchecked(self.camera.rotation.transpose());
-            score += self.weights.prior * prior.energy(self.skeleton, pos, &to_world);
-        }
         if !self.temporal.is_empty() {
             for j in 1..self.skeleton.len() {
                 let p = self.skeleton.parents[j].expect("non-root");
@@ -112,6 +115,19 @@ impl SignProblem<'_> {
         }
         if self.weights.library > 0.0 && !self.library.is_empty() {
             score += self.weights.library * self.library_distance(pos);
+        }
+        if let Some(prior) = self.prior {
+            let to_world = Rotation3::from_matrix_unchecked(self.camera.rotation.transpose());
+            let w = self.weights.prior;
+            let budget = if w > 0.0 {
+                (bound - score) / w
+            } else {
+                f64::INFINITY
+            };
+            if budget <= 0.0 {
+                return (score, placement);
+            }
+            score += w * prior.energy_below(self.skeleton, pos, &to_world, budget);
         }
         (score, placement)
     }
@@ -138,14 +154,22 @@ impl SignProblem<'_> {
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// The score of `signs`, remembered in `memo` (different starts descend
-    /// through the same sign vectors).
-    fn score_memo(&self, signs: &[i8], memo: &mut HashMap<Vec<i8>, f64>) -> f64 {
-        if let Some(&s) = memo.get(signs) {
-            return s;
+    /// The score of `signs` where it is below `bound`, else a value at
+    /// least `bound`; remembered in `memo` (different starts descend
+    /// through the same sign vectors), with whether it is exact.
+    fn score_memo(
+        &self,
+        signs: &[i8],
+        bound: f64,
+        memo: &mut HashMap<Vec<i8>, (f64, bool)>,
+    ) -> f64 {
+        if let Some(&(s, exact)) = memo.get(signs) {
+            if exact || s >= bound {
+                return s;
+            }
         }
-        let s = self.score(signs).0;
-        memo.insert(signs.to_vec(), s);
+        let s = self.score_below(signs, bound).0;
+        memo.insert(signs.to_vec(), (s, s < bound));
         s
     }
 
@@ -162,7 +186,7 @@ impl SignProblem<'_> {
             .filter(|&j| self.points[j].is_some() && base.spread[j] > PRUNE)
             .collect();
         let groups = self.groups(&free);
-        let mut memo: HashMap<Vec<i8>, f64> = HashMap::new();
+        let mut memo: HashMap<Vec<i8>, (f64, bool)> = HashMap::new();
         let mut best: Option<(Vec<i8>, f64)> = None;
         let mut seen: Vec<Vec<i8>> = Vec::new();
         for start in starts {
@@ -178,14 +202,14 @@ impl SignProblem<'_> {
                 continue;
             }
             seen.push(signs.clone());
-            let mut score = self.score_memo(&signs, &mut memo);
+            let mut score = self.score_memo(&signs, f64::INFINITY, &mut memo);
             for _ in 0..MAX_SWEEPS {
                 let mut improved = false;
                 for group in &groups {
                     for &j in group {
                         signs[j] = -signs[j];
                     }
-                    let s = self.score_memo(&signs, &mut memo);
+                    let s = self.score_memo(&signs, score - 1e-12, &mut memo);
                     if s < score - 1e-12 {
                         score = s;
                         improved = true;
