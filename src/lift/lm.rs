@@ -156,18 +156,27 @@ fn cholesky_avx2(l: &mut [f64], n: usize) -> bool {
 }
 
 /// [`cholesky`]: column by column, each column updated by the earlier ones
-/// with contiguous axpys.
+/// with contiguous axpys, four earlier columns per pass over it (in the
+/// same order, so with the same rounding, as one at a time).
 #[inline(always)]
 fn cholesky_portable(l: &mut [f64], n: usize) -> bool {
     for j in 0..n {
         let (done, rest) = l.split_at_mut(j * n);
         let column = &mut rest[j..n];
-        for k in 0..j {
+        let below = |k: usize| &done[k * n + j..k * n + n];
+        let mut k = 0;
+        while k + 4 <= j {
+            let f = [0, 1, 2, 3].map(|i| done[(k + i) * n + j]);
+            let (b0, b1, b2, b3) = (below(k), below(k + 1), below(k + 2), below(k + 3));
+            for (i, a) in column.iter_mut().enumerate() {
+                *a = (((*a - f[0] * b0[i]) - f[1] * b1[i]) - f[2] * b2[i]) - f[3] * b3[i];
+            }
+            k += 4;
+        }
+        for k in k..j {
             let f = done[k * n + j];
-            if f != 0.0 {
-                for (a, b) in column.iter_mut().zip(&done[k * n + j..k * n + n]) {
-                    *a -= f * b;
-                }
+            for (a, b) in column.iter_mut().zip(below(k)) {
+                *a -= f * b;
             }
         }
         let d = column[0];

@@ -175,8 +175,8 @@ impl PosePrior {
 impl PosePrior {
     /// [`PosePrior::energy`] where it is below `bound`; else some partial
     /// sum of it that is at least `bound` (the sign search needs no more to
-    /// reject a sign vector). Row by row, each row's dot product with four
-    /// partial sums, so the value may differ from `energy`'s in the last
+    /// reject a sign vector). Row by row, each row's dot product with
+    /// sixteen partial sums, so the value may differ from `energy`'s in the last
     /// bits.
     pub fn energy_below(
         &self,
@@ -218,18 +218,23 @@ fn squares_below_portable(rows: &[f64], d: &[f64], bound: f64) -> f64 {
         return sum;
     }
     for row in rows.chunks_exact(d.len()) {
-        let mut s = [0.0; 4];
-        let (cr, cd) = (row.chunks_exact(4), d.chunks_exact(4));
+        // Sixteen partial sums: four independent 4-wide accumulators.
+        let mut s = [0.0; 16];
+        let (cr, cd) = (row.chunks_exact(16), d.chunks_exact(16));
         let mut tail = 0.0;
         for (x, y) in cr.remainder().iter().zip(cd.remainder()) {
             tail += x * y;
         }
         for (x, y) in cr.zip(cd) {
-            for k in 0..4 {
+            for k in 0..16 {
                 s[k] += x[k] * y[k];
             }
         }
-        let x = (s[0] + s[1]) + (s[2] + s[3]) + tail;
+        let mut quarter = [0.0; 4];
+        for (k, v) in s.iter().enumerate() {
+            quarter[k % 4] += v;
+        }
+        let x = (quarter[0] + quarter[1]) + (quarter[2] + quarter[3]) + tail;
         sum += x * x;
         if sum >= bound {
             break;

@@ -20,7 +20,7 @@ use super::pose::PoseState;
 use super::prior::{yaw, PosePrior};
 use super::skeleton::LiftSkeleton;
 use crate::mocap::euler::decompose;
-use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector2, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, UnitQuaternion, Vector2, Vector3};
 
 mod normal;
 
@@ -242,31 +242,60 @@ impl<'a> Refinement<'a> {
         out
     }
 
-    /// Whether the limit rows of joint `j` stay exactly 0 under the turns
-    /// of [`LIMIT_STEP`] the differences take: every angle further than
-    /// [`LIMIT_MARGIN`] inside its limits and from ±π, the middle angle
-    /// away from gimbal lock (where the outer angles turn fast).
-    fn limit_slack(&self, state: &RefineState, j: usize) -> bool {
-        let p = self.skeleton.parents[j].expect("limited joints have parents");
-        let local = state.pose.global[p].inverse() * state.pose.global[j];
-        let [z, y, x] = decompose(&local, [2, 1, 0]);
-        let limits = self.skeleton.limits[j].expect("limited");
-        y.cos() > 0.1
-            && [x, y, z].into_iter().zip(limits).all(|(a, (lo, hi))| {
-                a - lo > LIMIT_MARGIN
-                    && hi - a > LIMIT_MARGIN
-                    && a.abs() < std::f64::consts::PI - LIMIT_MARGIN
-            })
-    }
-
-    /// The Jacobian of joint `j`'s limit rows by central differences over
-    /// its own and its parent's rotation: (parameter column, derivative of
-    /// the three rows) per column; `None` where it is 0 ([`Self::limit_slack`]).
-    /// Cheap, as few joints have limits, and exact enough.
+    /// The Jacobian of joint `j`'s limit rows by its own and its parent's
+    /// rotation: (parameter column, derivative of the three rows) per
+    /// column; `None` where it is 0 (every angle inside its limits).
+    ///
+    /// With local = R_z(z)·R_y(y)·R_x(x), a turn ω (parent frame) on the
+    /// left changes the angles by E⁻¹·ω, E = [R_z·R_y·x̂ | R_z·ŷ | ẑ]; the
+    /// joint's own turn δ (camera frame) is ω = R_pᵀ·δ, its parent's
+    /// ω = −R_pᵀ·δ. An angle past a limit moves its row by 1/σ per radian.
+    /// Near gimbal lock (cos y < 0.1) by central differences instead.
     fn limit_jacobian(&self, state: &RefineState, j: usize) -> Option<[(usize, [f64; 3]); 6]> {
-        if self.limit_slack(state, j) {
+        let p = self.skeleton.parents[j].expect("limited joints have parents");
+        let (gp, gj) = (&state.pose.global[p], &state.pose.global[j]);
+        let [z, y, x] = decompose(&(gp.inverse() * gj), [2, 1, 0]);
+        let limits = self.skeleton.limits[j].expect("limited");
+        let slope: [f64; 3] = [x, y, z]
+            .into_iter()
+            .zip(limits)
+            .map(|(a, (lo, hi))| {
+                if a > hi || a < lo {
+                    1.0 / self.weights.limit_sigma
+                } else {
+                    0.0
+                }
+            })
+            .collect::<Vec<f64>>()
+            .try_into()
+            .expect("three angles");
+        if slope.iter().all(|s| *s == 0.0) {
             return None;
         }
+        if y.cos() < 0.1 {
+            return Some(self.limit_differences(state, j));
+        }
+        let rz = Rotation3::from_axis_angle(&Vector3::z_axis(), z);
+        let ry = Rotation3::from_axis_angle(&Vector3::y_axis(), y);
+        let e = Matrix3::from_columns(&[rz * (ry * Vector3::x()), rz * Vector3::y(), Vector3::z()]);
+        let rates = e.try_inverse()? * gp.to_rotation_matrix().matrix().transpose();
+        let own = Matrix3::from_diagonal(&Vector3::from(slope)) * rates;
+        let (cj, cp) = (
+            self.column[j].expect("limited joints have children"),
+            self.column[p].expect("parents have children"),
+        );
+        let mut out = [(0, [0.0; 3]); 6];
+        for axis in 0..3 {
+            let d = [own[(0, axis)], own[(1, axis)], own[(2, axis)]];
+            out[axis] = (cj + axis, d);
+            out[3 + axis] = (cp + axis, d.map(|v| -v));
+        }
+        Some(out)
+    }
+
+    /// [`Self::limit_jacobian`] by central differences of [`LIMIT_STEP`]
+    /// over the joint's and its parent's rotation.
+    fn limit_differences(&self, state: &RefineState, j: usize) -> [(usize, [f64; 3]); 6] {
         let p = self.skeleton.parents[j].expect("limited");
         let (gp, gj) = (&state.pose.global[p], &state.pose.global[j]);
         let mut out = [(0, [0.0; 3]); 6];
@@ -293,17 +322,12 @@ impl<'a> Refinement<'a> {
                 k += 1;
             }
         }
-        Some(out)
+        out
     }
 }
 
 /// The turn (radians) of the limit rows' central differences.
 const LIMIT_STEP: f64 = 1e-6;
-/// How far (radians) inside its limits every angle of a joint must be for
-/// its limit rows' differences to be 0 without computing them: 1000 steps
-/// (with the middle angle's cosine above 0.1, an angle turns by at most
-/// about 21 times the step).
-const LIMIT_MARGIN: f64 = 1e-3;
 
 impl Problem for Refinement<'_> {
     type State = RefineState;

@@ -330,10 +330,24 @@ mod tests {
                     (&jtj - &want).amax()
                 );
                 assert!((&g - &want_g).amax() <= 1e-10 * want_g.amax().max(1.0));
-                assert!(problem
-                    .limited
-                    .iter()
-                    .any(|&j| !problem.limit_slack(&state, j)));
+                // Some limits are exceeded, and their rows' derivatives are
+                // those of central differences.
+                let mut exceeded = 0;
+                for &j in &problem.limited {
+                    let Some(analytic) = problem.limit_jacobian(&state, j) else {
+                        continue;
+                    };
+                    exceeded += 1;
+                    for ((ca, a), (cd, d)) in
+                        analytic.iter().zip(problem.limit_differences(&state, j))
+                    {
+                        assert_eq!(*ca, cd);
+                        for (x, y) in a.iter().zip(d) {
+                            assert!((x - y).abs() <= 1e-5 * (1.0 + y.abs()), "{a:?} vs {d:?}");
+                        }
+                    }
+                }
+                assert!(exceeded > 0);
             }
         }
     }
