@@ -47,7 +47,8 @@ pub struct PosePrior {
     /// `whitenᵀ · whiten`, the precision matrix of the directions: the
     /// refinement's normal equations use it instead of the whitened rows.
     precision: DMatrix<f64>,
-    /// `whiten`, row major: the sign search's energy row by row.
+    /// The rows of `whiten`, row major, largest norm first: the sign
+    /// search's energy row by row.
     whiten_rows: Vec<f64>,
 }
 
@@ -120,7 +121,15 @@ impl PosePrior {
         library: Vec<Vec<Vector3<f64>>>,
     ) -> PosePrior {
         let precision = whiten.transpose() * &whiten;
-        let whiten_rows = whiten.transpose().as_slice().to_vec();
+        // Rows of the largest norm first (the directions the library holds
+        // tightest): a sign vector off the library's poses passes the
+        // search's bound sooner.
+        let mut order: Vec<usize> = (0..whiten.nrows()).collect();
+        order.sort_by(|&a, &b| whiten.row(b).norm().total_cmp(&whiten.row(a).norm()));
+        let whiten_rows: Vec<f64> = order
+            .iter()
+            .flat_map(|&r| whiten.row(r).iter().copied().collect::<Vec<f64>>())
+            .collect();
         PosePrior {
             bones,
             mean,
