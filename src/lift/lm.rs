@@ -180,7 +180,8 @@ fn cholesky_portable(l: &mut [f64], n: usize) -> bool {
             }
         }
         let d = column[0];
-        if !(d > 0.0) {
+        // Not positive (or NaN): not positive definite.
+        if d.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return false;
         }
         let d = d.sqrt();
