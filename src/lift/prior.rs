@@ -44,6 +44,12 @@ pub struct PosePrior {
     /// relative to the pelvis in the heading frame, divided by the pose's
     /// summed bone length.
     pub library: Vec<Vec<Vector3<f64>>>,
+    /// `whitenᵀ · whiten`, the precision matrix of the directions: the
+    /// refinement's normal equations use it instead of the whitened rows.
+    precision: DMatrix<f64>,
+    /// The rows of `whiten`, row major, largest norm first: the sign
+    /// search's energy row by row.
+    whiten_rows: Vec<f64>,
 }
 
 /// The facing direction (unit, horizontal) of a pose given in a frame where
@@ -103,18 +109,62 @@ impl PosePrior {
         for (mut row, &l) in whiten.row_iter_mut().zip(eig.eigenvalues.iter()) {
             row /= l.max(options.variance_floor).sqrt();
         }
+        PosePrior::from_parts(bones, mean, whiten, library)
+    }
+
+    /// The prior with these parts (see the fields), for one read back from
+    /// a cache.
+    pub fn from_parts(
+        bones: Vec<usize>,
+        mean: DVector<f64>,
+        whiten: DMatrix<f64>,
+        library: Vec<Vec<Vector3<f64>>>,
+    ) -> PosePrior {
+        let precision = whiten.transpose() * &whiten;
+        // Rows of the largest norm first (the directions the library holds
+        // tightest): a sign vector off the library's poses passes the
+        // search's bound sooner.
+        let mut order: Vec<usize> = (0..whiten.nrows()).collect();
+        order.sort_by(|&a, &b| whiten.row(b).norm().total_cmp(&whiten.row(a).norm()));
+        let whiten_rows: Vec<f64> = order
+            .iter()
+            .flat_map(|&r| whiten.row(r).iter().copied().collect::<Vec<f64>>())
+            .collect();
         PosePrior {
             bones,
             mean,
             whiten,
             library,
+            precision,
+            whiten_rows,
         }
+    }
+
+    /// `whitenᵀ · whiten`: the squared Mahalanobis distance of `u` is
+    /// `(u − mean)ᵀ · precision · (u − mean)`.
+    pub fn precision(&self) -> &DMatrix<f64> {
+        &self.precision
     }
 
     /// The whitened residual `whiten · (u − mean)` of stacked
     /// heading-normalised directions `u`.
     pub fn residual(&self, u: &DVector<f64>) -> DVector<f64> {
-        &self.whiten * (u - &self.mean)
+        // Column by column over the column-major matrix: contiguous axpys,
+        // without nalgebra's per-column overhead at these sizes.
+        let rows = self.whiten.nrows();
+        let mut out = DVector::zeros(rows);
+        let w = self.whiten.as_slice();
+        for (k, (x, m)) in u.iter().zip(self.mean.iter()).enumerate() {
+            let d = x - m;
+            for (o, v) in out
+                .as_mut_slice()
+                .iter_mut()
+                .zip(&w[k * rows..(k + 1) * rows])
+            {
+                *o += v * d;
+            }
+        }
+        out
     }
 
     /// Squared Mahalanobis distance of a pose given by its positions in a
@@ -129,6 +179,77 @@ impl PosePrior {
         let u = normalised_directions(skeleton, &self.bones, &world);
         self.residual(&u).norm_squared()
     }
+}
+
+impl PosePrior {
+    /// [`PosePrior::energy`] where it is below `bound`; else some partial
+    /// sum of it that is at least `bound` (the sign search needs no more to
+    /// reject a sign vector). Row by row, each row's dot product with
+    /// sixteen partial sums, so the value may differ from `energy`'s in the last
+    /// bits.
+    pub fn energy_below(
+        &self,
+        skeleton: &LiftSkeleton,
+        positions: &[Vector3<f64>],
+        to_world: &Rotation3<f64>,
+        bound: f64,
+    ) -> f64 {
+        let world: Vec<Vector3<f64>> = positions.iter().map(|p| to_world * p).collect();
+        let u = normalised_directions(skeleton, &self.bones, &world);
+        let d: Vec<f64> = u.iter().zip(self.mean.iter()).map(|(a, m)| a - m).collect();
+        squares_below(&self.whiten_rows, &d, bound)
+    }
+}
+
+/// Σᵣ (rowᵣ · d)² over the rows of the row-major `rows` (as long as `d`
+/// each), stopping once the sum reaches `bound`; with 4-wide AVX2
+/// instructions where the CPU has them (no fused multiply-adds, so both
+/// paths give the same bits).
+fn squares_below(rows: &[f64], d: &[f64], bound: f64) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, checked just above.
+        return unsafe { squares_below_avx2(rows, d, bound) };
+    }
+    squares_below_portable(rows, d, bound)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn squares_below_avx2(rows: &[f64], d: &[f64], bound: f64) -> f64 {
+    squares_below_portable(rows, d, bound)
+}
+
+#[inline(always)]
+fn squares_below_portable(rows: &[f64], d: &[f64], bound: f64) -> f64 {
+    let mut sum = 0.0;
+    if d.is_empty() {
+        return sum;
+    }
+    for row in rows.chunks_exact(d.len()) {
+        // Sixteen partial sums: four independent 4-wide accumulators.
+        let mut s = [0.0; 16];
+        let (cr, cd) = (row.chunks_exact(16), d.chunks_exact(16));
+        let mut tail = 0.0;
+        for (x, y) in cr.remainder().iter().zip(cd.remainder()) {
+            tail += x * y;
+        }
+        for (x, y) in cr.zip(cd) {
+            for k in 0..16 {
+                s[k] += x[k] * y[k];
+            }
+        }
+        let mut quarter = [0.0; 4];
+        for (k, v) in s.iter().enumerate() {
+            quarter[k % 4] += v;
+        }
+        let x = (quarter[0] + quarter[1]) + (quarter[2] + quarter[3]) + tail;
+        sum += x * x;
+        if sum >= bound {
+            break;
+        }
+    }
+    sum
 }
 
 /// Stacked unit directions of `bones`, heading removed, of a world pose.

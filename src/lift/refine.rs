@@ -20,7 +20,9 @@ use super::pose::PoseState;
 use super::prior::{yaw, PosePrior};
 use super::skeleton::LiftSkeleton;
 use crate::mocap::euler::decompose;
-use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector2, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, UnitQuaternion, Vector2, Vector3};
+
+mod normal;
 
 /// Weights of the refinement's residuals.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -219,7 +221,18 @@ impl<'a> Refinement<'a> {
     /// Joint-limit excess rows of joint `j`.
     fn limit_rows(&self, state: &RefineState, j: usize) -> [f64; 3] {
         let p = self.skeleton.parents[j].expect("limited joints have parents");
-        let local = state.pose.global[p].inverse() * state.pose.global[j];
+        self.limit_rows_of(&state.pose.global[p], &state.pose.global[j], j)
+    }
+
+    /// Joint-limit excess rows of joint `j` with global rotation `child`
+    /// under a parent with global rotation `parent`.
+    fn limit_rows_of(
+        &self,
+        parent: &UnitQuaternion<f64>,
+        child: &UnitQuaternion<f64>,
+        j: usize,
+    ) -> [f64; 3] {
+        let local = parent.inverse() * child;
         let [z, y, x] = decompose(&local, [2, 1, 0]);
         let limits = self.skeleton.limits[j].expect("limited");
         let mut out = [0.0; 3];
@@ -228,7 +241,93 @@ impl<'a> Refinement<'a> {
         }
         out
     }
+
+    /// The Jacobian of joint `j`'s limit rows by its own and its parent's
+    /// rotation: (parameter column, derivative of the three rows) per
+    /// column; `None` where it is 0 (every angle inside its limits).
+    ///
+    /// With local = R_z(z)·R_y(y)·R_x(x), a turn ω (parent frame) on the
+    /// left changes the angles by E⁻¹·ω, E = [R_z·R_y·x̂ | R_z·ŷ | ẑ]; the
+    /// joint's own turn δ (camera frame) is ω = R_pᵀ·δ, its parent's
+    /// ω = −R_pᵀ·δ. An angle past a limit moves its row by 1/σ per radian.
+    /// Near gimbal lock (cos y < 0.1) by central differences instead.
+    fn limit_jacobian(&self, state: &RefineState, j: usize) -> Option<[(usize, [f64; 3]); 6]> {
+        let p = self.skeleton.parents[j].expect("limited joints have parents");
+        let (gp, gj) = (&state.pose.global[p], &state.pose.global[j]);
+        let [z, y, x] = decompose(&(gp.inverse() * gj), [2, 1, 0]);
+        let limits = self.skeleton.limits[j].expect("limited");
+        let slope: [f64; 3] = [x, y, z]
+            .into_iter()
+            .zip(limits)
+            .map(|(a, (lo, hi))| {
+                if a > hi || a < lo {
+                    1.0 / self.weights.limit_sigma
+                } else {
+                    0.0
+                }
+            })
+            .collect::<Vec<f64>>()
+            .try_into()
+            .expect("three angles");
+        if slope.iter().all(|s| *s == 0.0) {
+            return None;
+        }
+        if y.cos() < 0.1 {
+            return Some(self.limit_differences(state, j));
+        }
+        let rz = Rotation3::from_axis_angle(&Vector3::z_axis(), z);
+        let ry = Rotation3::from_axis_angle(&Vector3::y_axis(), y);
+        let e = Matrix3::from_columns(&[rz * (ry * Vector3::x()), rz * Vector3::y(), Vector3::z()]);
+        let rates = e.try_inverse()? * gp.to_rotation_matrix().matrix().transpose();
+        let own = Matrix3::from_diagonal(&Vector3::from(slope)) * rates;
+        let (cj, cp) = (
+            self.column[j].expect("limited joints have children"),
+            self.column[p].expect("parents have children"),
+        );
+        let mut out = [(0, [0.0; 3]); 6];
+        for axis in 0..3 {
+            let d = [own[(0, axis)], own[(1, axis)], own[(2, axis)]];
+            out[axis] = (cj + axis, d);
+            out[3 + axis] = (cp + axis, d.map(|v| -v));
+        }
+        Some(out)
+    }
+
+    /// [`Self::limit_jacobian`] by central differences of [`LIMIT_STEP`]
+    /// over the joint's and its parent's rotation.
+    fn limit_differences(&self, state: &RefineState, j: usize) -> [(usize, [f64; 3]); 6] {
+        let p = self.skeleton.parents[j].expect("limited");
+        let (gp, gj) = (&state.pose.global[p], &state.pose.global[j]);
+        let mut out = [(0, [0.0; 3]); 6];
+        let mut k = 0;
+        for owner in [j, p] {
+            let col = self.column[owner].expect("limited joints and their parents have children");
+            for axis in 0..3 {
+                let h = LIMIT_STEP;
+                let turn = |sign: f64| {
+                    let mut v = Vector3::zeros();
+                    v[axis] = sign * h;
+                    let turned = UnitQuaternion::from_scaled_axis(v) * state.pose.global[owner];
+                    if owner == j {
+                        self.limit_rows_of(gp, &turned, j)
+                    } else {
+                        self.limit_rows_of(&turned, gj, j)
+                    }
+                };
+                let (plus, minus) = (turn(1.0), turn(-1.0));
+                out[k] = (
+                    col + axis,
+                    [0, 1, 2].map(|c| (plus[c] - minus[c]) / (2.0 * h)),
+                );
+                k += 1;
+            }
+        }
+        out
+    }
 }
+
+/// The turn (radians) of the limit rows' central differences.
+const LIMIT_STEP: f64 = 1e-6;
 
 impl Problem for Refinement<'_> {
     type State = RefineState;
@@ -349,28 +448,10 @@ impl Problem for Refinement<'_> {
             }
         }
         debug_assert_eq!(row, nr + np + nt);
-        // Limits by central differences over the joint's and its parent's
-        // rotation: cheap, as few joints have limits, and exact enough.
         for (i, &j) in self.limited.iter().enumerate() {
-            let p = self.skeleton.parents[j].expect("limited");
-            for owner in [j, p] {
-                let Some(col) = self.column[owner] else {
-                    continue;
-                };
-                for axis in 0..3 {
-                    let h = 1e-6;
-                    let turn = |sign: f64| {
-                        let mut s = state.clone();
-                        let mut v = Vector3::zeros();
-                        v[axis] = sign * h;
-                        s.pose.global[owner] =
-                            UnitQuaternion::from_scaled_axis(v) * s.pose.global[owner];
-                        self.limit_rows(&s, j)
-                    };
-                    let (plus, minus) = (turn(1.0), turn(-1.0));
-                    for c in 0..3 {
-                        jac[(row + 3 * i + c, col + axis)] += (plus[c] - minus[c]) / (2.0 * h);
-                    }
+            for (col, d) in self.limit_jacobian(state, j).into_iter().flatten() {
+                for (c, v) in d.into_iter().enumerate() {
+                    jac[(row + 3 * i + c, col)] += v;
                 }
             }
         }
@@ -386,6 +467,10 @@ impl Problem for Refinement<'_> {
                 / self.weights.stature_sigma;
         }
         (r, jac)
+    }
+
+    fn normal_equations(&self, state: &RefineState) -> (DVector<f64>, DMatrix<f64>, DVector<f64>) {
+        self.structured_normal_equations(state)
     }
 
     fn apply(&self, state: &RefineState, delta: &DVector<f64>) -> RefineState {
