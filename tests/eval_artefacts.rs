@@ -68,6 +68,7 @@ fn reference(board: &Board) -> LibraryReference {
             .iter()
             .map(|j| (j.name.clone(), 0.10))
             .collect::<HashMap<_, _>>(),
+        verb_pop_thresholds: HashMap::new(),
         plant_slide_median_cm: 0.0,
         plants: 0,
     }
@@ -162,5 +163,28 @@ fn suite_cases_build_with_the_default_library_and_are_measured() {
         assert!(s.verbs >= 1, "{s:?}");
         assert!(s.plants >= 1 && s.slide_median_cm.is_finite(), "{s:?}");
         assert!(s.library_slide_median_cm.is_finite(), "{s:?}");
+    }
+}
+
+#[test]
+fn every_verb_of_the_dialogue_and_conductor_examples_reads_with_the_default_library() {
+    // The dialogue's Ren walks in, waits and speaks (he holds still while
+    // his line lasts); the conductor bows after a drawn pose with both
+    // arms high (the bow's peak is a key, so it leans ≥ 25°).
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut bench = ArtefactBench::new(Pipeline::new(None), None);
+    for name in ["dialogue", "conductor"] {
+        let path = root.join("examples").join(format!("{name}.ekonte"));
+        let checked = ekonte::check::check_file(&path);
+        let measured = bench.measure(name, checked).expect("builds");
+        for panel in &measured.panels {
+            for verb in &panel.verbs {
+                assert!(
+                    verb.visible,
+                    "{name}: {} in {:?}: {verb:?}",
+                    panel.character, panel.panel
+                );
+            }
+        }
     }
 }

@@ -8,7 +8,7 @@
 use super::artefacts_feet::{penetration, plants, toe_floor, Plant};
 use super::artefacts_limits::{hyperextension, limit_violations, Worst};
 use super::artefacts_motion::{quantile, WorldMotion};
-use super::artefacts_pops::{pop_thresholds, pops, Pop};
+use super::artefacts_pops::{pop_thresholds, pops, verb_pop_thresholds, widest, Pop};
 use super::artefacts_verbs::{check_bow_pose, check_speaking, check_verb, drift, Mover, VerbCheck};
 use crate::animation::Animation;
 use crate::board::{Board, FigureSource};
@@ -21,8 +21,14 @@ use std::collections::HashMap;
 pub struct LibraryReference {
     /// Height (m) of the humanoid the clips are on.
     pub height: f64,
-    /// Per joint, the 99th percentile of its travel in one frame, m.
+    /// Per joint, the 99th percentile of its travel in one frame over every
+    /// clip, m: the pop threshold where a character has no verb.
     pub pop_thresholds: HashMap<String, f64>,
+    /// Per verb with clips (`runs`), per joint, the 99th percentile of its
+    /// travel in one frame over that verb's clips, m: the pop threshold of a
+    /// panel where the character does that verb
+    /// ([`super::artefacts_pops`]).
+    pub verb_pop_thresholds: HashMap<String, HashMap<String, f64>>,
     /// Median slide of a planted toe in the clips, cm.
     pub plant_slide_median_cm: f64,
     /// Number of plants in the clips.
@@ -51,6 +57,12 @@ impl LibraryReference {
                     .collect()
             })
             .unwrap_or_default();
+        let labels: Vec<Option<String>> = library
+            .library
+            .clips
+            .iter()
+            .map(|c| c.labels.content.clone())
+            .collect();
         let toe = |n: &str| names.iter().position(|x| x == n);
         let mut slides = Vec::new();
         if let (Some(l), Some(r)) = (toe("toe.l"), toe("toe.r")) {
@@ -62,6 +74,7 @@ impl LibraryReference {
         LibraryReference {
             height: library.height,
             pop_thresholds: pop_thresholds(&clips, &names),
+            verb_pop_thresholds: verb_pop_thresholds(&clips, &labels, &names),
             plant_slide_median_cm: quantile(&slides, 0.5),
             plants: slides.len(),
         }
@@ -144,8 +157,13 @@ pub fn measure(
             let t = animation.tracks.iter().position(|t| t.character == c)?;
             motions[t].positions.get(k).map(|p| p[0])
         };
+        let c = track.character;
+        let thresholds: Vec<HashMap<String, f64>> = board
+            .panels
+            .iter()
+            .map(|panel| panel_pop_thresholds(panel, c, reference))
+            .collect();
         for (p, panel) in board.panels.iter().enumerate() {
-            let c = track.character;
             if !panel.stage.iter().any(|s| s.character == c) {
                 continue;
             }
@@ -192,13 +210,7 @@ pub fn measure(
                     .filter(|pl| frames.contains(&pl.frames.0))
                     .cloned()
                     .collect(),
-                pops: pops(
-                    motion,
-                    skeleton,
-                    &reference.pop_thresholds,
-                    scale,
-                    frames.clone(),
-                ),
+                pops: panel_pops(motion, skeleton, &thresholds, p, scale, frames.clone()),
                 drift_cm: waiting.then(|| drift(motion, frames.clone()) * 100.0),
                 toe_floor_cm: floor * 100.0,
                 penetration_cm: sunk.depth_cm,
@@ -208,6 +220,62 @@ pub fn measure(
             });
         }
     }
+    out
+}
+
+/// The pop thresholds of character `c` in `panel`: per joint the widest of
+/// every clip's ([`LibraryReference::pop_thresholds`]) and its verbs' clips'
+/// ([`LibraryReference::verb_pop_thresholds`]). A verb's clips raise the
+/// threshold (a run's feet swing faster than the library's average joint)
+/// but never lower it: one clip of a verb whose pelvis stands still (the
+/// default library's bow) has a 99th percentile near zero, and a body
+/// settling into that verb would pop at every frame.
+fn panel_pop_thresholds(
+    panel: &crate::board::Panel,
+    c: usize,
+    reference: &LibraryReference,
+) -> HashMap<String, f64> {
+    let verbs: Vec<&HashMap<String, f64>> = panel
+        .actions
+        .iter()
+        .filter(|a| a.character == c)
+        .filter_map(|a| {
+            let name = crate::board::Verb::ALL
+                .iter()
+                .find(|(_, v)| *v == a.verb)?
+                .0;
+            reference.verb_pop_thresholds.get(name)
+        })
+        .collect();
+    let mut maps = vec![&reference.pop_thresholds];
+    maps.extend(verbs);
+    widest(&maps)
+}
+
+/// The pops of panel `p` over `frames`: its first frame, the join, against
+/// the wider of its own and the previous panel's thresholds.
+fn panel_pops(
+    motion: &WorldMotion,
+    skeleton: &crate::skeleton::Skeleton,
+    thresholds: &[HashMap<String, f64>],
+    p: usize,
+    scale: f64,
+    frames: std::ops::Range<usize>,
+) -> Vec<Pop> {
+    let own = &thresholds[p];
+    let join = match p.checked_sub(1) {
+        Some(q) => widest(&[own, &thresholds[q]]),
+        None => own.clone(),
+    };
+    let first = frames.start..(frames.start + 1).min(frames.end);
+    let mut out = pops(motion, skeleton, &join, scale, first);
+    out.extend(pops(
+        motion,
+        skeleton,
+        own,
+        scale,
+        frames.start + 1..frames.end,
+    ));
     out
 }
 

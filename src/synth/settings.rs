@@ -51,6 +51,11 @@ pub struct StoryboardOptions {
     /// Least time (s) a speaker keeps after its lines for what it does
     /// next in the panel; a line that would leave less is cut short there.
     pub after_line: f64,
+    /// Frames on either side of the frame a character stops in after a
+    /// walk or run, in a library without idle clips, through which both
+    /// toes of the clip must be planted (the stillest such frame is the
+    /// stop's pose).
+    pub standing_half: usize,
 }
 
 impl Default for StoryboardOptions {
@@ -64,6 +69,7 @@ impl Default for StoryboardOptions {
             floor_window: 4,
             line_words_per_second: 2.5,
             after_line: 0.6,
+            standing_half: 3,
         }
     }
 }
@@ -237,5 +243,10 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
         "storyboard.after_line",
         "seconds",
         "hand-set so that a 1 s bow or wave still fits after a line (issue 13, suite `dialogue`); not tuned: no validation case has dialogue",
+    ),
+    (
+        "storyboard.standing_half",
+        "output frames",
+        "hand-set (issue 13: 0.1 s at 30 fps either side, so a frame mid-stride with both toes down for an instant is not taken); not tuned: every validation case draws its stops",
     ),
 ];

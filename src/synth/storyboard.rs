@@ -283,16 +283,24 @@ impl<'a> CharacterMotion<'a> {
         let mut verb_gaps: Vec<(usize, usize, Vec<usize>, bool)> = Vec::new();
         // (first frame, last frame) of the gaps a speaker holds still.
         let mut holds: Vec<(usize, usize)> = Vec::new();
+        // Whether the character walked or ran up to this boundary.
+        let mut moved = false;
         for (i, b) in boundaries.iter().enumerate() {
             let panel = self.panel_at(b.frame);
             let verb = panel.and_then(|p| main_action(&self.board.panels[p], c));
             let theta = match &b.pose {
                 Some(pose) => self.theta_of(pose),
+                // A walk or run that ends comes to a stop standing, not
+                // frozen in its last stride with a foot in the air (issue
+                // 13: a speaker held in that stride put its foot down while
+                // it spoke).
+                None if moved && !moves(verb) => self.stop_theta(),
                 None => match keys.last() {
                     Some(k) => k.theta.clone(),
                     None => self.opening_theta(verb.map(|v| v.0)),
                 },
             };
+            moved = moves(verb);
             keys.push(Key {
                 theta,
                 root: b.root,
@@ -478,6 +486,34 @@ impl<'a> CharacterMotion<'a> {
         }
     }
 
+    /// θ of a character that has stopped walking or running: an idle
+    /// clip's first frame; in a library without idles the stillest frame
+    /// with both feet planted of the clips of the verb it moved by (a
+    /// capture's first frame may already be stepping off), else the
+    /// opening pose.
+    fn stop_theta(&self) -> Array1<f64> {
+        if let Some(&i) = self.clips_of(Verb::Idles).first() {
+            return self.db.clips[i].theta.row(0).to_owned();
+        }
+        let c = self.character;
+        let clips: Vec<usize> = self
+            .board
+            .panels
+            .iter()
+            .filter_map(|p| main_action(p, c))
+            .filter(|&(v, _)| matches!(v, Verb::Walks | Verb::Runs))
+            .flat_map(|(v, _)| self.clips_of(v))
+            .collect();
+        match standing_frame(self.db, &clips, self.settings.storyboard.standing_half) {
+            Some((i, f)) => {
+                let mut theta = self.db.clips[i].theta.row(f).to_owned();
+                theta.slice_mut(s![1..ROOT_PARAMS]).fill(0.0);
+                theta
+            }
+            None => self.opening_theta(None),
+        }
+    }
+
     /// Keys following the best of `clips` from key `from` to boundary `to`
     /// (exclusive of both), and that clip: it is played at the pace that
     /// covers the stage distance, looping where it ends.
@@ -511,6 +547,10 @@ impl<'a> CharacterMotion<'a> {
             max_stretch,
             ..
         } = self.settings.storyboard;
+        // A one-shot motion's peak (a bow's deepest bend) is one of its
+        // keys, so that the bend through the panel's first pose cannot
+        // blend it away.
+        let peak = (!cyclic).then(|| peak_frame(self.db, clip, t as usize));
         let mut keys = Vec::new();
         let mut f = from.frame;
         let mut loops = 0;
@@ -524,7 +564,13 @@ impl<'a> CharacterMotion<'a> {
                 t = loop_point(rows, t, min_stretch as f64 * rate + 1.0);
                 continue;
             }
-            let step = (room.floor() as usize).min(max_stretch).min(to.frame - f);
+            let mut step = (room.floor() as usize).min(max_stretch).min(to.frame - f);
+            if let Some(p) = peak.filter(|&p| p as f64 > t) {
+                let to_peak = ((p as f64 - t) / rate).round() as usize;
+                if to_peak >= 2 && to_peak < step {
+                    step = to_peak;
+                }
+            }
             f += step;
             t += step as f64 * rate;
             if f >= to.frame || to.frame - f < min_stretch / 2 {
@@ -778,9 +824,14 @@ fn main_action(panel: &crate::board::Panel, c: usize) -> Option<(Verb, crate::so
         .map(|a| (a.verb, a.span))
 }
 
+/// Whether a panel's main action moves the character across the stage.
+fn moves(verb: Option<(Verb, crate::source::Span)>) -> bool {
+    matches!(verb, Some((Verb::Walks | Verb::Runs, _)))
+}
+
 /// The content labels whose clips a verb plays: its own (`wave`) and the
 /// names public mocap sets use for the same motion (Bandai Namco's `bye`).
-fn content_labels(verb: Verb) -> &'static [&'static str] {
+pub fn content_labels(verb: Verb) -> &'static [&'static str] {
     match verb {
         Verb::Waves => &["wave", "bye", "byebye"],
         Verb::Dances => &["dance", "dance-short", "dance-long"],
@@ -829,6 +880,39 @@ fn nearest_frame(
         }
     }
     (best.1, best.2 as f64)
+}
+
+/// The frame of clip `c` (database index), from `start` on, farthest from
+/// its rest ([`super::action::action_profile`] between `start` and the
+/// clip's last frame): a one-shot motion's peak.
+fn peak_frame(db: &MotionDatabase, c: usize, start: usize) -> usize {
+    let last = db.clips[c].y.nrows().saturating_sub(1);
+    let start = start.min(last);
+    let profile = super::action::action_profile(db, c, (start, last));
+    (start..=last)
+        .max_by(|&a, &b| profile[a].total_cmp(&profile[b]))
+        .unwrap_or(start)
+}
+
+/// The frame of `clips` (database indices) where the root moves least over
+/// ±`h` frames ([`StoryboardOptions::standing_half`]) with both toes
+/// planted throughout: (clip, frame); `None` when no clip has such a frame.
+fn standing_frame(db: &MotionDatabase, clips: &[usize], h: usize) -> Option<(usize, usize)> {
+    let mut best: Option<(f64, usize, usize)> = None;
+    for &c in clips {
+        let clip = &db.clips[c];
+        let n = clip.root.len().min(clip.contacts.len());
+        for f in h..n.saturating_sub(h) {
+            if !clip.contacts[f - h..=f + h].iter().all(|k| k[0] && k[1]) {
+                continue;
+            }
+            let travel = (clip.root[f + h].position - clip.root[f - h].position).norm();
+            if best.is_none_or(|b| travel < b.0) {
+                best = Some((travel, c, f));
+            }
+        }
+    }
+    best.map(|(_, c, f)| (c, f))
 }
 
 /// Where a clip at time `t` near its end continues: the frame at least
