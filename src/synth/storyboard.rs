@@ -330,7 +330,7 @@ impl<'a> CharacterMotion<'a> {
             }
             let from = keys.last().expect("pushed above").clone();
             let label = panel.map_or_else(|| b.label.clone(), |p| panel_label(self.board, p));
-            let (follow, followed) = self.follow_clip(&clips, cyclic(verb), &from, next, &label);
+            let (follow, followed) = self.follow_clip(&clips, verb, &from, next, &label);
             if follow.is_empty() {
                 verb_gaps.push((from.frame, next.frame, clips, cyclic(verb)));
             } else if !cyclic(verb) {
@@ -520,11 +520,12 @@ impl<'a> CharacterMotion<'a> {
     fn follow_clip(
         &self,
         clips: &[usize],
-        cyclic: bool,
+        verb: Verb,
         from: &Key,
         to: &Boundary,
         label: &str,
     ) -> (Vec<Key>, usize) {
+        let cyclic = cyclic(verb);
         let gap = to.frame.saturating_sub(from.frame);
         if gap < 2 {
             return (Vec::new(), clips[0]);
@@ -549,8 +550,10 @@ impl<'a> CharacterMotion<'a> {
         } = self.settings.storyboard;
         // A one-shot motion's peak (a bow's deepest bend) is one of its
         // keys, so that the bend through the panel's first pose cannot
-        // blend it away.
-        let peak = (!cyclic).then(|| peak_frame(self.db, clip, t as usize));
+        // blend it away; not a turn's, whose middle is no pose to hold (a
+        // key there bent the legs past their limits: turn-left 20 -> 68
+        // frames in `eval artefacts --suite`).
+        let peak = (!cyclic && verb != Verb::Turns).then(|| peak_frame(self.db, clip, t as usize));
         let mut keys = Vec::new();
         let mut f = from.frame;
         let mut loops = 0;
