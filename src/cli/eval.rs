@@ -42,7 +42,8 @@ pub enum EvalCommand {
     /// What a viewer shows at once: storyboards built as `ekonte build`
     /// builds them, measured per character and panel (knee and elbow
     /// hyperextension, joint limits, planted-foot slide, pops beyond the
-    /// library's 99th percentile joint travel, drift of waiting characters,
+    /// 99th percentile joint travel of the clips of each panel's verbs,
+    /// drift of waiting characters,
     /// the body in the floor, and whether each verb reads by its rule).
     ///
     /// `ekonte eval artefacts examples/*.ekonte --suite --library

@@ -174,7 +174,7 @@ pub fn table(summaries: &[Summary]) -> String {
         out,
         "\nhyper: frames of knee/elbow hyperextension, worst° its angle; limit: frames past other limits by > 10°;\n\
          slide~/max/lib~: median and largest planted-toe slide per plant and the library clips' own median, cm;\n\
-         pops: frames with a joint beyond the library's 99th percentile travel, pop×: the worst travel over it;\n\
+         pops: frames with a joint beyond the 99th percentile travel of the clips of the panel's verbs (at least all clips'), pop×: the worst travel over it;\n\
          drift: largest pelvis drift of a waiting character in a panel, cm; floor: deepest body vertex below y = 0, cm"
     );
     for s in summaries {
