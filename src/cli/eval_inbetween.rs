@@ -2,6 +2,7 @@
 
 use crate::diag::{self, Diagnostic};
 use crate::eval::inbetween::{self, Method, NamedClip, DEFAULT_GAPS};
+use crate::eval::inbetween_retarget::{onto_humanoid, same_skeleton};
 use crate::source::SourceMap;
 use crate::synth::baseline::{self, Baseline};
 use std::io::IsTerminal;
@@ -94,6 +95,22 @@ pub fn run_inbetween(args: InbetweenArgs) -> ExitCode {
     let test: Vec<NamedClip> = match read(&test, &mut sources) {
         Ok(c) => c,
         Err(d) => return fail(&sources, &d, 1),
+    };
+    // Training and test clips of two skeletons (the default library against
+    // a mocap set): both onto the humanoid, scored there.
+    let (train, test) = match (train.first(), test.first()) {
+        (Some(a), Some(b)) if !same_skeleton(a, b) => {
+            match (onto_humanoid(&train), onto_humanoid(&test)) {
+                (Ok(a), Ok(b)) => {
+                    stderr!(
+                        "the training and test clips have different skeletons: both retargeted onto the humanoid\n"
+                    );
+                    (a, b)
+                }
+                (Err(d), _) | (_, Err(d)) => return fail(&sources, &d, 1),
+            }
+        }
+        _ => (train, test),
     };
     let ekonte = if args.baselines_only {
         None

@@ -23,8 +23,8 @@ pub const DEV_TEST_STYLES: &[&str] = &["happy", "tired", "proud"];
 pub const DEFAULT_GAPS: &[usize] = &[5, 15, 30, 45];
 
 /// Height above the clip's lowest toe height under which a toe counts as on
-/// the floor, in the clip's unit (cm).
-const CONTACT_HEIGHT: f64 = 2.0;
+/// the floor, metres (2 cm).
+const CONTACT_HEIGHT: f64 = 0.02;
 
 /// A clip read for the benchmark, with its file stem.
 #[derive(Debug, Clone)]
@@ -104,8 +104,9 @@ pub struct Roles {
 
 impl Roles {
     /// Finds the roles in a skeleton with the Bandai Namco names (`Hips`,
-    /// `UpperLeg_L/R`, `Toes_L/R`) or the CMU ones (`Hips`, `LeftUpLeg`/
-    /// `LHipJoint`, `LeftToe`…).
+    /// `UpperLeg_L/R`, `Toes_L/R`), the CMU ones (`Hips`, `LeftUpLeg`/
+    /// `LHipJoint`, `LeftToe`…) or the stdlib humanoid's (`pelvis`,
+    /// `thigh.l`, `toe.l`…).
     pub fn find(clip: &Clip) -> Result<Roles, Diagnostic> {
         let s = &clip.skeleton;
         let any = |names: &[&str]| names.iter().find_map(|n| s.joint(n));
@@ -119,10 +120,16 @@ impl Roles {
             )
         };
         let pelvis = any(&["Hips", "hips", "pelvis"]).ok_or_else(|| missing("pelvis"))?;
-        let hip_l = any(&["UpperLeg_L", "LeftUpLeg", "LHipJoint", "LeftHip"]);
-        let hip_r = any(&["UpperLeg_R", "RightUpLeg", "RHipJoint", "RightHip"]);
-        let toe_l = any(&["Toes_L", "LeftToe", "LeftToeBase"]);
-        let toe_r = any(&["Toes_R", "RightToe", "RightToeBase"]);
+        let hip_l = any(&["UpperLeg_L", "LeftUpLeg", "LHipJoint", "LeftHip", "thigh.l"]);
+        let hip_r = any(&[
+            "UpperLeg_R",
+            "RightUpLeg",
+            "RHipJoint",
+            "RightHip",
+            "thigh.r",
+        ]);
+        let toe_l = any(&["Toes_L", "LeftToe", "LeftToeBase", "toe.l"]);
+        let toe_r = any(&["Toes_R", "RightToe", "RightToeBase", "toe.r"]);
         Ok(Roles {
             pelvis,
             hips: [
@@ -255,6 +262,9 @@ pub fn phases(gap: usize) -> [usize; 3] {
 struct Truth {
     poses: Vec<GlobalPose>,
     contact_height: f64,
+    /// Centimetres per unit of the clip (by its height: 1 for Bandai
+    /// Namco's centimetres, 100 for clips in metres).
+    cm: f64,
 }
 
 fn truth(clip: &Clip, roles: &Roles) -> Truth {
@@ -263,14 +273,18 @@ fn truth(clip: &Clip, roles: &Roles) -> Truth {
         .iter()
         .flat_map(|p| roles.toes.map(|t| p.positions[t].y))
         .fold(f64::INFINITY, f64::min);
+    let metres = crate::mocap::normalise::infer_unit(crate::mocap::normalise::extent(clip).y)
+        .map_or(0.01, |u| u.metres());
     Truth {
         poses,
-        contact_height: lowest + CONTACT_HEIGHT,
+        contact_height: lowest + CONTACT_HEIGHT / metres,
+        cm: 100.0 * metres,
     }
 }
 
-/// Horizontal speeds (per frame) of the toes on frames `a+1..b` while each is
-/// below `height`, judged on `poses`' own heights.
+/// Horizontal speeds (cm/s) of the toes on frames `a+1..b` while each is
+/// below `height`, judged on `poses`' own heights (`cm` per unit).
+#[allow(clippy::too_many_arguments)]
 fn skate(
     poses: &[GlobalPose],
     roles: &Roles,
@@ -279,13 +293,14 @@ fn skate(
     height: f64,
     sums: &mut Sums,
     fps: f64,
+    cm: f64,
 ) {
     for f in a + 1..b {
         for t in roles.toes {
             let p = poses[f].positions[t];
             if p.y <= height {
                 let q = poses[f - 1].positions[t];
-                sums.skate += ((p.x - q.x).powi(2) + (p.z - q.z).powi(2)).sqrt() * fps;
+                sums.skate += ((p.x - q.x).powi(2) + (p.z - q.z).powi(2)).sqrt() * fps * cm;
                 sums.skate_samples += 1;
             }
         }
@@ -384,7 +399,7 @@ fn score_window(
         }
         sums.l2q += l2q.sqrt();
         sums.l2p += l2p.sqrt();
-        sums.mpjpe += mpjpe / g.positions.len() as f64;
+        sums.mpjpe += mpjpe / g.positions.len() as f64 * truth.cm;
         gt_q.push(gq);
         pred_q.push(pq);
     }
@@ -433,6 +448,7 @@ pub fn evaluate(
                         t.contact_height,
                         &mut gt,
                         c.clip.fps(),
+                        t.cm,
                     );
                 }
                 for (m, (name, method)) in methods.iter().enumerate() {
@@ -452,6 +468,7 @@ pub fn evaluate(
                             t.contact_height,
                             &mut sums[m],
                             c.clip.fps(),
+                            t.cm,
                         );
                     }
                 }

@@ -14,6 +14,7 @@ pub mod clip_adapter;
 pub mod framing;
 pub mod framing_suite;
 pub mod inbetween;
+pub mod inbetween_retarget;
 pub mod lift;
 pub mod lift_baselines;
 pub mod lift_data;
