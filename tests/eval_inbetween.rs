@@ -111,3 +111,47 @@ fn baselines_reproduce_the_dev_reference() {
         );
     }
 }
+
+/// Training clips on the humanoid (the default library) against Bandai
+/// Namco walks: both are retargeted onto the humanoid and scored there, in
+/// centimetres although the clips are now in metres.
+#[test]
+fn a_humanoid_library_against_bandai_walks_is_scored_on_the_humanoid() {
+    use ekonte::eval::inbetween_retarget::{onto_humanoid, same_skeleton};
+    let Some(dir) = bandai() else {
+        return;
+    };
+    let stdlib = Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib/motions");
+    let pick = |d: &Path, prefix: &str| -> Vec<std::path::PathBuf> {
+        let mut v: Vec<_> = std::fs::read_dir(d)
+            .unwrap()
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.file_name().unwrap().to_string_lossy().starts_with(prefix))
+            .collect();
+        v.sort();
+        v.truncate(3);
+        v
+    };
+    let mut sources = SourceMap::default();
+    let train = read_clips(&pick(&stdlib, "cmu_walk_"), &mut sources).unwrap();
+    let test = read_clips(&pick(dir, "dataset-1_walk_"), &mut sources).unwrap();
+    assert!(!same_skeleton(&train[0], &test[0]));
+    let (train, test) = (
+        onto_humanoid(&train).unwrap(),
+        onto_humanoid(&test).unwrap(),
+    );
+    assert!(same_skeleton(&train[0], &test[0]));
+    assert!(test[0].clip.skeleton.joint("toe.l").is_some());
+    let methods: Vec<(&str, Method<'_>)> = vec![(
+        "interp",
+        Box::new(|c: &ekonte::mocap::Clip, k: &[usize]| inbetween(c, k, Baseline::Interp)),
+    )];
+    let report = evaluate(&train, &test, &[15], &methods).unwrap();
+    let s = &report.methods["interp"];
+    // Bandai's own DEV numbers at N = 15: MPJPE 4.83 cm, foot skate 61.3
+    // cm/s, ground truth a few cm/s; metres read as centimetres would give
+    // a hundredth of that, and a 2 m contact height every frame in contact.
+    assert!((2.0..15.0).contains(&s.mpjpe_cm[0]), "{s:?}");
+    assert!((20.0..200.0).contains(&s.foot_skate[0]), "{s:?}");
+    assert!(report.foot_skate_gt[0] < 20.0, "{:?}", report.foot_skate_gt);
+}
