@@ -126,14 +126,14 @@ fn a_humanoid_library_against_bandai_walks_is_scored_on_the_humanoid() {
         let mut v: Vec<_> = std::fs::read_dir(d)
             .unwrap()
             .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.file_name().unwrap().to_string_lossy().starts_with(prefix))
+            .filter(|p| p.file_name().unwrap().to_string_lossy().contains(prefix))
             .collect();
         v.sort();
         v.truncate(3);
         v
     };
     let mut sources = SourceMap::default();
-    let train = read_clips(&pick(&stdlib, "cmu_walk_"), &mut sources).unwrap();
+    let train = read_clips(&pick(&stdlib, "_walk_"), &mut sources).unwrap();
     let test = read_clips(&pick(dir, "dataset-1_walk_"), &mut sources).unwrap();
     assert!(!same_skeleton(&train[0], &test[0]));
     let (train, test) = (
