@@ -183,13 +183,7 @@ pub fn lift_board_fitted(
     // ([`body::BodyFitOptions::unfitted_length_sigma`]).
     // A character drawn fewer times than a body needs keeps its declared
     // lengths, as a single drawing always has.
-    let drawings = |c: usize| {
-        first
-            .value
-            .iter()
-            .filter(|k| k.character == c && board.panels[k.panel].canvas.is_some())
-            .count()
-    };
+    let drawings = |c: usize| body::canvas_keys(board, &first.value, c).count();
     let free: Vec<Option<f64>> = which
         .iter()
         .enumerate()

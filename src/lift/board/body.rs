@@ -116,10 +116,7 @@ pub fn fit_bodies(
     let mut fitted: Option<Board> = None;
     let mut which = vec![false; board.cast.len()];
     for (c, character) in board.cast.iter().enumerate() {
-        let own: Vec<&KeyPose> = keys
-            .iter()
-            .filter(|k| k.character == c && board.panels[k.panel].canvas.is_some())
-            .collect();
+        let own: Vec<&KeyPose> = canvas_keys(board, keys, c).collect();
         let scaled = proportions.filter(|_| options.scale_only).and_then(|p| {
             let shape = p.apply(&character.skeleton, crate::stdlib::humanoid());
             fit_scale(&shape, character.height, &own, options)
@@ -132,6 +129,24 @@ pub fn fit_bodies(
         }
     }
     fitted.map(|board| (board, which))
+}
+
+/// The key poses of character `c` lifted from drawings on a canvas: the
+/// drawings a body is fitted to.
+pub(super) fn canvas_keys<'a>(
+    board: &'a Board,
+    keys: &'a [KeyPose],
+    c: usize,
+) -> impl Iterator<Item = &'a KeyPose> {
+    keys.iter()
+        .filter(move |k| k.character == c && board.panels[k.panel].canvas.is_some())
+}
+
+/// Whether `key`'s drawing marks both ends of joint `j`'s bone (`parent`
+/// being its parent): a joint placed along a stroke by the declared
+/// proportions only repeats them.
+fn shows_bone(key: &KeyPose, j: usize, parent: usize) -> bool {
+    key.marked.get(j) == Some(&true) && key.marked.get(parent) == Some(&true)
 }
 
 /// How much higher the pelvis stands on `fitted`'s legs than on
@@ -166,8 +181,7 @@ fn fit_scale(
     for k in keys {
         for (j, joint) in shape.joints.iter().enumerate() {
             let Some(parent) = joint.parent else { continue };
-            let marked = k.marked.get(j) == Some(&true) && k.marked.get(parent) == Some(&true);
-            if !marked || lengths[j] < SHORTEST_SCALE_BONE * height {
+            if !shows_bone(k, j, parent) || lengths[j] < SHORTEST_SCALE_BONE * height {
                 continue;
             }
             if let Some(Some(drawn)) = k.drawn_lengths.get(j) {
@@ -213,13 +227,10 @@ fn fit_skeleton(
         if declared <= 1e-9 {
             continue;
         }
-        // A bone counts where the drawing marks both its ends: one placed
-        // along a stroke by the declared proportions only repeats them.
-        let shown =
-            |k: &&&KeyPose| k.marked.get(j) == Some(&true) && k.marked.get(parent) == Some(&true);
+        // A bone counts where the drawing marks both its ends.
         let ratios = |f: &dyn Fn(&KeyPose) -> Option<f64>| -> Vec<f64> {
             keys.iter()
-                .filter(shown)
+                .filter(|k| shows_bone(k, j, parent))
                 .filter_map(|k| f(k))
                 .map(|l| l / declared)
                 .filter(|r| r.is_finite() && *r > 0.0)
