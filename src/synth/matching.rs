@@ -181,33 +181,65 @@ fn distance2(a: ArrayView1<f64>, b: ArrayView1<f64>) -> f64 {
     a.iter().zip(b.iter()).map(|(x, y)| (x - y) * (x - y)).sum()
 }
 
-/// The neighbouring keys' cost of the piece `ta..tb` of `clip` played at
-/// `rate` clip frames per output frame: for each neighbour, the pose
-/// distance of the clip frame where it would fall (clamped to the clip)
-/// plus `mu` times the root-travel error up to it.
+/// Squared distances of the database's frames to one source vector, each
+/// computed the first time it is asked for: the pieces of one search share
+/// most of their end frames, so each distance is summed once, not once per
+/// piece.
+struct FrameDistances<'a> {
+    to: ArrayView1<'a, f64>,
+    /// Per stacked frame, the distance, or NaN until it is computed.
+    memo: Vec<f64>,
+}
+
+impl<'a> FrameDistances<'a> {
+    fn new(to: ArrayView1<'a, f64>, frames: usize) -> Self {
+        FrameDistances {
+            to,
+            memo: vec![f64::NAN; frames],
+        }
+    }
+
+    /// The squared distance of frame `frame` of `clip`, whose first frame
+    /// is stacked row `start`.
+    fn get(&mut self, clip: &DbClip, start: usize, frame: usize) -> f64 {
+        let d = &mut self.memo[start + frame];
+        if d.is_nan() {
+            *d = distance2(clip.y.row(frame), self.to);
+        }
+        *d
+    }
+}
+
+/// The neighbouring keys' cost of the piece `ta..tb` of `clip` (stacked
+/// from row `start`) played at `rate` clip frames per output frame: for
+/// each neighbour, the pose distance of the clip frame where it would fall
+/// (clamped to the clip) plus `mu` times the root-travel error up to it.
+/// `near` holds the distances to the neighbours' sources (before, after).
+#[allow(clippy::too_many_arguments)]
 fn context_cost(
     clip: &DbClip,
+    start: usize,
     ta: usize,
     tb: usize,
     rate: f64,
     context: &Context<'_>,
+    near: &mut [Option<FrameDistances<'_>>; 2],
     mu: f64,
 ) -> f64 {
     let last = clip.y.nrows().saturating_sub(1);
     let at = |t: f64| (t.round().max(0.0) as usize).min(last);
-    let term = |n: &Neighbour<'_>, from: usize, to: usize, frame: usize| {
+    let travel = |n: &Neighbour<'_>, from: usize, to: usize| -> f64 {
         let r = clip.relative(from, to);
-        let travel: f64 = r.iter().zip(&n.travel).map(|(a, b)| (a - b).powi(2)).sum();
-        distance2(clip.y.row(frame), n.y) + mu * travel
+        r.iter().zip(&n.travel).map(|(a, b)| (a - b).powi(2)).sum()
     };
     let mut cost = 0.0;
-    if let Some(n) = &context.before {
+    if let (Some(n), Some(d)) = (&context.before, &mut near[0]) {
         let t = at(ta as f64 - rate * n.frames as f64);
-        cost += term(n, t, ta, t);
+        cost += d.get(clip, start, t) + mu * travel(n, t, ta);
     }
-    if let Some(n) = &context.after {
+    if let (Some(n), Some(d)) = (&context.after, &mut near[1]) {
         let t = at(tb as f64 + rate * n.frames as f64);
-        cost += term(n, tb, t, t);
+        cost += d.get(clip, start, t) + mu * travel(n, tb, t);
     }
     cost
 }
@@ -434,25 +466,43 @@ impl MotionDatabase {
         let stretch_log: Vec<f64> = (shortest..=longest)
             .map(|len| (len as f64 / d).ln())
             .collect();
+        let frames = self.stacked.nrows();
+        let starts: Vec<usize> = self
+            .clips
+            .iter()
+            .scan(0, |row, clip| {
+                let start = *row;
+                *row += clip.y.nrows();
+                Some(start)
+            })
+            .collect();
+        let mut to_b = FrameDistances::new(yb, frames);
+        let mut near = [
+            context.before.map(|n| FrameDistances::new(n.y, frames)),
+            context.after.map(|n| FrameDistances::new(n.y, frames)),
+        ];
         let mut found: Vec<Piece> = Vec::new();
         for (da, c, ta) in self.nearest_among(ya, options.k.max(1), among) {
             let clip = &self.clips[c];
             let last = clip.y.nrows().saturating_sub(1);
             let mut best: Option<Piece> = None;
             for tb in ta + shortest..=(ta + longest).min(last) {
-                let db: f64 = clip
-                    .y
-                    .row(tb)
-                    .iter()
-                    .zip(yb.iter())
-                    .map(|(a, b)| (a - b) * (a - b))
-                    .sum();
+                let db = to_b.get(clip, starts[c], tb);
                 let stretch = stretch_log[tb - ta - shortest];
                 let r = clip.relative(ta, tb);
                 let travel_err: f64 = r.iter().zip(&travel).map(|(a, b)| (a - b).powi(2)).sum();
                 let around = if options.context > 0.0 {
                     options.context
-                        * context_cost(clip, ta, tb, (tb - ta) as f64 / d, context, options.mu)
+                        * context_cost(
+                            clip,
+                            starts[c],
+                            ta,
+                            tb,
+                            (tb - ta) as f64 / d,
+                            context,
+                            &mut near,
+                            options.mu,
+                        )
                 } else {
                     0.0
                 };
