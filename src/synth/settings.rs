@@ -77,21 +77,20 @@ impl Default for StoryboardOptions {
 impl Settings {
     /// What `ekonte build` uses: a piece is refused for the spline only
     /// when it is far off, since the keys taken from a verb's clip already
-    /// chose the motion and a bent clip beats a spline; a quarter of the
-    /// benchmark's search and blend, which cost three times the build time
-    /// for a root path a few centimetres closer, so that builds and watch
-    /// rebuilds stay within their time goals (`cargo bench --bench build`,
-    /// `--bench watch_latency`).
+    /// chose the motion and a bent clip beats a spline; the benchmark's
+    /// search but half its blend, chosen on the storyboard validation
+    /// split (builds and watch rebuilds are timed by `cargo bench --bench
+    /// build`, `--bench watch_latency`).
     pub fn storyboard() -> Settings {
         let defaults = InbetweenOptions::default();
         Settings {
             inbetween: InbetweenOptions {
                 fallback_cost: 400.0,
                 matching: MatchOptions {
-                    k: 512,
+                    k: 2048,
                     ..defaults.matching
                 },
-                blend: 32,
+                blend: 64,
                 ..defaults
             },
             storyboard: StoryboardOptions::default(),
@@ -122,7 +121,7 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
     (
         "inbetween.matching.k",
         "frames",
-        "benchmark 2048 set with the leg weights (e769987, no tuning recorded); storyboard 512: 1024 → 512 on the validation split of DEV-TRAIN, L2P 15.67 → 15.20 at gap 30 (c397028), kept for build time (79d68fb)",
+        "benchmark 2048 set with the leg weights (e769987, no tuning recorded); storyboard 2048 with blend 64 on the storyboard validation split of DEV-TRAIN (issue 12: exact and sketch, N 15 and 30, fixed cameras, mean in-between MPJPE 56.4 / 115.1 mm at 512 / 32 → 54.5 / 114.1; 1024 / 128 and 2048 / 128, 256 and 4096 / 256 within 0.6 mm of it), affordable since each frame's distances are summed once per search",
     ),
     (
         "inbetween.matching.lambda",
@@ -152,7 +151,7 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
     (
         "inbetween.blend",
         "pieces",
-        "benchmark 128 set with the leg weights (e769987, no tuning recorded); storyboard 32 for build and watch time (79d68fb)",
+        "benchmark 128 set with the leg weights (e769987, no tuning recorded); storyboard 64, chosen with `matching.k` on the storyboard validation split (see there)",
     ),
     (
         "inbetween.temperature",
