@@ -57,7 +57,7 @@ fn every_leaf_of_the_dump_has_a_unit_and_a_provenance() {
             assert!(!text.is_empty(), "{} has no {key}", leaf["path"]);
         }
     }
-    assert_eq!(doc["settings"]["synth"]["inbetween"]["matching"]["k"], 512);
+    assert_eq!(doc["settings"]["synth"]["inbetween"]["matching"]["k"], 2048);
 }
 
 #[test]
@@ -78,7 +78,6 @@ fn the_presets_differ_where_build_and_the_benchmarks_do() {
             "lift.prior_stride",
             "synth.inbetween.blend",
             "synth.inbetween.fallback_cost",
-            "synth.inbetween.matching.k"
         ]
     );
 }

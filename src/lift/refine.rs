@@ -8,6 +8,12 @@
 //! given length, held near 0 by a Gaussian prior of that width. A bone's
 //! drawing bounds its length from below through the reprojection error.
 //!
+//! A stated facing adds one row: the sine of the angle between the hips'
+//! axis and the axis the stated facing implies (the component of the unit
+//! hip axis along the stated forward direction), so the drawing turns the
+//! figure only as far as it shows a turn. It is blind to a turn about (the
+//! sign search chooses front or back).
+//!
 //! Increments: each joint with children turns by a rotation vector δ in the
 //! camera frame (G ← exp(δ)·G), the root moves in the image plane (its depth
 //! is known or meaningless), and the prior's heading ψ is a variable of its
@@ -43,6 +49,11 @@ pub struct RefineWeights {
     /// the pelvis to the head and to an ankle) from the given lengths'; 0
     /// leaves it free. Only with `length_sigma > 0`.
     pub stature_sigma: f64,
+    /// Expected sine of the angle between the lifted facing (from the
+    /// hips) and a stated one, where the storyboard states it and the
+    /// drawing does not mark the hips; 0 leaves the facing to the drawing.
+    #[serde(default)]
+    pub facing_sigma: f64,
 }
 
 /// A refinement state: the pose and the heading the prior sees it under.
@@ -116,6 +127,9 @@ pub struct Refinement<'a> {
     /// lengths are fixed), and their given sum.
     stature: Vec<usize>,
     stature_length: f64,
+    /// The stated forward direction (camera frame, unit, horizontal) and
+    /// the left and right hip joints, when the facing row is used.
+    facing: Option<(Vector3<f64>, usize, usize)>,
     params: usize,
 }
 
@@ -184,12 +198,62 @@ impl<'a> Refinement<'a> {
             groups,
             stature,
             stature_length,
+            facing: None,
             params,
         }
     }
 
+    /// The problem with the stated forward direction `forward` (camera
+    /// frame, unit, horizontal) as a prior of the figure's facing, when
+    /// `facing_sigma > 0` and the skeleton has hips.
+    pub fn with_facing(mut self, forward: Option<Vector3<f64>>) -> Self {
+        self.facing = forward
+            .filter(|_| self.weights.facing_sigma > 0.0)
+            .and_then(|f| Some((f, self.skeleton.hips()?)))
+            .map(|(f, (l, r))| (f, l, r));
+        self
+    }
+
+    /// The facing row's residual and its derivative by the hip axis l:
+    /// r = (l/|l|)·f / σ, ∂r/∂l = (I − u·uᵀ)·f / (|l|·σ).
+    fn facing_row(&self, positions: &[Vector3<f64>]) -> Option<(f64, Vector3<f64>)> {
+        let (f, l, r) = self.facing?;
+        let axis = positions[l] - positions[r];
+        let norm = axis.norm().max(1e-9);
+        let u = axis / norm;
+        let sigma = self.weights.facing_sigma;
+        Some((u.dot(&f) / sigma, (f - u * u.dot(&f)) / (norm * sigma)))
+    }
+
+    /// The facing row's nonzero Jacobian entries (column, value), columns
+    /// possibly repeated: the hip axis moves with every rotation and length
+    /// scale on the paths from the hips up to the root.
+    fn facing_entries(&self, positions: &[Vector3<f64>]) -> Vec<(usize, f64)> {
+        let (Some((_, l, r)), Some((_, d_axis))) = (self.facing, self.facing_row(positions)) else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        for (joint, sign) in [(l, 1.0), (r, -1.0)] {
+            let mut cur = joint;
+            while let Some(a) = self.skeleton.parents[cur] {
+                let col = self.column[a].expect("ancestors have children");
+                let bone = positions[cur] - positions[a];
+                // ∂p/∂δ = −[bone]ₓ, so ∂r/∂δ = −(∂r/∂l)ᵀ[bone]ₓ = (bone × ∂r/∂l)ᵀ.
+                let d = bone.cross(&d_axis) * sign;
+                for c in 0..3 {
+                    out.push((col + c, d[c]));
+                }
+                if let Some(g) = self.group[cur] {
+                    out.push((self.scale_column + g, sign * bone.dot(&d_axis)));
+                }
+                cur = a;
+            }
+        }
+        out
+    }
+
     /// Number of residual rows.
-    fn rows(&self) -> (usize, usize, usize, usize, usize) {
+    fn rows(&self) -> (usize, usize, usize, usize, usize, usize) {
         let reprojection = 2 * self.points.iter().filter(|p| p.is_some()).count();
         let prior = self.prior.map_or(0, |p| p.mean.len());
         let temporal = if self.temporal.is_empty() {
@@ -203,6 +267,7 @@ impl<'a> Refinement<'a> {
             temporal,
             3 * self.limited.len(),
             self.groups + usize::from(!self.stature.is_empty()),
+            usize::from(self.facing.is_some()),
         )
     }
 
@@ -333,8 +398,8 @@ impl Problem for Refinement<'_> {
     type State = RefineState;
 
     fn residuals(&self, state: &RefineState) -> DVector<f64> {
-        let (nr, np, nt, nl, ng) = self.rows();
-        let mut r = DVector::zeros(nr + np + nt + nl + ng);
+        let (nr, np, nt, nl, ng, nf) = self.rows();
+        let mut r = DVector::zeros(nr + np + nt + nl + ng + nf);
         let pos = state.positions(self.skeleton);
         let k = self.camera.metres_per_unit() / self.weights.reprojection_sigma;
         let mut row = 0;
@@ -386,12 +451,15 @@ impl Problem for Refinement<'_> {
                 .sum();
             r[row + self.groups] = (sum / self.stature_length - 1.0) / self.weights.stature_sigma;
         }
+        if let Some((v, _)) = self.facing_row(&pos) {
+            r[row + ng] = v;
+        }
         r
     }
 
     fn linearise(&self, state: &RefineState) -> (DVector<f64>, DMatrix<f64>) {
         let r = self.residuals(state);
-        let (nr, np, nt, nl, _) = self.rows();
+        let (nr, np, nt, nl, ng, _) = self.rows();
         let mut jac = DMatrix::zeros(r.len(), self.params);
         let pos = state.positions(self.skeleton);
         let k = self.camera.metres_per_unit() / self.weights.reprojection_sigma;
@@ -465,6 +533,9 @@ impl Problem for Refinement<'_> {
                 * state.scales[j].exp()
                 / self.stature_length
                 / self.weights.stature_sigma;
+        }
+        for (col, v) in self.facing_entries(&pos) {
+            jac[(row + ng, col)] += v;
         }
         (r, jac)
     }

@@ -152,6 +152,11 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
         "relative (0: free)",
         "0 with exact lengths; replaced by figure.approximate.stature_sigma for proportions",
     ),
+    (
+        "figure.refine.facing_sigma",
+        "sine of the facing error (0: the drawing alone)",
+        "0.05: DEV-TRAIN storyboard validation split (held-out sad/old/active), fixed sketch N15+N30 (exact drawings mark the hips, so the row is not used), mean panel + in-between MPJPE 213.8 mm without, 205.0 with 0.02, 204.1 with 0.03, 203.4 with 0.05, 206.5 with 0.1, 210.5 with 0.2, 211.4 with 0.4 (sketch facing 11.8 → 3.4°); the cases state the true facing, so a written one a user only estimates is held as tightly",
+    ),
     ("figure.estimate_noise", "on/off", LIFTER),
     ("figure.lm.max_iterations", "iterations", LIFTER),
     ("figure.lm.initial_damping", "fraction of diag(JᵀJ)", LIFTER),

@@ -98,6 +98,9 @@ impl Default for LiftOptions {
                 limit_sigma: 0.05,
                 length_sigma: 0.0,
                 stature_sigma: 0.0,
+                // Chosen on the storyboard validation split (see the
+                // settings' provenance).
+                facing_sigma: 0.05,
             },
             estimate_noise: true,
             lm: LmOptions::default(),
@@ -193,6 +196,9 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
     let skeleton = input.skeleton;
     let camera = input.camera;
     let temporal = temporal_directions(skeleton, camera, input.neighbours);
+    // A stated facing holds the hips only where the drawing does not show
+    // them: a drawing that marks them keeps its own reading.
+    let stated_facing = input.facing.filter(|_| !shows_facing(input, skeleton));
     let mut weights = options.refine;
     if options.estimate_noise {
         weights.reprojection_sigma =
@@ -207,7 +213,8 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
         input.prior,
         &temporal,
         weights,
-    );
+    )
+    .with_facing(stated_facing);
     let unscaled = vec![0.0; skeleton.len()];
     let (mut starts, fallback, library) = starts(input, skeleton, options);
     let mut search = SignProblem {
@@ -234,7 +241,8 @@ pub fn lift(input: &LiftInput, options: &LiftOptions) -> Lifted {
                 input.points,
             ));
         }
-        let problem = Refinement::new(skeleton, camera, input.points, input.prior, &temporal, w2);
+        let problem = Refinement::new(skeleton, camera, input.points, input.prior, &temporal, w2)
+            .with_facing(stated_facing);
         report.cost = 0.5 * problem.residuals(&state).norm_squared();
         search.skeleton = &fitted;
         let signs = signs_of(skeleton, &state.positions(skeleton));
@@ -312,6 +320,17 @@ fn pass(
     }
 }
 
+/// Whether the drawing shows which way the figure faces: both hips have
+/// points of their own (not placed along a chain stroke, nor left to the
+/// pelvis).
+fn shows_facing(input: &LiftInput, skeleton: &LiftSkeleton) -> bool {
+    let own_point =
+        |j: usize| input.points[j].is_some() && input.marked.get(j).copied().unwrap_or(true);
+    skeleton
+        .hips()
+        .is_some_and(|(l, r)| own_point(l) && own_point(r))
+}
+
 /// What [`starts`] gives: sign vectors, undrawn bones' directions and the
 /// nearest library poses' bone directions.
 type Starts = (Vec<Vec<i8>>, Vec<Vector3<f64>>, Vec<Vec<Vector3<f64>>>);
@@ -369,13 +388,8 @@ fn starts(input: &LiftInput, skeleton: &LiftSkeleton, options: &LiftOptions) -> 
         .collect();
     let library: Vec<Vec<Vector3<f64>>> = candidate_dirs.iter().take(pool).cloned().collect();
     candidate_dirs.truncate(options.candidates);
-    let own_point =
-        |j: usize| input.points[j].is_some() && input.marked.get(j).copied().unwrap_or(true);
-    let shows_facing = skeleton
-        .hips()
-        .is_some_and(|(l, r)| own_point(l) && own_point(r));
     let faced = facing
-        .filter(|_| !shows_facing)
+        .filter(|_| !shows_facing(input, skeleton))
         .and_then(|_| search(facing, 1).first().map(directions));
     let fallback: Vec<Vector3<f64>> = faced
         .or_else(|| candidate_dirs.first().cloned())

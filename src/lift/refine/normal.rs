@@ -53,7 +53,7 @@ impl Refinement<'_> {
         state: &RefineState,
     ) -> (DVector<f64>, DMatrix<f64>, DVector<f64>) {
         let r = self.residuals(state);
-        let (nr, np, nt, nl, _) = self.rows();
+        let (nr, np, nt, nl, ng, nf) = self.rows();
         let n = self.params;
         let mut jtj: DMatrix<f64> = DMatrix::zeros(n, n);
         let lower = jtj.as_mut_slice();
@@ -137,6 +137,13 @@ impl Refinement<'_> {
                 push(&mut columns, self.scale_column + gr, [v]);
             }
             add_rows(lower, n, &mut g, &columns, &[r[row + self.groups]]);
+        }
+        if nf > 0 {
+            let mut columns: Vec<(usize, [f64; 1])> = Vec::new();
+            for (col, v) in self.facing_entries(&pos) {
+                push(&mut columns, col, [v]);
+            }
+            add_rows(lower, n, &mut g, &columns, &[r[row + ng]]);
         }
         jtj.fill_upper_triangle_with_lower_triangle();
         (r, jtj, g)
@@ -295,6 +302,7 @@ mod tests {
                     limit_sigma: 0.05,
                     length_sigma,
                     stature_sigma: if length_sigma > 0.0 { 0.02 } else { 0.0 },
+                    facing_sigma: 0.1,
                 };
                 let problem = Refinement::new(
                     &skeleton,
@@ -303,7 +311,11 @@ mod tests {
                     Some(&prior),
                     &temporal,
                     weights,
-                );
+                )
+                .with_facing(Some(
+                    (camera.rotation * Vector3::new(0.6, 0.0, 0.8)).normalize(),
+                ));
+                assert_eq!(problem.rows().5, 1);
                 // Start from a pose unlike the drawn one, some joints past
                 // their limits.
                 let other: Vec<Vector3<f64>> = pose(&skeleton, 7.0)
@@ -330,6 +342,22 @@ mod tests {
                     (&jtj - &want).amax()
                 );
                 assert!((&g - &want_g).amax() <= 1e-10 * want_g.amax().max(1.0));
+                // The facing row (the last) is that of central differences.
+                let last = r.len() - 1;
+                assert!(r[last].abs() > 0.1, "the start faces elsewhere");
+                for col in 0..problem.params {
+                    let at = |h: f64| {
+                        let mut d = DVector::zeros(problem.params);
+                        d[col] = h;
+                        problem.residuals(&problem.apply(&state, &d))[last]
+                    };
+                    let want = (at(1e-6) - at(-1e-6)) / 2e-6;
+                    let got = jac[(last, col)];
+                    assert!(
+                        (got - want).abs() <= 1e-5 * (1.0 + want.abs()),
+                        "column {col}: {got} vs {want}"
+                    );
+                }
                 // Some limits are exceeded, and their rows' derivatives are
                 // those of central differences.
                 let mut exceeded = 0;
