@@ -898,3 +898,41 @@ fn a_stick_figure_with_limbs_from_one_point_faces_the_stated_way() {
     let codes: Vec<&str> = lifted.warnings.iter().map(|w| w.code).collect();
     assert!(!codes.contains(&"W0407"), "{:?}", lifted.warnings);
 }
+
+#[test]
+fn a_stick_figure_that_shows_no_facing_is_lifted_facing_the_stated_way() {
+    // Legs from the pelvis: the hips have no points of their own, so the
+    // stated facing holds the hips' axis (the refinement's facing row);
+    // the drawing, whose legs start at one point, still pulls it toward
+    // a side view.
+    let text = "cast {\n  mika: humanoid(height: 1.65m)\n}\n\
+        panel \"Enter\" 2s {\n  camera full three-quarter on mika\n  mika at (-2m, 0m) facing right\n  mika draws {\n\
+        spine (210, 300) (210, 240) (211, 205)\n    head (211, 205) (213, 155)\n\
+        arm.l (211, 212) (192, 262) (180, 305)\n    arm.r (211, 212) (232, 262) (246, 302)\n\
+        leg.l (210, 300) (200, 380) (195, 460)\n    leg.r (210, 300) (225, 380) (240, 455)\n  }\n}\n";
+    let board = board(text);
+    let stated = board.panels[0].stage[0].facing;
+    let joint = |name: &str| {
+        humanoid()
+            .joints
+            .iter()
+            .position(|j| j.name == name)
+            .unwrap()
+    };
+    // Degrees between the lifted heading and the stated one.
+    let off = |facing_sigma: f64| -> f64 {
+        let mut options = BoardLiftOptions::default();
+        options.lift.refine.facing_sigma = facing_sigma;
+        let lifted = lift_board_with(&board, Some(prior()), &options);
+        let p = lifted.value[0].positions(humanoid(), 1.65);
+        let forward = (p[joint("thigh.l")] - p[joint("thigh.r")]).cross(&Vector3::y());
+        let turn = forward.x.atan2(forward.z) - stated;
+        (turn + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+    };
+    let (held, free) = (off(0.05).to_degrees(), off(0.0).to_degrees());
+    assert!(held.abs() < 25.0, "held {held:.1}° off");
+    assert!(
+        free.abs() > held.abs() + 20.0,
+        "free {free:.1}°, held {held:.1}°"
+    );
+}
