@@ -145,7 +145,7 @@ mod tests {
             crate::lift::BoardLiftOptions::default()
         );
         assert_eq!(s.lift.prior_stride, 3);
-        assert_eq!(s.synth.inbetween.matching.k, 2048);
+        assert_eq!(s.synth.inbetween.matching.k, 512);
         assert_eq!(s.synth.inbetween.blend, 64);
         assert_eq!(s.synth.inbetween.fallback_cost, 400.0);
         let b = Settings::benchmark();

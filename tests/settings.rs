@@ -57,7 +57,7 @@ fn every_leaf_of_the_dump_has_a_unit_and_a_provenance() {
             assert!(!text.is_empty(), "{} has no {key}", leaf["path"]);
         }
     }
-    assert_eq!(doc["settings"]["synth"]["inbetween"]["matching"]["k"], 2048);
+    assert_eq!(doc["settings"]["synth"]["inbetween"]["matching"]["k"], 512);
 }
 
 #[test]
@@ -78,6 +78,7 @@ fn the_presets_differ_where_build_and_the_benchmarks_do() {
             "lift.prior_stride",
             "synth.inbetween.blend",
             "synth.inbetween.fallback_cost",
+            "synth.inbetween.matching.k"
         ]
     );
 }
@@ -113,6 +114,7 @@ fn eval_commands_refuse_an_unknown_setting_by_its_path() {
             "--settings",
             file,
         ],
+        vec!["eval", "artefacts", "--suite", "--settings", file],
     ] {
         let out = ekonte(&args);
         let stderr = String::from_utf8_lossy(&out.stderr);

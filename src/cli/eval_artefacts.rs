@@ -43,6 +43,10 @@ pub struct ArtefactsArgs {
     /// Compile without the on-disk feature-space cache.
     #[arg(long)]
     pub no_cache: bool,
+    /// A JSON settings tree (partial; `ekonte settings --json` shows the
+    /// whole) merged over the storyboard preset for every build.
+    #[arg(long, value_name = "FILE.json")]
+    pub settings: Option<PathBuf>,
 }
 
 /// Runs `ekonte eval artefacts`: exit code 1 when a storyboard does not
@@ -56,8 +60,20 @@ pub fn run_artefacts(args: ArtefactsArgs) -> ExitCode {
             return fail(format!("the library `{}` is not a folder", dir.display()));
         }
     }
+    let settings = match crate::settings::over_preset(
+        crate::settings::Settings::storyboard(),
+        args.settings.as_deref(),
+    ) {
+        Ok(s) => s,
+        Err(d) => {
+            let help = d.help.map(|h| format!("\n  help: {h}")).unwrap_or_default();
+            stderrln!("error[{}]: {}{help}", d.code, d.message);
+            return ExitCode::from(2);
+        }
+    };
     let cache = if args.no_cache { None } else { default_cache() };
-    let mut bench = ArtefactBench::new(Pipeline::new(cache), args.library.clone());
+    let pipeline = Pipeline::with_settings(cache, settings);
+    let mut bench = ArtefactBench::new(pipeline, args.library.clone());
     let mut measured: Vec<Measured> = Vec::new();
     let mut failed = false;
     for path in &args.files {
@@ -107,6 +123,7 @@ pub fn run_artefacts(args: ArtefactsArgs) -> ExitCode {
         let doc = serde_json::json!({
             "format": "ekonte-artefacts/1",
             "library": args.library,
+            "settings_file": args.settings,
             "references": bench.references(),
             "storyboards": measured.iter().map(|m| serde_json::json!({
                 "summary": m.summary,

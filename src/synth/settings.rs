@@ -77,17 +77,17 @@ impl Default for StoryboardOptions {
 impl Settings {
     /// What `ekonte build` uses: a piece is refused for the spline only
     /// when it is far off, since the keys taken from a verb's clip already
-    /// chose the motion and a bent clip beats a spline; the benchmark's
-    /// search but half its blend, chosen on the storyboard validation
-    /// split (builds and watch rebuilds are timed by `cargo bench --bench
-    /// build`, `--bench watch_latency`).
+    /// chose the motion and a bent clip beats a spline; a quarter of the
+    /// benchmark's search and half its blend, chosen on the storyboard
+    /// validation split and the artefact suite (builds and watch rebuilds
+    /// are timed by `cargo bench --bench build`, `--bench watch_latency`).
     pub fn storyboard() -> Settings {
         let defaults = InbetweenOptions::default();
         Settings {
             inbetween: InbetweenOptions {
                 fallback_cost: 400.0,
                 matching: MatchOptions {
-                    k: 2048,
+                    k: 512,
                     ..defaults.matching
                 },
                 blend: 64,
@@ -121,7 +121,7 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
     (
         "inbetween.matching.k",
         "frames",
-        "benchmark 2048 set with the leg weights (e769987, no tuning recorded); storyboard 2048 with blend 64 on the storyboard validation split of DEV-TRAIN (issue 12: exact and sketch, N 15 and 30, fixed cameras, mean in-between MPJPE 56.4 / 115.1 mm at 512 / 32 → 54.5 / 114.1; 1024 / 128 and 2048 / 128, 256 and 4096 / 256 within 0.6 mm of it), affordable since each frame's distances are summed once per search",
+        "benchmark 2048 set with the leg weights (e769987, no tuning recorded); storyboard 512 with blend 64, chosen on the storyboard validation split of DEV-TRAIN (issue 12: exact and sketch, N 15 and 30, fixed cameras, mean in-between MPJPE) and the artefact suite (`eval artefacts --suite examples/*.ekonte`, default library: verbs visible, worst pop): 512 / 32 56.4 / 110.4 mm (before the facing row: 56.4 / 115.1), 56 of 64 verbs, worst pop 3.31×; 512 / 64 55.7 / 109.7 mm, 56 of 64, 1.93×; 2048 / 64 54.5 / 109.3 mm but 54 of 64 (a walk's stops repeat a plant), 2.38×; 2048 / 32 55.5 / 110.4 mm, 55 of 64, 2.44×",
     ),
     (
         "inbetween.matching.lambda",
@@ -151,7 +151,7 @@ pub const PROVENANCE: &[(&str, &str, &str)] = &[
     (
         "inbetween.blend",
         "pieces",
-        "benchmark 128 set with the leg weights (e769987, no tuning recorded); storyboard 64, chosen with `matching.k` on the storyboard validation split (see there)",
+        "benchmark 128 set with the leg weights (e769987, no tuning recorded); storyboard 64, chosen with `matching.k` on the storyboard validation split and the artefact suite (see there)",
     ),
     (
         "inbetween.temperature",
