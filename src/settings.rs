@@ -146,7 +146,7 @@ mod tests {
         );
         assert_eq!(s.lift.prior_stride, 3);
         assert_eq!(s.synth.inbetween.matching.k, 512);
-        assert_eq!(s.synth.inbetween.blend, 64);
+        assert_eq!(s.synth.inbetween.blend, 32);
         assert_eq!(s.synth.inbetween.fallback_cost, 400.0);
         let b = Settings::benchmark();
         assert_eq!(b.lift.figure, crate::lift::LiftOptions::default());

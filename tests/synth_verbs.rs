@@ -93,9 +93,8 @@ fn assert_keys_kept(board: &Board, with: &Animation, without: &Animation) {
         println!("key at frame {k}: {d:.4} m from the one without the verb");
         // The final passes (hinges, toes out of the floor, the body stood
         // on its soles, feet locked away from the keys) may move a key a
-        // little: 2.7 cm at most here (2.2 cm when the storyboard preset
-        // blended 32 pieces, 64 now), against under 2 cm before them.
-        assert!(d < 0.03, "the key at frame {k} moved {d} m");
+        // little: 2.2 cm at most here, against under 2 cm before them.
+        assert!(d < 0.025, "the key at frame {k} moved {d} m");
     }
 }
 
