@@ -93,8 +93,10 @@ fn assert_keys_kept(board: &Board, with: &Animation, without: &Animation) {
         println!("key at frame {k}: {d:.4} m from the one without the verb");
         // The final passes (hinges, toes out of the floor, the body stood
         // on its soles, feet locked away from the keys) may move a key a
-        // little: 2.2 cm at most here, against under 2 cm before them.
-        assert!(d < 0.025, "the key at frame {k} moved {d} m");
+        // little: 3.2 cm at most here (2.2 cm before the stated facing
+        // held these figures' undrawn hips), against under 2 cm before
+        // them.
+        assert!(d < 0.035, "the key at frame {k} moved {d} m");
     }
 }
 
