@@ -882,17 +882,21 @@ fn a_drawing_that_contradicts_the_stated_facing_is_reported() {
     assert!(codes(&turned).contains(&"W0407"), "{:?}", codes(&turned));
 }
 
+/// The walk example's first drawing: legs from the pelvis and arms from
+/// the chest, so the hips and shoulders have no points of their own.
+const STICK_FIGURE: &str = "cast {\n  mika: humanoid(height: 1.65m)\n}\n\
+    panel \"Enter\" 2s {\n  camera full three-quarter on mika\n  mika at (-2m, 0m) facing right\n  mika draws {\n\
+    spine (210, 300) (210, 240) (211, 205)\n    head (211, 205) (213, 155)\n\
+    arm.l (211, 212) (192, 262) (180, 305)\n    arm.r (211, 212) (232, 262) (246, 302)\n\
+    leg.l (210, 300) (200, 380) (195, 460)\n    leg.r (210, 300) (225, 380) (240, 455)\n  }\n}\n";
+
 #[test]
 fn a_stick_figure_with_limbs_from_one_point_faces_the_stated_way() {
     // The walk example's first drawing: legs from the pelvis and arms from
     // the chest leave the hips and shoulders without points of their own,
     // so the drawing shows no facing and the stated one must decide (it
     // was lifted 166° away before the neighbour search heard of it).
-    let text = "cast {\n  mika: humanoid(height: 1.65m)\n}\n\
-        panel \"Enter\" 2s {\n  camera full three-quarter on mika\n  mika at (-2m, 0m) facing right\n  mika draws {\n\
-        spine (210, 300) (210, 240) (211, 205)\n    head (211, 205) (213, 155)\n\
-        arm.l (211, 212) (192, 262) (180, 305)\n    arm.r (211, 212) (232, 262) (246, 302)\n\
-        leg.l (210, 300) (200, 380) (195, 460)\n    leg.r (210, 300) (225, 380) (240, 455)\n  }\n}\n";
+    let text = STICK_FIGURE;
     let lifted = lift_board_with(&board(text), Some(prior()), &BoardLiftOptions::default());
     assert_eq!(lifted.value.len(), 1);
     let codes: Vec<&str> = lifted.warnings.iter().map(|w| w.code).collect();
@@ -905,11 +909,7 @@ fn a_stick_figure_that_shows_no_facing_is_lifted_facing_the_stated_way() {
     // stated facing holds the hips' axis (the refinement's facing row);
     // the drawing, whose legs start at one point, still pulls it toward
     // a side view.
-    let text = "cast {\n  mika: humanoid(height: 1.65m)\n}\n\
-        panel \"Enter\" 2s {\n  camera full three-quarter on mika\n  mika at (-2m, 0m) facing right\n  mika draws {\n\
-        spine (210, 300) (210, 240) (211, 205)\n    head (211, 205) (213, 155)\n\
-        arm.l (211, 212) (192, 262) (180, 305)\n    arm.r (211, 212) (232, 262) (246, 302)\n\
-        leg.l (210, 300) (200, 380) (195, 460)\n    leg.r (210, 300) (225, 380) (240, 455)\n  }\n}\n";
+    let text = STICK_FIGURE;
     let board = board(text);
     let stated = board.panels[0].stage[0].facing;
     let joint = |name: &str| {

@@ -120,18 +120,12 @@ pub fn run(args: EvalArgs) -> ExitCode {
 }
 
 fn lift(args: LiftArgs) -> ExitCode {
-    let settings = match crate::settings::over_preset(
+    let settings = match super::settings::preset_with_file(
         crate::settings::Settings::benchmark(),
         args.settings.as_deref(),
     ) {
         Ok(s) => s,
-        Err(d) => {
-            eprintln!("error[{}]: {}", d.code, d.message);
-            if let Some(help) = &d.help {
-                eprintln!("  help: {help}");
-            }
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
     let config = LiftEvalConfig {
         library: args.library,

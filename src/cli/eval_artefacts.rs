@@ -60,16 +60,12 @@ pub fn run_artefacts(args: ArtefactsArgs) -> ExitCode {
             return fail(format!("the library `{}` is not a folder", dir.display()));
         }
     }
-    let settings = match crate::settings::over_preset(
+    let settings = match super::settings::preset_with_file(
         crate::settings::Settings::storyboard(),
         args.settings.as_deref(),
     ) {
         Ok(s) => s,
-        Err(d) => {
-            let help = d.help.map(|h| format!("\n  help: {h}")).unwrap_or_default();
-            stderrln!("error[{}]: {}{help}", d.code, d.message);
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
     let cache = if args.no_cache { None } else { default_cache() };
     let pipeline = Pipeline::with_settings(cache, settings);

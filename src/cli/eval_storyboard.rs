@@ -61,16 +61,12 @@ fn fail(message: impl std::fmt::Display) -> ExitCode {
 /// Runs `ekonte eval storyboard`.
 pub fn run_storyboard(args: StoryboardArgs) -> ExitCode {
     let started = Instant::now();
-    let settings = match crate::settings::over_preset(
+    let settings = match super::settings::preset_with_file(
         crate::settings::Settings::storyboard(),
         args.settings.as_deref(),
     ) {
         Ok(s) => s,
-        Err(d) => {
-            let help = d.help.map(|h| format!("\n  help: {h}")).unwrap_or_default();
-            stderrln!("error[{}]: {}{help}", d.code, d.message);
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
     let config = StoryboardEvalConfig {
         cases: args.cases.clone(),

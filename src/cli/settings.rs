@@ -1,8 +1,23 @@
 //! `ekonte settings`: the settings tree of a preset, every leaf with its
 //! value, unit and provenance (golden in `tests/settings/`).
 
-use crate::settings::{render, Preset};
+use crate::settings::{over_preset, render, Preset, Settings};
+use std::path::Path;
 use std::process::ExitCode;
+
+/// `preset` with the partial settings tree of `file` merged over it, for an
+/// eval command's `--settings`; a bad file is reported on stderr (code,
+/// message, help) and becomes exit code 2.
+pub(crate) fn preset_with_file(
+    preset: Settings,
+    file: Option<&Path>,
+) -> Result<Settings, ExitCode> {
+    over_preset(preset, file).map_err(|d| {
+        let help = d.help.map(|h| format!("\n  help: {h}")).unwrap_or_default();
+        stderrln!("error[{}]: {}{help}", d.code, d.message);
+        ExitCode::from(2)
+    })
+}
 
 /// Arguments of `ekonte settings`.
 #[derive(Debug, clap::Args)]
